@@ -1,1 +1,11 @@
-//! hexapod
+//! # hexapod
+//!
+//! The runtime and command line of hexapod: terrain-aware control for 18-DOF hexapod robots
+//! after Zangrandi, Arrigoni and Braghin, *Control of a Hexapod Robot Considering Terrain
+//! Interaction* (arXiv:2112.10206). The algorithms live in `hexapod-core`; this crate joins
+//! a controller, a platform (`hexapod-sim` or `hexapod-dxl`) and a recorder, and provides
+//! the `hexapod` CLI.
+
+pub mod cli;
+
+pub use hexapod_core as core;

@@ -7,6 +7,8 @@ use core::str::FromStr;
 
 /// One of the six legs, in the fixed order LF, LM, LR, RF, RM, RR (indices 0..5).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
 pub enum LegId {
     /// Left front.
     LF = 0,
@@ -112,6 +114,8 @@ impl FromStr for LegId {
 
 /// One of the three joints of a leg.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
 pub enum Joint {
     /// Coxa, angle θ about the body z axis.
     Coxa = 0,

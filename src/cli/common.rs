@@ -1,0 +1,41 @@
+//! Helpers shared by the subcommands.
+
+use super::CliError;
+use hexapod_core::HexapodModel;
+use std::path::Path;
+
+/// The robot model: from `urdf` if given, else the built-in PhantomX Mark II.
+///
+/// # Errors
+/// An unreadable or invalid URDF, naming the file and the offending element.
+pub fn load_model(urdf: Option<&Path>) -> Result<HexapodModel, CliError> {
+    match urdf {
+        Some(path) => Ok(HexapodModel::from_urdf_file(path)?),
+        None => Ok(HexapodModel::phantomx()),
+    }
+}
+
+/// Parses "a,b,c" into three finite numbers; `what` names the flag in errors.
+///
+/// # Errors
+/// Not three comma-separated finite numbers.
+pub fn parse_vec3(what: &str, s: &str) -> Result<[f64; 3], CliError> {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    if parts.len() != 3 {
+        return Err(CliError::invalid(format!(
+            "{what} `{s}`: expected three comma-separated numbers, got {}",
+            parts.len()
+        )));
+    }
+    let mut out = [0.0; 3];
+    for (o, p) in out.iter_mut().zip(&parts) {
+        *o = p
+            .parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| {
+                CliError::invalid(format!("{what} `{s}`: `{p}` is not a finite number"))
+            })?;
+    }
+    Ok(out)
+}
