@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# Runs every test of the project on a fresh machine: formatting, lints, the Rust test suite,
+# the no_std proofs (and, as the project grows, the Python wheel's tests).
+# Usage: scripts/test.sh        (from anywhere; installs what it needs)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$(pwd)
+
+step() { printf '\n== %s ==\n' "$*"; }
+need_cargo() {
+  if ! command -v cargo >/dev/null 2>&1; then
+    [ -x "$HOME/.cargo/bin/cargo" ] && export PATH="$HOME/.cargo/bin:$PATH"
+  fi
+  command -v cargo >/dev/null 2>&1 || { echo "cargo not found: install Rust (https://rustup.rs)"; exit 1; }
+}
+need_cargo
+rustup component add rustfmt clippy >/dev/null 2>&1 || true
+
+step "cargo fmt --check"
+cargo fmt --all -- --check
+
+step "cargo clippy (all targets, warnings are errors)"
+cargo clippy --workspace --all-targets --locked -- -D warnings
+
+step "cargo test"
+cargo test --locked
+
+step "no_std: hexapod-core without std"
+nostd_target=target/nostd-check
+if rustup target add thumbv7em-none-eabihf >/dev/null 2>&1; then
+  cargo build -p hexapod-core --no-default-features --features libm --target thumbv7em-none-eabihf --locked
+  (cd crates/hexapod-nostd-check && CARGO_TARGET_DIR="$root/$nostd_target" \
+     cargo build --locked --target thumbv7em-none-eabihf)
+else
+  echo "(rustup cannot add thumbv7em-none-eabihf here: embedded build skipped)"
+fi
+(cd crates/hexapod-nostd-check && CARGO_TARGET_DIR="$root/$nostd_target" cargo build --locked)
+
+step "no_std negative control: the check must fail once std is linked"
+scratch=$(mktemp -d)
+trap 'rm -rf "$scratch"' EXIT
+cp -r crates/hexapod-nostd-check "$scratch/check"
+sed -i "s#path = \"../hexapod-core\"#path = \"$root/crates/hexapod-core\"#; s#features = \[\"libm\"\]#features = [\"libm\", \"std\"]#" "$scratch/check/Cargo.toml"
+if (cd "$scratch/check" && CARGO_TARGET_DIR="$root/$nostd_target-std" cargo build 2>"$scratch/log"); then
+  echo "FAILED: the no_std check built with std linked; it proves nothing"; exit 1
+fi
+grep -q "duplicate lang item" "$scratch/log" || { cat "$scratch/log"; echo "FAILED: unexpected error"; exit 1; }
+echo "ok: with std linked the check fails with: $(grep -m1 'duplicate lang item' "$scratch/log")"
+
+step "all tests passed"

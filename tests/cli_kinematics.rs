@@ -1,0 +1,152 @@
+//! `hexapod kinematics`: JSON output equal to the library, JSON errors and exit codes.
+
+use hexapod::core::{HexapodModel, JointAngles, LegId};
+use serde_json::Value;
+use std::io::Write;
+use std::process::{Command, Output, Stdio};
+
+fn hexapod(args: &[&str], stdin: Option<&str>) -> Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_hexapod"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("spawn hexapod");
+    let mut pipe = child.stdin.take().expect("stdin");
+    if let Some(text) = stdin {
+        pipe.write_all(text.as_bytes()).expect("write stdin");
+    }
+    drop(pipe);
+    child.wait_with_output().expect("hexapod runs")
+}
+
+fn json_lines(out: &Output) -> Vec<Value> {
+    String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .map(|l| serde_json::from_str(l).expect("every stdout line is JSON"))
+        .collect()
+}
+
+fn vec3(v: &Value) -> [f64; 3] {
+    let a: Vec<f64> = v
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    [a[0], a[1], a[2]]
+}
+
+#[test]
+fn fk_prints_the_library_result() {
+    let out = hexapod(
+        &[
+            "kinematics",
+            "fk",
+            "--leg",
+            "rr",
+            "--joints",
+            "0.1,-0.4,1.8",
+        ],
+        None,
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v = &json_lines(&out)[0];
+    let foot = HexapodModel::phantomx().leg_fk(LegId::RR, &JointAngles::new(0.1, -0.4, 1.8));
+    let got = vec3(&v["foot"]);
+    for k in 0..3 {
+        assert!((got[k] - foot[k]).abs() < 1e-15);
+    }
+    assert_eq!(v["leg"], "rr");
+}
+
+#[test]
+fn ik_round_trips_through_fk() {
+    let out = hexapod(
+        &["kinematics", "ik", "--leg", "lf", "--foot", "0.2,0.16,-0.1"],
+        None,
+    );
+    assert!(out.status.success());
+    let q = vec3(&json_lines(&out)[0]["joints"]);
+    let p = HexapodModel::phantomx().leg_fk(LegId::LF, &JointAngles::from_array(q));
+    assert!((p - nalgebra::Vector3::new(0.2, 0.16, -0.1)).norm() < 1e-12);
+}
+
+#[test]
+fn unreachable_target_is_a_json_error_and_non_zero_exit() {
+    let out = hexapod(
+        &["kinematics", "ik", "--leg", "lf", "--foot", "1,1,0"],
+        None,
+    );
+    assert!(!out.status.success());
+    let v = &json_lines(&out)[0]["error"];
+    assert_eq!(v["kind"], "out_of_reach");
+    assert_eq!(v["leg"], "lf");
+    assert!(v["distance"].as_f64().unwrap() > v["max"].as_f64().unwrap());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("out of reach"));
+}
+
+#[test]
+fn malformed_arguments_are_named() {
+    let out = hexapod(
+        &["kinematics", "fk", "--leg", "lf", "--joints", "0.1,abc,0"],
+        None,
+    );
+    assert!(!out.status.success());
+    let v = &json_lines(&out)[0]["error"];
+    assert_eq!(v["kind"], "invalid_input");
+    assert!(v["message"].as_str().unwrap().contains("`abc`"));
+    let out = hexapod(
+        &["kinematics", "fk", "--leg", "xx", "--joints", "0,0,0"],
+        None,
+    );
+    assert!(!out.status.success(), "unknown leg must fail");
+    let out = hexapod(
+        &[
+            "kinematics",
+            "fk",
+            "--leg",
+            "lf",
+            "--joints",
+            "0,0,0",
+            "--urdf",
+            "/nonexistent.urdf",
+        ],
+        None,
+    );
+    assert!(!out.status.success());
+    assert_eq!(json_lines(&out)[0]["error"]["kind"], "model");
+}
+
+#[test]
+fn batch_mode_answers_every_line_and_fails_if_any_did() {
+    let input = "{\"leg\": \"lm\", \"foot\": [0.0, 0.24, -0.1]}\n\
+                 {\"leg\": \"lm\", \"foot\": [0.0, 0.9, -0.1]}\n\
+                 not json\n\
+                 {\"leg\": \"rf\", \"foot\": [0.2, -0.16, -0.1]}\n";
+    let out = hexapod(&["kinematics", "ik", "--batch"], Some(input));
+    assert!(!out.status.success());
+    let lines = json_lines(&out);
+    assert_eq!(lines.len(), 4);
+    assert!(lines[0]["joints"].is_array());
+    assert_eq!(lines[1]["error"]["kind"], "out_of_reach");
+    assert_eq!(lines[2]["error"]["kind"], "invalid_input");
+    assert!(
+        lines[2]["error"]["message"]
+            .as_str()
+            .unwrap()
+            .contains("line 3")
+    );
+    assert!(lines[3]["joints"].is_array());
+    let ok = hexapod(
+        &["kinematics", "fk", "--batch"],
+        Some("{\"leg\": \"lf\", \"joints\": [0, 0, 0]}\n"),
+    );
+    assert!(ok.status.success());
+    assert!((vec3(&json_lines(&ok)[0]["foot"])[2]).abs() < 1e-15);
+}
