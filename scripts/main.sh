@@ -5,9 +5,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 command -v cargo >/dev/null 2>&1 || export PATH="$HOME/.cargo/bin:$PATH"
 cargo build --release --locked
-bin=target/release/hexapod
-echo "Neutral stance of the PhantomX Mark II, foot positions (m, body frame) -> joint angles (rad):"
-for leg in lf lm lr rf rm rr; do
-  foot=$("$bin" kinematics fk --leg "$leg" --joints 0,-0.468079,1.818317 | sed 's/.*"foot":\[\([^]]*\)\].*/\1/')
-  "$bin" kinematics ik --leg "$leg" --foot "$foot"
-done
+echo "Neutral stance of the PhantomX Mark II (feet in m, body frame; joints in rad):"
+target/release/hexapod kinematics stance
+echo "Inverse kinematics of one foot target, and a target out of reach:"
+target/release/hexapod kinematics ik --leg lf --foot 0.2,0.16,-0.1
+target/release/hexapod kinematics ik --leg lf --foot 0.4,0.3,-0.1 || true

@@ -15,6 +15,12 @@ pub enum KinematicsCommand {
     Fk(FkArgs),
     /// Joint angles (rad) from a foot position (body frame, m), eqs (2)-(7).
     Ik(IkArgs),
+    /// The neutral stance: every foot (body frame, m) and its joint angles (rad).
+    Stance {
+        /// Robot description to use instead of the built-in PhantomX Mark II.
+        #[arg(long, value_name = "PATH")]
+        urdf: Option<PathBuf>,
+    },
 }
 
 /// Options shared by `fk` and `ik`.
@@ -176,6 +182,18 @@ pub fn run(cmd: KinematicsCommand) -> Result<(), CliError> {
                 "{}",
                 fk_json(&model, leg, common::parse_vec3("--joints", joints)?)?
             );
+            Ok(())
+        }
+        KinematicsCommand::Stance { urdf } => {
+            let model = common::load_model(urdf.as_deref())?;
+            let q = model.neutral_joints();
+            for leg in LegId::ALL {
+                let p = model.neutral_foot(leg);
+                println!(
+                    "{}",
+                    json!({"leg": leg.name(), "foot": [p.x, p.y, p.z], "joints": q[leg].to_array()})
+                );
+            }
             Ok(())
         }
         KinematicsCommand::Ik(a) => {
