@@ -63,10 +63,11 @@ pub fn leg_ik_unchecked(leg: &LegModel, foot: &Vector3<f64>) -> Result<JointAngl
     let paper = solve_leg_plane(leg, &p, theta, radius);
     let coxa = leg.limit(Joint::Coxa);
     let flipped = math::wrap_angle(theta + PI);
-    if !coxa.contains(theta) && coxa.contains(flipped) {
-        if let Ok(q) = solve_leg_plane(leg, &p, flipped, -radius) {
-            return Ok(q);
-        }
+    if !coxa.contains(theta)
+        && coxa.contains(flipped)
+        && let Ok(q) = solve_leg_plane(leg, &p, flipped, -radius)
+    {
+        return Ok(q);
     }
     paper
 }
