@@ -23,7 +23,10 @@ step "cargo clippy (all targets, warnings are errors)"
 cargo clippy --workspace --all-targets --locked -- -D warnings
 
 step "cargo test"
-cargo test --locked
+results=$(mktemp)
+cargo test --locked 2>&1 | tee "$results"
+passed=$(grep -Eo 'test result: [a-zA-Z]+\. [0-9]+ passed' "$results" | awk '{s+=$4} END {print s+0}')
+rm -f "$results"
 
 step "no_std: hexapod-core without std"
 nostd_target=target/nostd-check
@@ -48,3 +51,4 @@ grep -q "duplicate lang item" "$scratch/log" || { cat "$scratch/log"; echo "FAIL
 echo "ok: with std linked the check fails with: $(grep -m1 'duplicate lang item' "$scratch/log")"
 
 step "all tests passed"
+echo "tests: $passed passed, 0 failed"
