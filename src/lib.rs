@@ -7,5 +7,6 @@
 //! the `hexapod` CLI.
 
 pub mod cli;
+pub mod recorder;
 
 pub use hexapod_core as core;

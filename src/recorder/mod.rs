@@ -1,0 +1,311 @@
+//! The run recorder: one MCAP file per run that Foxglove and Rerun can open.
+//!
+//! Protobuf-encoded Foxglove schemas (shared/reference/ecosystem.md §A.1, A.5), all stamped
+//! with the run's time (s since start, as nanoseconds):
+//!
+//! | topic | schema | content |
+//! |---|---|---|
+//! | `/tf` | `foxglove.FrameTransforms` | `world → base_link`, and every leg's `base_link → coxa → femur → tibia → foot` from FK (38)-(40) of the measured joints |
+//! | `/joint_states` | `foxglove.JointStates` | per joint: measured position, velocity and sensed torque (`<leg>_<joint>_joint`); commanded position and model torque (`<leg>_<joint>_joint/command`) |
+//! | `/terrain` | `foxglove.Grid` | FLOAT32 `elevation` sampled from h(x, y), once |
+//! | `/markers` | `foxglove.SceneUpdate` | feet (green in contact, grey in swing), the support polygon of the stance feet, obstacles |
+//! | `/legs` | `hexapod.LegStates` | per leg: gait phase, swing/stance, lowering, contact |
+//! | `/log` | `foxglove.Log` | controller and run-loop events |
+//!
+//! The URDF is attached (`robot.urdf`) and the run description is a `run` metadata record.
+//! [`Recorder::finish`] writes the summary and footer; dropping a recorder finishes it too
+//! (so an error or Ctrl-C that unwinds the run loop still leaves a valid file).
+
+mod frames;
+mod scene;
+mod terrain_grid;
+
+pub use scene::ObstacleMarker;
+
+use foxglove::messages::{FrameTransforms, Grid, JointState, JointStates, Log, SceneUpdate};
+use foxglove::{Channel, ChannelBuilder, Context, McapAttachment, McapWriter, McapWriterHandle};
+use hexapod_core::{HexapodModel, Isometry3, Joint, JointAngles, LegId, PerLeg, Terrain, Vector3};
+use std::borrow::Cow;
+use std::collections::BTreeMap;
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+/// Why recording failed.
+#[derive(Debug, thiserror::Error)]
+pub enum RecorderError {
+    /// The MCAP file could not be created, written or finished.
+    #[error("MCAP log {path}: {message}")]
+    Mcap {
+        /// The log file.
+        path: PathBuf,
+        /// What the writer reported.
+        message: String,
+    },
+}
+
+/// The state of one leg for the `/legs` topic.
+#[derive(Debug, Clone, Default, foxglove::Encode)]
+pub struct LegState {
+    /// Leg name (`lf`, ...).
+    pub name: String,
+    /// Gait phase in [0, 1).
+    pub phase: f64,
+    /// True while the leg swings.
+    pub swing: bool,
+    /// True during the lowering part of the swing (where Algorithm 1 acts).
+    pub lowering: bool,
+    /// True while the foot touches the ground (sensed or simulated).
+    pub contact: bool,
+}
+
+/// All six legs, the `hexapod.LegStates` message.
+#[derive(Debug, Clone, Default, foxglove::Encode)]
+pub struct LegStates {
+    /// Legs in the order LF, LM, LR, RF, RM, RR.
+    pub legs: Vec<LegState>,
+}
+
+/// Everything recorded at one control tick. Joint vectors are leg-major 18-vectors (rad,
+/// rad/s, N·m); poses and points are in the world frame (m).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Snapshot {
+    /// Time since the start of the run (s).
+    pub time: f64,
+    /// Pose of `base_link` in the world (simulator ground truth or the controller's estimate).
+    pub body: Isometry3<f64>,
+    /// Commanded joint positions (rad).
+    pub commanded: [f64; 18],
+    /// Measured joint positions (rad).
+    pub measured: [f64; 18],
+    /// Measured joint velocities (rad/s).
+    pub velocity: [f64; 18],
+    /// Sensed joint torques (N·m), e.g. the AX-12A Present Load converted.
+    pub sensed_torque: [f64; 18],
+    /// Torques predicted by the dynamic model (N·m), when computed.
+    pub model_torque: Option<[f64; 18]>,
+    /// Gait phase of each leg in [0, 1).
+    pub phase: [f64; 6],
+    /// Whether each leg swings.
+    pub swing: [bool; 6],
+    /// Whether each leg is in the lowering part of its swing.
+    pub lowering: [bool; 6],
+    /// Whether each foot touches the ground.
+    pub contact: [bool; 6],
+}
+
+fn nanos(t: f64) -> u64 {
+    // Run time is non-negative and far below 584 years.
+    (t.max(0.0) * 1e9).round() as u64
+}
+
+/// An open MCAP log of one run.
+pub struct Recorder {
+    path: PathBuf,
+    model: HexapodModel,
+    writer: Option<McapWriterHandle<BufWriter<File>>>,
+    /// Channels and the writer only hold weak references to their context.
+    _context: Arc<Context>,
+    tf: Channel<FrameTransforms>,
+    joint_states: Channel<JointStates>,
+    terrain: Channel<Grid>,
+    markers: Channel<SceneUpdate>,
+    legs: Channel<LegStates>,
+    log: Channel<Log>,
+    obstacles: Vec<ObstacleMarker>,
+    joint_names: Vec<String>,
+    messages: u64,
+    last_time: u64,
+}
+
+impl Recorder {
+    /// Creates (or overwrites) the log at `path`, attaches `urdf` (the robot description text) and writes
+    /// `metadata` (scenario, seed, options, version) as the `run` record.
+    ///
+    /// # Errors
+    /// [`RecorderError::Mcap`] if the file cannot be created or written.
+    pub fn create(
+        path: impl AsRef<Path>,
+        model: &HexapodModel,
+        urdf: &str,
+        metadata: BTreeMap<String, String>,
+    ) -> Result<Recorder, RecorderError> {
+        let path = path.as_ref().to_path_buf();
+        let err = |e: foxglove::FoxgloveError| RecorderError::Mcap {
+            path: path.clone(),
+            message: e.to_string(),
+        };
+        let file = File::create(&path).map_err(|e| RecorderError::Mcap {
+            path: path.clone(),
+            message: e.to_string(),
+        })?;
+        let ctx = Context::new();
+        let writer = McapWriter::new()
+            .context(&ctx)
+            .create(BufWriter::new(file))
+            .map_err(err)?;
+        writer
+            .attach(&McapAttachment {
+                log_time: 0,
+                create_time: 0,
+                name: "robot.urdf".to_owned(),
+                media_type: "application/xml".to_owned(),
+                data: Cow::Borrowed(urdf.as_bytes()),
+            })
+            .map_err(err)?;
+        writer.write_metadata("run", metadata).map_err(err)?;
+        let joint_names = LegId::ALL
+            .iter()
+            .flat_map(|l| Joint::ALL.map(|j| format!("{}_{}_joint", l.name(), j.name())))
+            .collect();
+        Ok(Recorder {
+            tf: channel(&ctx, "/tf"),
+            joint_states: channel(&ctx, "/joint_states"),
+            terrain: channel(&ctx, "/terrain"),
+            markers: channel(&ctx, "/markers"),
+            legs: channel(&ctx, "/legs"),
+            log: channel(&ctx, "/log"),
+            path,
+            model: model.clone(),
+            writer: Some(writer),
+            _context: ctx,
+            obstacles: Vec::new(),
+            joint_names,
+            messages: 0,
+            last_time: 0,
+        })
+    }
+
+    /// The log file's path.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Messages logged so far.
+    pub fn message_count(&self) -> u64 {
+        self.messages
+    }
+
+    /// Samples `terrain` over the rectangle `[min, max]` (world x, y in m) every `cell` m
+    /// and logs it once as the `/terrain` grid.
+    pub fn record_terrain(
+        &mut self,
+        terrain: &dyn Terrain,
+        min: [f64; 2],
+        max: [f64; 2],
+        cell: f64,
+    ) {
+        let grid = terrain_grid::elevation_grid(terrain, min, max, cell, nanos(0.0));
+        self.terrain.log_with_time(&grid, nanos(0.0));
+        self.messages += 1;
+    }
+
+    /// Sets the obstacles drawn in every `/markers` update (world frame).
+    pub fn set_obstacles(&mut self, obstacles: Vec<ObstacleMarker>) {
+        self.obstacles = obstacles;
+    }
+
+    /// Logs a text event on `/log` at run time `time` (s).
+    pub fn event(&mut self, time: f64, level: foxglove::messages::log::Level, message: &str) {
+        let t = nanos(time).max(self.last_time);
+        let msg = Log {
+            timestamp: Some(frames::stamp(t)),
+            level: level as i32,
+            message: message.to_owned(),
+            name: "hexapod".to_owned(),
+            file: String::new(),
+            line: 0,
+        };
+        self.log.log_with_time(&msg, t);
+        self.messages += 1;
+    }
+
+    /// Logs one control tick on `/tf`, `/joint_states`, `/markers` and `/legs`. Times are made
+    /// monotonic (a snapshot older than the previous one is stamped with the previous time).
+    pub fn record(&mut self, s: &Snapshot) {
+        let t = nanos(s.time).max(self.last_time);
+        self.last_time = t;
+        let stamp = frames::stamp(t);
+        let q = PerLeg::<JointAngles>::from_array(&s.measured);
+        self.tf
+            .log_with_time(&frames::transforms(&self.model, &s.body, &q, stamp), t);
+        let mut joints = Vec::with_capacity(36);
+        for (k, name) in self.joint_names.iter().enumerate() {
+            joints.push(JointState {
+                name: name.clone(),
+                position: Some(s.measured[k]),
+                velocity: Some(s.velocity[k]),
+                acceleration: None,
+                effort: Some(s.sensed_torque[k]),
+            });
+        }
+        for (k, name) in self.joint_names.iter().enumerate() {
+            joints.push(JointState {
+                name: format!("{name}/command"),
+                position: Some(s.commanded[k]),
+                velocity: None,
+                acceleration: None,
+                effort: s.model_torque.map(|m| m[k]),
+            });
+        }
+        self.joint_states.log_with_time(
+            &JointStates {
+                timestamp: Some(stamp),
+                joints,
+            },
+            t,
+        );
+        let feet: [Vector3<f64>; 6] = core::array::from_fn(|i| {
+            let leg = LegId::ALL[i];
+            s.body * self.model.leg_fk(leg, &q[leg])
+        });
+        self.markers
+            .log_with_time(&scene::update(&feet, &s.contact, &self.obstacles, stamp), t);
+        let legs = LegStates {
+            legs: LegId::ALL
+                .iter()
+                .map(|l| LegState {
+                    name: l.name().to_owned(),
+                    phase: s.phase[l.index()],
+                    swing: s.swing[l.index()],
+                    lowering: s.lowering[l.index()],
+                    contact: s.contact[l.index()],
+                })
+                .collect(),
+        };
+        self.legs.log_with_time(&legs, t);
+        self.messages += 4;
+    }
+
+    /// Writes the summary and footer and closes the file.
+    ///
+    /// # Errors
+    /// [`RecorderError::Mcap`] if the final writes fail.
+    pub fn finish(mut self) -> Result<PathBuf, RecorderError> {
+        self.close()?;
+        Ok(self.path.clone())
+    }
+
+    fn close(&mut self) -> Result<(), RecorderError> {
+        match self.writer.take() {
+            Some(w) => w.close().map(|_| ()).map_err(|e| RecorderError::Mcap {
+                path: self.path.clone(),
+                message: e.to_string(),
+            }),
+            None => Ok(()),
+        }
+    }
+}
+
+impl Drop for Recorder {
+    fn drop(&mut self) {
+        if let Err(e) = self.close() {
+            eprintln!("hexapod: {e}");
+        }
+    }
+}
+
+fn channel<T: foxglove::Encode>(ctx: &Arc<Context>, topic: &str) -> Channel<T> {
+    ChannelBuilder::new(topic).context(ctx).build::<T>()
+}
