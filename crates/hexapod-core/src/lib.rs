@@ -27,13 +27,20 @@ extern crate std;
 #[cfg(not(any(feature = "std", feature = "libm")))]
 compile_error!("hexapod-core needs floating-point math: enable the `std` or the `libm` feature");
 
+pub mod command;
+pub mod controller;
+pub mod gait;
 pub mod kinematics;
 pub mod leg;
+pub mod locomotion;
 pub mod math;
 pub mod model;
 pub mod platform;
 pub mod terrain;
 
+pub use command::{BodyPose, Command, CommandLimits, Twist};
+pub use controller::{Controller, ControllerConfig, ControllerData, ControllerError, TickInput};
+pub use gait::{Gait, GaitKind};
 pub use kinematics::{IkError, LegFrames};
 pub use leg::{Joint, JointAngles, LegId, PerLeg};
 pub use model::{HexapodModel, Inertial, JointLimit, LegModel, ModelError, Stance};

@@ -1,0 +1,226 @@
+//! The controller (kinematic part): one entry point, [`Controller::tick`], that turns the
+//! operator [`Command`], the platform [`Feedback`] and the terrain into 18 joint targets.
+//!
+//! Model/Data split (as in Pinocchio): [`Controller`] and [`HexapodModel`] are immutable;
+//! every piece of state lives in [`ControllerData`], preallocated by [`Controller::init`].
+//! A tick allocates nothing.
+//!
+//! One tick: command rate limiting ([`CommandState::update`]) → gait engine
+//! ([`crate::gait::GaitEngine::advance`]) → transform chain (8)-(18)
+//! ([`Locomotion::step`]) → leg IK (2)-(7) for the six legs. A leg whose IK fails keeps its
+//! last valid joint targets and reports the error in [`ControllerData::ik_error`]; the tick
+//! still succeeds.
+
+mod data;
+
+pub use data::ControllerData;
+
+use crate::command::{Command, CommandError, CommandLimits, CommandState};
+use crate::gait::GaitEngine;
+use crate::kinematics::IkError;
+use crate::leg::LegId;
+use crate::locomotion::{ChainInput, Locomotion, gait_increment};
+use crate::model::HexapodModel;
+use crate::platform::{Feedback, JointTargets};
+use crate::terrain::Terrain;
+use nalgebra::Isometry3;
+
+/// Why a tick (or the initialisation) was refused. A refused tick leaves the data unchanged.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+pub enum ControllerError {
+    /// The command is not usable.
+    #[error(transparent)]
+    Command(#[from] CommandError),
+    /// The time step is not finite and positive, or longer than the shortest swing or push
+    /// of the active and requested gaits (a lift-off or touchdown could be skipped).
+    #[error("time step dt = {dt} s must be finite, positive and at most {max} s")]
+    TimeStep {
+        /// The time step given (s).
+        dt: f64,
+        /// The longest accepted (s).
+        max: f64,
+    },
+    /// Q_ter has a non-finite entry.
+    #[error("terrain transform Q_ter is not finite")]
+    TerrainTransform,
+    /// The starting position is not finite.
+    #[error("start position ({x}, {y}) m is not finite")]
+    StartPosition {
+        /// SP_x (m).
+        x: f64,
+        /// SP_y (m).
+        y: f64,
+    },
+    /// A foot of the initial stance is not reachable.
+    #[error("initial stance: {0}")]
+    InitialStance(IkError),
+}
+
+/// Immutable controller settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ControllerConfig {
+    /// Command bounds and rate limits.
+    pub limits: CommandLimits,
+    /// Starting position SP_x, SP_y in the world (m), eq (1); SP_z is the terrain height
+    /// there plus the stance body height.
+    pub start: [f64; 2],
+}
+
+impl Default for ControllerConfig {
+    fn default() -> Self {
+        ControllerConfig {
+            limits: CommandLimits::default(),
+            start: [0.0, 0.0],
+        }
+    }
+}
+
+/// What one tick consumes.
+#[derive(Clone, Copy, Debug)]
+pub struct TickInput<'a, T: Terrain + ?Sized> {
+    /// The operator command.
+    pub command: &'a Command,
+    /// The platform's measurement at the start of the tick. The kinematic controller does
+    /// not read it yet; the closed loop of Algorithm 1 will (load and position in the
+    /// lowering part of swing).
+    pub feedback: &'a Feedback,
+    /// Q_ter,i of eq (8): the terrain-compensation transform (identity on flat ground).
+    pub q_ter: &'a Isometry3<f64>,
+    /// Elevation h(x, y) for the swing correction (17).
+    pub terrain: &'a T,
+    /// Time since the previous tick (s).
+    pub dt: f64,
+}
+
+/// The kinematic controller.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Controller {
+    config: ControllerConfig,
+}
+
+impl Controller {
+    /// A controller with `config`.
+    ///
+    /// # Errors
+    /// [`ControllerError::Command`] for a bad limit, [`ControllerError::StartPosition`].
+    pub fn new(config: ControllerConfig) -> Result<Controller, ControllerError> {
+        config.limits.validate()?;
+        let [x, y] = config.start;
+        if !(x.is_finite() && y.is_finite()) {
+            return Err(ControllerError::StartPosition { x, y });
+        }
+        Ok(Controller { config })
+    }
+
+    /// The settings.
+    pub fn config(&self) -> &ControllerConfig {
+        &self.config
+    }
+
+    /// The per-tick data at the starting position, standing, feet on the terrain under
+    /// their neutral endpoints, with `command`'s gait active.
+    ///
+    /// # Errors
+    /// [`ControllerError::InitialStance`] if a foot cannot be reached there.
+    pub fn init<T: Terrain + ?Sized>(
+        &self,
+        model: &HexapodModel,
+        command: &Command,
+        terrain: &T,
+    ) -> Result<ControllerData, ControllerError> {
+        let [x, y] = self.config.start;
+        let chain = Locomotion::new(model, x, y, terrain);
+        let joints = model
+            .ik(chain.feet())
+            .map_err(ControllerError::InitialStance)?;
+        let targets = JointTargets {
+            position: joints.to_array(),
+            ..JointTargets::default()
+        };
+        Ok(ControllerData {
+            time: 0.0,
+            command: CommandState {
+                lift_height: command.lift_height,
+                ..CommandState::default()
+            },
+            gait: GaitEngine::new(command.gait),
+            chain,
+            joints,
+            ik_errors: Default::default(),
+            targets,
+        })
+    }
+
+    /// One control tick: command → gait → transform chain (8)-(18) → 18 joint targets.
+    ///
+    /// # Errors
+    /// [`ControllerError::TimeStep`], [`ControllerError::TerrainTransform`] or
+    /// [`ControllerError::Command`]; `data` is then unchanged. IK failures are not errors:
+    /// see [`ControllerData::ik_error`].
+    pub fn tick<T: Terrain + ?Sized>(
+        &self,
+        model: &HexapodModel,
+        data: &mut ControllerData,
+        input: &TickInput<'_, T>,
+    ) -> Result<JointTargets, ControllerError> {
+        let dt = input.dt;
+        let max = data
+            .gait
+            .gait()
+            .max_time_step()
+            .min(input.command.gait.max_time_step());
+        if !(dt.is_finite() && dt > 0.0 && dt <= max) {
+            return Err(ControllerError::TimeStep { dt, max });
+        }
+        let q = input.q_ter;
+        if !(q.translation.vector.iter().all(|v| v.is_finite())
+            && q.rotation.coords.iter().all(|v| v.is_finite()))
+        {
+            return Err(ControllerError::TerrainTransform);
+        }
+        data.command
+            .update(input.command, &self.config.limits, dt)?;
+        let twist = data.command.twist;
+        let events = data.gait.advance(
+            dt,
+            !twist.is_zero(),
+            &input.command.gait,
+            data.command.lift_height,
+        );
+        let legs = *data.gait.legs();
+        data.chain.step(
+            model,
+            &ChainInput {
+                increment: gait_increment(&twist, dt),
+                twist,
+                q_ter: input.q_ter,
+                pose: &data.command.pose,
+                gait: data.gait.gait(),
+                legs: &legs,
+                events: &events,
+                terrain: input.terrain,
+            },
+        );
+        for leg in LegId::ALL {
+            match model.leg_ik(leg, &data.chain.feet()[leg]) {
+                Ok(q) => {
+                    let i = 3 * leg.index();
+                    let (prev, new) = (data.joints[leg].to_array(), q.to_array());
+                    for j in 0..3 {
+                        data.targets.speed[i + j] = (new[j] - prev[j]).abs() / dt;
+                        data.targets.position[i + j] = new[j];
+                    }
+                    data.joints[leg] = q;
+                    data.ik_errors[leg] = None;
+                }
+                Err(e) => {
+                    let i = 3 * leg.index();
+                    data.targets.speed[i..i + 3].fill(0.0);
+                    data.ik_errors[leg] = Some(e);
+                }
+            }
+        }
+        data.time += dt;
+        Ok(data.targets)
+    }
+}

@@ -1,0 +1,148 @@
+//! The state of the transform chain between ticks: T_tr, T_gb and the six endpoints.
+
+use super::chain;
+use super::planar::{PlanarDisplacement, gait_increment, swing_displacement};
+use crate::command::{BodyPose, Twist};
+use crate::gait::{Gait, LegEvents, LegPhase, lift_profile, travel_profile};
+use crate::leg::{LegId, PerLeg};
+use crate::model::HexapodModel;
+use crate::terrain::Terrain;
+use nalgebra::{Isometry3, Point3, Vector3};
+
+/// What one tick of the chain needs besides its own state.
+#[derive(Clone, Copy, Debug)]
+pub struct ChainInput<'a, T: Terrain + ?Sized> {
+    /// Q_tr,i of this tick as a planar displacement (eqs 10-12).
+    pub increment: PlanarDisplacement,
+    /// The executed twist, used to predict where swinging feet will land.
+    pub twist: Twist,
+    /// Q_ter,i (identity on flat ground), eq (8).
+    pub q_ter: &'a Isometry3<f64>,
+    /// The user-imposed body pose of this tick, eqs (8), (13).
+    pub pose: &'a BodyPose,
+    /// The active gait (its push times set the stride).
+    pub gait: &'a Gait,
+    /// Leg roles after this tick's gait advance.
+    pub legs: &'a PerLeg<LegPhase>,
+    /// This tick's lift-offs and touchdowns.
+    pub events: &'a LegEvents,
+    /// Elevation h(x, y) for eq (17).
+    pub terrain: &'a T,
+}
+
+/// T_tr, T_gb and the endpoints of the six legs (part of the controller's per-tick `Data`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Locomotion {
+    t_tr: Isometry3<f64>,
+    t_gb: Isometry3<f64>,
+    feet: PerLeg<Vector3<f64>>,
+    lift_off: PerLeg<Point3<f64>>,
+}
+
+impl Locomotion {
+    /// The chain at the starting position: T_gb,0 of eq (1) with SP = (x, y, h(x, y) + SP_z)
+    /// (SP_z the stance body height), and each foot placed on the terrain under its neutral
+    /// endpoint (eq 17 with z_gait = 0, then eq 18). On flat ground at height 0 the feet are
+    /// the neutral endpoints.
+    pub fn new<T: Terrain + ?Sized>(model: &HexapodModel, x: f64, y: f64, terrain: &T) -> Self {
+        let sp = Vector3::new(x, y, terrain.height(x, y) + model.stance().body_height);
+        let t_gb = chain::start_transform(&sp);
+        let feet = PerLeg::from_fn(|leg| {
+            let p = t_gb * Point3::from(model.neutral_foot(leg));
+            chain::world_to_body(&t_gb, &chain::terrain_correction(&p, 0.0, terrain))
+        });
+        Locomotion {
+            t_tr: t_gb,
+            t_gb,
+            feet,
+            lift_off: PerLeg::from_fn(|leg| t_gb * Point3::from(feet[leg])),
+        }
+    }
+
+    /// T_tr,i: the gait frame (world), eq (9).
+    pub fn t_tr(&self) -> &Isometry3<f64> {
+        &self.t_tr
+    }
+
+    /// T_gb,i: the body pose (world), eq (8).
+    pub fn t_gb(&self) -> &Isometry3<f64> {
+        &self.t_gb
+    }
+
+    /// The six endpoints in the body frame (m): the inputs of leg IK.
+    pub fn feet(&self) -> &PerLeg<Vector3<f64>> {
+        &self.feet
+    }
+
+    /// The endpoint of `leg` in the world frame (m).
+    pub fn foot_world(&self, leg: LegId) -> Point3<f64> {
+        self.t_gb * Point3::from(self.feet[leg])
+    }
+
+    /// Replaces the body-frame endpoint of `leg` (m): the hook for closed-loop corrections
+    /// (Algorithm 1 lowers a swinging foot and re-reads it by FK).
+    pub fn set_foot(&mut self, leg: LegId, foot: Vector3<f64>) {
+        self.feet[leg] = foot;
+    }
+
+    /// One tick of the chain: T_tr (9)-(12), T_gb (8), Q_body (14); pushing legs by (15),
+    /// swinging legs by (16)-(17), then (18).
+    pub fn step<T: Terrain + ?Sized>(&mut self, model: &HexapodModel, input: &ChainInput<'_, T>) {
+        let t_gb_prev = self.t_gb;
+        self.t_tr = chain::accumulate_gait(&self.t_tr, &chain::gait_step(&input.increment));
+        let pose = chain::body_pose_transform(input.pose);
+        self.t_gb = chain::global_body(&self.t_tr, input.q_ter, &pose);
+        let q_body = chain::body_motion(&t_gb_prev, &self.t_gb);
+        for leg in LegId::ALL {
+            if input.events.lift_off[leg] {
+                self.lift_off[leg] = t_gb_prev * Point3::from(self.feet[leg]);
+            }
+            self.feet[leg] = match (input.legs[leg], input.events.touchdown[leg]) {
+                (LegPhase::Stance, Some(since)) => {
+                    let p = self.swing_point(model, leg, input, 1.0, -since, 0.0);
+                    chain::world_to_body(&self.t_gb, &p)
+                }
+                (LegPhase::Stance, None) => chain::push_endpoint(&q_body, &self.feet[leg]),
+                (LegPhase::Swing(s), _) => {
+                    let p = self.swing_point(
+                        model,
+                        leg,
+                        input,
+                        s.progress(),
+                        s.remaining(),
+                        s.lift_height,
+                    );
+                    chain::world_to_body(&self.t_gb, &p)
+                }
+            };
+        }
+    }
+
+    /// World position of a swinging foot at progress `tau` with `t_rem` seconds to
+    /// touchdown: the touchdown target by eq (16) is the neutral endpoint displaced by the
+    /// gait motion over t_rem plus half the push (so the push is centred on the neutral
+    /// endpoint); the foot travels from its lift-off point to that target by
+    /// [`travel_profile`] and is lifted by `lift` · [`lift_profile`] above the terrain, eq (17).
+    fn swing_point<T: Terrain + ?Sized>(
+        &self,
+        model: &HexapodModel,
+        leg: LegId,
+        input: &ChainInput<'_, T>,
+        tau: f64,
+        t_rem: f64,
+        lift: f64,
+    ) -> Point3<f64> {
+        let ahead = gait_increment(&input.twist, t_rem + 0.5 * input.gait.push_time(leg));
+        let (rot_z_gait, x_gait, y_gait) = swing_displacement(&ahead);
+        let target = chain::swing_endpoint(
+            &self.t_tr,
+            input.q_ter,
+            rot_z_gait,
+            &Vector3::new(x_gait, y_gait, 0.0),
+            &model.neutral_foot(leg),
+        );
+        let start = self.lift_off[leg];
+        let p = start + (target - start) * travel_profile(tau);
+        chain::terrain_correction(&p, lift * lift_profile(tau), input.terrain)
+    }
+}
