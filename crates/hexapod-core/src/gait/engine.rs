@@ -20,6 +20,10 @@
 //!   first safe boundary.
 
 use super::{Gait, SwingPart};
+
+/// Rounding allowance of the clock comparisons, in steps and in seconds: the clock and the
+/// swing timers accumulate the same time steps in different units.
+const CLOCK_EPS: f64 = 1e-9;
 use crate::leg::{LegId, PerLeg};
 
 /// What the engine is doing.
@@ -177,7 +181,7 @@ impl GaitEngine {
         for leg in LegId::ALL {
             if let LegPhase::Swing(s) = &mut self.legs[leg] {
                 s.elapsed += dt;
-                if s.elapsed >= s.duration {
+                if s.elapsed >= s.duration - CLOCK_EPS {
                     events.touchdown[leg] = Some(s.elapsed - s.duration);
                     self.land(leg);
                 }
@@ -210,7 +214,7 @@ impl GaitEngine {
             }
             let w = self.gait.swing_window(leg);
             let into = (self.clock - f64::from(w.start) + n) % n;
-            if into <= advance && into < f64::from(w.length) {
+            if into <= advance + CLOCK_EPS && into < f64::from(w.length) {
                 self.legs[leg] = LegPhase::Swing(Swing {
                     elapsed: into * self.gait.transition_time(),
                     duration: self.gait.swing_time(leg),

@@ -172,10 +172,11 @@ impl Gait {
         (0..self.table.steps).find(|&k| self.is_safe_boundary(k))
     }
 
-    /// The longest control time step (s) the engine accepts with this gait: the shortest
-    /// swing or push of any leg, so no lift-off or touchdown can be skipped.
+    /// The longest control time step (s) the engine accepts with this gait: half the
+    /// shortest swing or push of any leg, so every swing and push spans at least two ticks
+    /// and no lift-off or touchdown can be skipped.
     pub fn max_time_step(&self) -> f64 {
-        LegId::ALL
+        0.5 * LegId::ALL
             .into_iter()
             .map(|l| self.swing_time(l).min(self.push_time(l)))
             .fold(f64::INFINITY, f64::min)

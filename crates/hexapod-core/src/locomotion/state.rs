@@ -20,7 +20,7 @@ pub struct ChainInput<'a, T: Terrain + ?Sized> {
     pub q_ter: &'a Isometry3<f64>,
     /// The user-imposed body pose of this tick, eqs (8), (13).
     pub pose: &'a BodyPose,
-    /// The active gait (its push times set the stride).
+    /// The active gait (the push times of legs lifting off now set their strides).
     pub gait: &'a Gait,
     /// Leg roles after this tick's gait advance.
     pub legs: &'a PerLeg<LegPhase>,
@@ -37,6 +37,9 @@ pub struct Locomotion {
     t_gb: Isometry3<f64>,
     feet: PerLeg<Vector3<f64>>,
     lift_off: PerLeg<Point3<f64>>,
+    /// Push time (s) of the gait each leg lifted off under: its touchdown target centres
+    /// that push on the neutral endpoint, even if the gait is switched before it lands.
+    push_time: PerLeg<f64>,
 }
 
 impl Locomotion {
@@ -56,6 +59,7 @@ impl Locomotion {
             t_gb,
             feet,
             lift_off: PerLeg::from_fn(|leg| t_gb * Point3::from(feet[leg])),
+            push_time: PerLeg([0.0; 6]),
         }
     }
 
@@ -96,6 +100,7 @@ impl Locomotion {
         for leg in LegId::ALL {
             if input.events.lift_off[leg] {
                 self.lift_off[leg] = t_gb_prev * Point3::from(self.feet[leg]);
+                self.push_time[leg] = input.gait.push_time(leg);
             }
             self.feet[leg] = match (input.legs[leg], input.events.touchdown[leg]) {
                 (LegPhase::Stance, Some(since)) => {
@@ -120,8 +125,8 @@ impl Locomotion {
 
     /// World position of a swinging foot at progress `tau` with `t_rem` seconds to
     /// touchdown: the touchdown target by eq (16) is the neutral endpoint displaced by the
-    /// gait motion over t_rem plus half the push (so the push is centred on the neutral
-    /// endpoint); the foot travels from its lift-off point to that target by
+    /// gait motion over t_rem plus half the push that follows (so, under a steady command,
+    /// the push is centred on the neutral endpoint); the foot travels from its lift-off point to that target by
     /// [`travel_profile`] and is lifted by `lift` · [`lift_profile`] above the terrain, eq (17).
     fn swing_point<T: Terrain + ?Sized>(
         &self,
@@ -132,7 +137,7 @@ impl Locomotion {
         t_rem: f64,
         lift: f64,
     ) -> Point3<f64> {
-        let ahead = gait_increment(&input.twist, t_rem + 0.5 * input.gait.push_time(leg));
+        let ahead = gait_increment(&input.twist, t_rem + 0.5 * self.push_time[leg]);
         let (rot_z_gait, x_gait, y_gait) = swing_displacement(&ahead);
         let target = chain::swing_endpoint(
             &self.t_tr,

@@ -1,0 +1,539 @@
+//! The transform chain (8)-(18) through the controller tick: stance feet fixed in the world
+//! (eq 15), swing feet landing on h(x, y) (eq 17), the body following the commanded twist,
+//! smooth start and stop, gait switching, rate independence and IK failure handling.
+
+use hexapod_core::command::CommandLimits;
+use hexapod_core::gait::{GaitMode, LegPhase};
+use hexapod_core::locomotion::gait_increment;
+use hexapod_core::terrain::{Flat, Terrain};
+use hexapod_core::{
+    Command, Controller, ControllerConfig, ControllerData, ControllerError, Feedback, GaitKind,
+    HexapodModel, Isometry3, LegId, Point3, Twist, UnitQuaternion, Vector2, Vector3,
+};
+
+/// The paper's sinusoid h = A (sin(x / L) + cos(y / L)) (Fig. 6 uses A = 50 mm,
+/// L = 100 mm). Local to these tests until the terrain module's `Sine` lands on this branch.
+struct Sine {
+    amplitude: f64,
+    length: f64,
+}
+
+impl Terrain for Sine {
+    fn height(&self, x: f64, y: f64) -> f64 {
+        self.amplitude * ((x / self.length).sin() + (y / self.length).cos())
+    }
+    fn gradient(&self, x: f64, y: f64) -> Vector2<f64> {
+        let k = self.amplitude / self.length;
+        Vector2::new(k * (x / self.length).cos(), -k * (y / self.length).sin())
+    }
+}
+
+/// A gentle sinusoid the PhantomX reaches without terrain compensation (Q_ter = I).
+const GENTLE: Sine = Sine {
+    amplitude: 0.012,
+    length: 0.1,
+};
+
+/// One recorded tick.
+#[derive(Clone, Copy)]
+struct Sample {
+    t: f64,
+    t_tr: Isometry3<f64>,
+    feet: [Point3<f64>; 6],
+    phases: [LegPhase; 6],
+    mode: GaitMode,
+    ik_failed: bool,
+}
+
+struct Run {
+    model: HexapodModel,
+    controller: Controller,
+    data: ControllerData,
+}
+
+impl Run {
+    fn new<T: Terrain>(terrain: &T, limits: CommandLimits) -> Run {
+        let model = HexapodModel::phantomx();
+        let controller = Controller::new(ControllerConfig {
+            limits,
+            start: [0.03, -0.02],
+        })
+        .unwrap();
+        let data = controller
+            .init(&model, &Command::default(), terrain)
+            .unwrap();
+        Run {
+            model,
+            controller,
+            data,
+        }
+    }
+
+    fn sample(&self) -> Sample {
+        let c = self.data.locomotion();
+        Sample {
+            t: self.data.time(),
+            t_tr: *c.t_tr(),
+            feet: LegId::ALL.map(|l| c.foot_world(l)),
+            phases: LegId::ALL.map(|l| self.data.leg_phase(l)),
+            mode: self.data.gait_mode(),
+            ik_failed: self.data.any_ik_error(),
+        }
+    }
+
+    /// Runs `ticks` ticks of `dt`; `command(t)` and `q_ter(t)` give the inputs at the time t
+    /// reached by the tick.
+    fn run<T: Terrain>(
+        &mut self,
+        terrain: &T,
+        ticks: usize,
+        dt: f64,
+        command: impl Fn(f64) -> Command,
+        q_ter: impl Fn(f64) -> Isometry3<f64>,
+    ) -> Vec<Sample> {
+        let mut out = vec![self.sample()];
+        let feedback = Feedback::default();
+        for _ in 0..ticks {
+            let t = self.data.time() + dt;
+            let (cmd, q) = (command(t), q_ter(t));
+            let input = hexapod_core::TickInput {
+                command: &cmd,
+                feedback: &feedback,
+                q_ter: &q,
+                terrain,
+                dt,
+            };
+            self.controller
+                .tick(&self.model, &mut self.data, &input)
+                .unwrap();
+            out.push(self.sample());
+        }
+        out
+    }
+}
+
+fn walk(twist: Twist, gait: GaitKind) -> impl Fn(f64) -> Command {
+    move |_| Command {
+        twist,
+        gait: gait.gait(),
+        ..Command::default()
+    }
+}
+
+fn identity(_: f64) -> Isometry3<f64> {
+    Isometry3::identity()
+}
+
+/// A terrain transform Q_ter = D_ter · RotY · RotX (eq 19) that keeps changing.
+fn wobbling(t: f64) -> Isometry3<f64> {
+    Isometry3::from_parts(
+        Vector3::new(0.0, 0.0, 0.006 * (1.3 * t).sin()).into(),
+        UnitQuaternion::from_euler_angles(0.04 * (0.9 * t).cos(), 0.05 * (1.7 * t).sin(), 0.0),
+    )
+}
+
+/// The largest movement of a stance foot in the world over its whole stance (m).
+fn stance_drift(samples: &[Sample]) -> f64 {
+    let mut worst: f64 = 0.0;
+    for leg in 0..6 {
+        let mut anchor: Option<Point3<f64>> = None;
+        for s in samples {
+            match s.phases[leg] {
+                LegPhase::Stance => {
+                    let a = *anchor.get_or_insert(s.feet[leg]);
+                    worst = worst.max((s.feet[leg] - a).norm());
+                }
+                LegPhase::Swing(_) => anchor = None,
+            }
+        }
+    }
+    worst
+}
+
+const COMMANDS: [(&str, Twist); 3] = [
+    ("translation", Twist::new(0.05, 0.02, 0.0)),
+    ("rotation", Twist::new(0.0, 0.0, 0.4)),
+    ("combined", Twist::new(0.04, -0.03, 0.3)),
+];
+
+fn assert_stance_fixed<T: Terrain>(terrain: &T, name: &str, q_ter: fn(f64) -> Isometry3<f64>) {
+    for gait in [GaitKind::Tripod, GaitKind::Ripple, GaitKind::Amble] {
+        for (what, twist) in COMMANDS {
+            let mut run = Run::new(terrain, CommandLimits::default());
+            let cycles = 4.0;
+            let dt = 0.01;
+            let ticks = (cycles * gait.gait().cycle_time() / dt).ceil() as usize;
+            let s = run.run(terrain, ticks, dt, walk(twist, gait), q_ter);
+            let drift = stance_drift(&s);
+            assert!(
+                drift < 1e-9,
+                "{name} {gait} {what}: stance drift {drift:e} m"
+            );
+            // Every leg swung: the test covers full cycles, not a standing robot.
+            for leg in 0..6 {
+                assert!(
+                    s.iter().any(|x| x.phases[leg].is_swing()),
+                    "{gait} {what} {leg}"
+                );
+            }
+            if name == "flat" {
+                assert!(s.iter().all(|x| !x.ik_failed), "{gait} {what}: IK failed");
+            }
+        }
+    }
+}
+
+#[test]
+fn eq15_stance_feet_stay_fixed_in_the_world_on_flat_ground() {
+    assert_stance_fixed(&Flat::default(), "flat", identity);
+}
+
+#[test]
+fn eq15_stance_feet_stay_fixed_in_the_world_on_the_sinusoid() {
+    assert_stance_fixed(&GENTLE, "sine", identity);
+}
+
+#[test]
+fn eq14_15_stance_feet_stay_fixed_while_q_ter_and_the_body_pose_change() {
+    let terrain = GENTLE;
+    let mut run = Run::new(&terrain, CommandLimits::default());
+    let cmd = |t: f64| {
+        let mut c = walk(Twist::new(0.03, 0.01, 0.2), GaitKind::Tripod)(t);
+        c.pose.position = Vector3::new(0.01 * t.sin(), -0.01, 0.005 * (2.0 * t).cos());
+        c.pose.roll = 0.05 * t.sin();
+        c.pose.pitch = -0.04;
+        c.pose.yaw = 0.06 * (0.5 * t).sin();
+        c
+    };
+    let s = run.run(&terrain, 400, 0.01, cmd, wobbling);
+    let drift = stance_drift(&s);
+    assert!(drift < 1e-9, "stance drift {drift:e} m");
+}
+
+#[test]
+fn eq17_swing_feet_touch_down_on_the_terrain() {
+    let terrain = GENTLE;
+    for gait in [GaitKind::Tripod, GaitKind::RippleSmooth] {
+        for (what, twist) in COMMANDS {
+            for q_ter in [identity as fn(f64) -> Isometry3<f64>, wobbling] {
+                let mut run = Run::new(&terrain, CommandLimits::default());
+                let s = run.run(&terrain, 500, 0.01, walk(twist, gait), q_ter);
+                let mut touchdowns = 0;
+                for w in s.windows(2) {
+                    for leg in 0..6 {
+                        let p = w[1].feet[leg];
+                        let above = p.z - terrain.height(p.x, p.y);
+                        match (w[0].phases[leg], w[1].phases[leg]) {
+                            (LegPhase::Swing(_), LegPhase::Stance) => {
+                                touchdowns += 1;
+                                assert!(above.abs() < 1e-12, "{gait} {what}: {above:e} m");
+                            }
+                            (_, LegPhase::Swing(sw)) => {
+                                // Above the ground by the lift profile, eq (17).
+                                let z_gait = sw.lift_height
+                                    * hexapod_core::gait::lift_profile(sw.progress());
+                                assert!((above - z_gait).abs() < 1e-12, "{gait} {what}");
+                            }
+                            _ => {}
+                        }
+                    }
+                }
+                assert!(touchdowns >= 12, "{gait} {what}: {touchdowns} touchdowns");
+            }
+        }
+    }
+}
+
+#[test]
+fn the_body_follows_the_commanded_twist_over_many_cycles() {
+    let terrain = Flat::default();
+    for (what, twist) in COMMANDS {
+        let mut run = Run::new(&terrain, CommandLimits::default());
+        let dt = 0.01;
+        let s = run.run(&terrain, 2000, dt, walk(twist, GaitKind::Tripod), identity);
+        // After the acceleration ramp (< 1 s) the twist is executed exactly: the gait frame
+        // moves by the exponential of the twist.
+        let (a, b) = (&s[100], &s[2000]);
+        let d = gait_increment(&twist, b.t - a.t);
+        let expected = a.t_tr
+            * Isometry3::from_parts(
+                Vector3::new(d.x, d.y, 0.0).into(),
+                UnitQuaternion::from_axis_angle(&Vector3::z_axis(), d.rot_z),
+            );
+        let err = (b.t_tr.translation.vector - expected.translation.vector).norm();
+        let rot_err = b.t_tr.rotation.angle_to(&expected.rotation);
+        assert!(
+            err < 1e-9 && rot_err < 1e-9,
+            "{what}: {err:e} m, {rot_err:e} rad"
+        );
+        // Body velocity from differences of T_gb (= T_tr here), in the body frame.
+        for w in s[100..].windows(2) {
+            let rel = w[0].t_tr.inverse() * w[1].t_tr;
+            let v = rel.translation.vector / dt;
+            let omega = rel.rotation.scaled_axis().z / dt;
+            let tol = 0.5 * twist.yaw_rate.abs() * dt * (twist.vx.hypot(twist.vy)) + 1e-12;
+            assert!(
+                (v.x - twist.vx).abs() <= tol && (v.y - twist.vy).abs() <= tol,
+                "{what}"
+            );
+            assert!((omega - twist.yaw_rate).abs() < 1e-9, "{what}");
+        }
+        // The feet kept up: every stance is centred on the neutral endpoint in the gait frame.
+        let model = HexapodModel::phantomx();
+        for leg in LegId::ALL {
+            let i = leg.index();
+            let mut td: Option<Vector3<f64>> = None;
+            for w in s[150..].windows(2) {
+                let local = (w[1].t_tr.inverse() * w[1].feet[i]).coords;
+                match (w[0].phases[i], w[1].phases[i]) {
+                    (LegPhase::Swing(_), LegPhase::Stance) => td = Some(local),
+                    (LegPhase::Stance, LegPhase::Swing(_)) => {
+                        let prev = (w[0].t_tr.inverse() * w[0].feet[i]).coords;
+                        if let Some(td) = td {
+                            let mid = 0.5 * (td + prev);
+                            let off = (mid - model.neutral_foot(leg)).xy().norm();
+                            assert!(
+                                off < 0.06 * dt,
+                                "{what} {leg}: stance centred {off:e} m off"
+                            );
+                        }
+                    }
+                    _ => {}
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn stopping_puts_every_foot_down_re_centred_within_one_extra_cycle() {
+    let terrain = Flat::default();
+    let model = HexapodModel::phantomx();
+    for gait in [GaitKind::Tripod, GaitKind::Ripple, GaitKind::AmbleSmooth] {
+        let mut run = Run::new(&terrain, CommandLimits::default());
+        let stop = 3.0;
+        let cmd = move |t: f64| {
+            let v = if t < stop { 0.06 } else { 0.0 };
+            walk(Twist::new(v, 0.0, 0.3 * v / 0.06), gait)(t)
+        };
+        let dt = 0.01;
+        let cycle = gait.gait().cycle_time();
+        let s = run.run(
+            &terrain,
+            ((stop + 2.0 * cycle + 1.0) / dt) as usize,
+            dt,
+            cmd,
+            identity,
+        );
+        // The twist ramps down at the acceleration limit (0.3 rad/s at 3 rad/s²: 0.1 s), then
+        // one extra cycle, then standing.
+        let stood = s
+            .iter()
+            .find(|x| x.t > stop && x.mode == GaitMode::Standing)
+            .expect("stops");
+        assert!(
+            stood.t <= stop + 0.13 + cycle + dt,
+            "{gait}: stood at {}",
+            stood.t
+        );
+        let last = s.last().unwrap();
+        assert_eq!(last.mode, GaitMode::Standing);
+        for leg in LegId::ALL {
+            let local = (last.t_tr.inverse() * last.feet[leg.index()]).coords;
+            let off = (local - model.neutral_foot(leg)).norm();
+            assert!(off < 1e-9, "{gait} {leg}: {off:e} m from neutral");
+        }
+        assert!(stance_drift(&s) < 1e-9);
+        // Starting again works from the standing state.
+        let s2 = run.run(
+            &terrain,
+            100,
+            dt,
+            walk(Twist::new(0.05, 0.0, 0.0), gait),
+            identity,
+        );
+        assert!(s2.iter().any(|x| x.phases.iter().any(LegPhase::is_swing)));
+        assert!(stance_drift(&s2) < 1e-9);
+    }
+}
+
+/// Largest world displacement of any foot between ticks, divided by dt (m/s).
+fn max_foot_speed(s: &[Sample]) -> f64 {
+    s.windows(2)
+        .flat_map(|w| (0..6).map(move |l| (w[1].feet[l] - w[0].feet[l]).norm() / (w[1].t - w[0].t)))
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn feet_move_without_jumps_through_start_stop_and_gait_switches() {
+    let terrain = GENTLE;
+    let mut run = Run::new(&terrain, CommandLimits::default());
+    let cmd = |t: f64| {
+        let (gait, v) = match t {
+            t if t < 2.0 => (GaitKind::Tripod, 0.06),
+            t if t < 4.0 => (GaitKind::Ripple, 0.04),
+            t if t < 5.0 => (GaitKind::Amble, 0.05),
+            t if t < 7.0 => (GaitKind::Wave, 0.03),
+            _ => (GaitKind::Tripod, 0.0),
+        };
+        walk(Twist::new(v, 0.2 * v, 2.0 * v), gait)(t)
+    };
+    let s = run.run(&terrain, 1800, 0.005, cmd, identity);
+    assert!(stance_drift(&s) < 1e-9);
+    // Peak swing speeds reach ~0.7 m/s horizontally (a long ripple push after a switch
+    // from tripod) and ~0.45 m/s vertically at 30 mm lift; a jump of 1 cm in one 5 ms tick
+    // would be 2 m/s.
+    let v = max_foot_speed(&s);
+    assert!(v < 1.2, "a foot jumped: {v} m/s");
+    assert_eq!(s.last().unwrap().mode, GaitMode::Standing);
+    // Touchdowns are soft: the last swing tick before each touchdown moves slowly upwards or
+    // downwards, and so does the first.
+    for w in s.windows(3) {
+        for leg in 0..6 {
+            if w[1].phases[leg].is_swing() && !w[2].phases[leg].is_swing() {
+                let vz = (w[2].feet[leg].z - w[1].feet[leg].z) / 0.005;
+                let h = |p: &Point3<f64>| terrain.height(p.x, p.y);
+                let vz_rel = vz - (h(&w[2].feet[leg]) - h(&w[1].feet[leg])) / 0.005;
+                assert!(vz_rel.abs() < 0.01, "touchdown at {vz_rel} m/s");
+            }
+        }
+    }
+}
+
+#[test]
+fn the_trajectory_does_not_depend_on_the_control_rate() {
+    let terrain = GENTLE;
+    let limits = CommandLimits {
+        max_acceleration: 1e6,
+        max_yaw_acceleration: 1e6,
+        ..CommandLimits::default()
+    };
+    let twist = Twist::new(0.04, 0.02, 0.25);
+    let runs: Vec<Vec<Sample>> = [0.01f64, 0.004, 0.0125]
+        .into_iter()
+        .map(|dt| {
+            let mut r = Run::new(&terrain, limits);
+            r.run(
+                &terrain,
+                (2.0 / dt).round() as usize,
+                dt,
+                walk(twist, GaitKind::Ripple),
+                identity,
+            )
+        })
+        .collect();
+    let at = |s: &[Sample], t: f64| *s.iter().find(|x| (x.t - t).abs() < 1e-9).unwrap();
+    for t in [0.5, 1.0, 1.5, 2.0] {
+        let a = at(&runs[0], t);
+        for other in &runs[1..] {
+            let b = at(other, t);
+            let d = (a.t_tr.translation.vector - b.t_tr.translation.vector).norm();
+            assert!(d < 1e-9, "T_tr at {t}: {d:e}");
+            for leg in 0..6 {
+                let d = (a.feet[leg] - b.feet[leg]).norm();
+                assert!(d < 1e-9, "foot {leg} at {t}: {d:e} m");
+            }
+        }
+    }
+}
+
+#[test]
+fn ik_failures_keep_the_last_valid_targets_and_are_reported() {
+    let terrain = Flat::default();
+    let limits = CommandLimits {
+        max_body_offset: Vector3::new(0.03, 0.03, 0.3),
+        ..CommandLimits::default()
+    };
+    let mut run = Run::new(&terrain, limits);
+    let raise = |t: f64| {
+        let mut c = Command::default();
+        c.pose.position.z = if t < 2.5 { 0.25 } else { 0.0 };
+        c
+    };
+    let feedback = Feedback::default();
+    let q = Isometry3::identity();
+    let mut failed_at = None;
+    for i in 0..500 {
+        let t = run.data.time() + 0.01;
+        let cmd = raise(t);
+        let before = *run.data.targets();
+        let input = hexapod_core::TickInput {
+            command: &cmd,
+            feedback: &feedback,
+            q_ter: &q,
+            terrain: &terrain,
+            dt: 0.01,
+        };
+        let targets = run
+            .controller
+            .tick(&run.model, &mut run.data, &input)
+            .expect("IK failures are not tick errors");
+        for leg in LegId::ALL {
+            if run.data.ik_error(leg).is_some() {
+                failed_at.get_or_insert(i);
+                let k = 3 * leg.index();
+                assert_eq!(targets.position[k..k + 3], before.position[k..k + 3]);
+                assert_eq!(run.data.joints()[leg].to_array(), before.position[k..k + 3]);
+            }
+        }
+        assert!(targets.position.iter().all(|v| v.is_finite()));
+    }
+    let failed_at = failed_at.expect("raising the body 0.25 m is out of reach");
+    // At 0.1 m/s the body passes the reach of the legs (≈ 0.18 m extra height) in < 2 s.
+    assert!(failed_at < 200, "failed at tick {failed_at}");
+    // Back down, everything is reachable again and the flags are cleared.
+    assert!(!run.data.any_ik_error());
+}
+
+#[test]
+fn bad_time_steps_and_terrain_transforms_are_refused_without_changing_state() {
+    let terrain = Flat::default();
+    let mut run = Run::new(&terrain, CommandLimits::default());
+    let cmd = walk(Twist::new(0.05, 0.0, 0.0), GaitKind::Tripod)(0.0);
+    let feedback = Feedback::default();
+    let max = GaitKind::Tripod.gait().max_time_step();
+    for (dt, q) in [
+        (0.0, Isometry3::identity()),
+        (-0.01, Isometry3::identity()),
+        (f64::NAN, Isometry3::identity()),
+        (max * 1.01, Isometry3::identity()),
+        (0.01, Isometry3::translation(0.0, f64::NAN, 0.0)),
+    ] {
+        let before = run.data;
+        let input = hexapod_core::TickInput {
+            command: &cmd,
+            feedback: &feedback,
+            q_ter: &q,
+            terrain: &terrain,
+            dt,
+        };
+        let e = run
+            .controller
+            .tick(&run.model, &mut run.data, &input)
+            .unwrap_err();
+        if dt == 0.01 {
+            assert_eq!(e, ControllerError::TerrainTransform);
+        } else {
+            assert!(
+                matches!(e, ControllerError::TimeStep { max: m, .. } if m == max),
+                "{e}"
+            );
+        }
+        assert!(before == run.data, "state changed on a refused tick");
+    }
+    let mut nan = cmd;
+    nan.twist.vy = f64::INFINITY;
+    let q = Isometry3::identity();
+    let input = hexapod_core::TickInput {
+        command: &nan,
+        feedback: &feedback,
+        q_ter: &q,
+        terrain: &terrain,
+        dt: 0.01,
+    };
+    let e = run
+        .controller
+        .tick(&run.model, &mut run.data, &input)
+        .unwrap_err();
+    assert_eq!(e.to_string(), "command twist.vy = inf is not finite");
+}

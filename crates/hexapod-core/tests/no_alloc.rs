@@ -1,0 +1,80 @@
+//! The control tick allocates nothing: a counting global allocator sees zero allocations
+//! during thousands of ticks (walking, posing, switching gaits, IK failures).
+#![allow(unsafe_code)] // the counting allocator below; test-only
+
+use hexapod_core::command::CommandLimits;
+use hexapod_core::terrain::Flat;
+use hexapod_core::{
+    Command, Controller, ControllerConfig, Feedback, GaitKind, HexapodModel, Isometry3, TickInput,
+    Twist,
+};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+struct Counting;
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+// SAFETY: forwards to the system allocator unchanged, only counting calls.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        // SAFETY: the caller's layout contract is passed through.
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: ptr came from System.alloc with this layout.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn the_control_tick_does_not_allocate() {
+    let model = HexapodModel::phantomx();
+    let limits = CommandLimits {
+        max_body_offset: hexapod_core::Vector3::new(0.03, 0.03, 0.3),
+        ..CommandLimits::default()
+    };
+    let controller = Controller::new(ControllerConfig {
+        limits,
+        ..ControllerConfig::default()
+    })
+    .unwrap();
+    let terrain = Flat::default();
+    let mut data = controller
+        .init(&model, &Command::default(), &terrain)
+        .unwrap();
+    let feedback = Feedback::default();
+    let q_ter = Isometry3::identity();
+    let commands = [
+        (GaitKind::Tripod, Twist::new(0.05, 0.01, 0.2), 0.0),
+        (GaitKind::Ripple, Twist::new(0.03, 0.0, -0.3), 0.02),
+        (GaitKind::Wave, Twist::new(0.0, 0.0, 0.0), 0.25), // out of reach: IK failures
+    ];
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let mut ik_failures = 0;
+    for (gait, twist, z) in commands {
+        let mut cmd = Command {
+            twist,
+            gait: gait.gait(),
+            ..Command::default()
+        };
+        cmd.pose.position.z = z;
+        for _ in 0..1000 {
+            let input = TickInput {
+                command: &cmd,
+                feedback: &feedback,
+                q_ter: &q_ter,
+                terrain: &terrain,
+                dt: 0.005,
+            };
+            controller.tick(&model, &mut data, &input).unwrap();
+            ik_failures += usize::from(data.any_ik_error());
+        }
+    }
+    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    assert_eq!(after - before, 0, "allocations during 3000 ticks");
+    assert!(ik_failures > 0, "the IK failure path was exercised");
+}
