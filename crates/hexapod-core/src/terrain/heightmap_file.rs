@@ -1,0 +1,536 @@
+//! Heightmap files (CSV and grayscale PNG) loaded into a [`HeightGrid`] (`std`).
+//!
+//! A file holds a rectangle of samples, one per grid node; [`HeightmapSpec`] says where the
+//! nodes are in the world and how a sample becomes a height:
+//! h = `height_offset` + `height_scale` · sample. For CSV the sample is the number as
+//! written; for PNG it is the raw gray level (0 ..= 65535 for 16-bit, 0 ..= 255 for 8-bit).
+
+use super::{HeightGrid, RowOrder};
+use std::path::{Path, PathBuf};
+use std::string::{String, ToString};
+use std::vec::Vec;
+use std::{fmt, format};
+
+/// Placement and scaling of a heightmap file.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct HeightmapSpec {
+    /// Distance between neighbouring samples (m per cell), > 0.
+    pub resolution: f64,
+    /// World (x, y) of the sample in the first column of the lowest-y row (m).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub origin: [f64; 2],
+    /// Metres per sample unit (for CSV usually 1: the file is in metres).
+    #[cfg_attr(feature = "serde", serde(default = "one"))]
+    pub height_scale: f64,
+    /// Height of a zero sample (m).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub height_offset: f64,
+    /// Which way the file's rows run.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub row_order: RowOrder,
+}
+
+#[cfg(feature = "serde")]
+fn one() -> f64 {
+    1.0
+}
+
+impl HeightmapSpec {
+    /// Samples `resolution` metres apart, heights in metres, origin at (0, 0), first row at
+    /// the largest y.
+    pub fn new(resolution: f64) -> Self {
+        HeightmapSpec {
+            resolution,
+            origin: [0.0, 0.0],
+            height_scale: 1.0,
+            height_offset: 0.0,
+            row_order: RowOrder::default(),
+        }
+    }
+
+    fn validate(&self) -> Result<(), HeightmapErrorKind> {
+        let bad = |name: &'static str, value: f64| HeightmapErrorKind::Spec { name, value };
+        if !(self.resolution.is_finite() && self.resolution > 0.0) {
+            return Err(bad("resolution", self.resolution));
+        }
+        for (name, v) in [
+            ("origin.x", self.origin[0]),
+            ("origin.y", self.origin[1]),
+            ("height_offset", self.height_offset),
+        ] {
+            if !v.is_finite() {
+                return Err(bad(name, v));
+            }
+        }
+        if !(self.height_scale.is_finite() && self.height_scale != 0.0) {
+            return Err(bad("height_scale", self.height_scale));
+        }
+        Ok(())
+    }
+
+    /// The grid from samples given in file order (`file_rows` rows of `cols`).
+    fn build(
+        &self,
+        file_rows: usize,
+        cols: usize,
+        samples: &[f64],
+    ) -> Result<HeightGrid, HeightmapErrorKind> {
+        if file_rows < 2 || cols < 2 {
+            return Err(HeightmapErrorKind::TooSmall {
+                rows: file_rows,
+                cols,
+            });
+        }
+        let mut heights = Vec::with_capacity(samples.len());
+        for r in 0..file_rows {
+            let fr = match self.row_order {
+                RowOrder::FirstRowMinY => r,
+                RowOrder::FirstRowMaxY => file_rows - 1 - r,
+            };
+            heights.extend(
+                samples[fr * cols..(fr + 1) * cols]
+                    .iter()
+                    .map(|s| self.height_offset + self.height_scale * s),
+            );
+        }
+        HeightGrid::new(self.origin, self.resolution, file_rows, cols, heights)
+            .map_err(|e| HeightmapErrorKind::Grid(e.to_string()))
+    }
+}
+
+/// What is wrong with a heightmap file. Line and column numbers are 1-based as in an
+/// editor; for PNG, row 1 is the top scanline.
+#[derive(Clone, Debug, PartialEq)]
+pub enum HeightmapErrorKind {
+    /// The file could not be read.
+    Io(String),
+    /// The file has no data rows.
+    Empty,
+    /// A CSV field is not a finite number.
+    Number {
+        /// Line of the file (1-based).
+        line: usize,
+        /// Field within the line (1-based).
+        column: usize,
+        /// The field's text.
+        text: String,
+    },
+    /// A CSV line has a different number of fields than the first data line.
+    Ragged {
+        /// Line of the file (1-based).
+        line: usize,
+        /// Fields on that line.
+        columns: usize,
+        /// Fields on the first data line.
+        expected: usize,
+    },
+    /// Fewer than 2 rows or columns: no cell to interpolate in.
+    TooSmall {
+        /// Rows found.
+        rows: usize,
+        /// Columns found.
+        cols: usize,
+    },
+    /// The PNG stream is corrupt or truncated.
+    Png(String),
+    /// The PNG is not single-channel grayscale of 8 or 16 bits.
+    PngFormat {
+        /// Colour type found (e.g. `Rgb`).
+        color: String,
+        /// Bit depth found.
+        bit_depth: u8,
+    },
+    /// A [`HeightmapSpec`] parameter is invalid.
+    Spec {
+        /// Parameter name.
+        name: &'static str,
+        /// Offending value.
+        value: f64,
+    },
+    /// The grid built from the samples was rejected.
+    Grid(String),
+}
+
+impl fmt::Display for HeightmapErrorKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Io(m) => write!(f, "cannot read: {m}"),
+            Self::Empty => write!(f, "no data rows"),
+            Self::Number { line, column, text } => {
+                write!(
+                    f,
+                    "line {line}, column {column}: `{text}` is not a finite number"
+                )
+            }
+            Self::Ragged {
+                line,
+                columns,
+                expected,
+            } => write!(
+                f,
+                "line {line}: {columns} columns, expected {expected} like the first data line"
+            ),
+            Self::TooSmall { rows, cols } => {
+                write!(
+                    f,
+                    "{rows} rows x {cols} columns: at least 2 x 2 samples needed"
+                )
+            }
+            Self::Png(m) => write!(f, "invalid PNG: {m}"),
+            Self::PngFormat { color, bit_depth } => write!(
+                f,
+                "PNG is {color} with {bit_depth}-bit samples: expected 16-bit (or 8-bit) grayscale"
+            ),
+            Self::Spec { name, value } => write!(
+                f,
+                "heightmap `{name}` = {value} is invalid (resolution > 0, height_scale != 0, all finite)"
+            ),
+            Self::Grid(m) => write!(f, "{m}"),
+        }
+    }
+}
+
+/// A heightmap that could not be loaded: the file (if any) and what is wrong.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{}{kind}", path.as_ref().map(|p| format!("{}: ", p.display())).unwrap_or_default())]
+pub struct HeightmapError {
+    /// The file, when loading from one.
+    pub path: Option<PathBuf>,
+    /// What is wrong.
+    pub kind: HeightmapErrorKind,
+}
+
+impl From<HeightmapErrorKind> for HeightmapError {
+    fn from(kind: HeightmapErrorKind) -> Self {
+        HeightmapError { path: None, kind }
+    }
+}
+
+fn in_file(path: &Path) -> impl FnOnce(HeightmapError) -> HeightmapError + '_ {
+    move |mut e| {
+        e.path = Some(path.to_path_buf());
+        e
+    }
+}
+
+fn read(path: &Path) -> Result<Vec<u8>, HeightmapError> {
+    std::fs::read(path).map_err(|e| HeightmapError {
+        path: Some(path.to_path_buf()),
+        kind: HeightmapErrorKind::Io(e.to_string()),
+    })
+}
+
+impl HeightGrid {
+    /// Parses CSV text: one line per row of samples, fields separated by commas (spaces
+    /// around them allowed). Blank lines and lines starting with `#` are skipped.
+    ///
+    /// # Errors
+    /// [`HeightmapError`] naming the line and column of a bad field, a ragged line, too few
+    /// samples or an invalid spec.
+    pub fn from_csv_str(text: &str, spec: &HeightmapSpec) -> Result<HeightGrid, HeightmapError> {
+        spec.validate()?;
+        let mut samples = Vec::new();
+        let (mut rows, mut cols) = (0usize, 0usize);
+        for (i, raw) in text.lines().enumerate() {
+            let line = raw.trim();
+            if line.is_empty() || line.starts_with('#') {
+                continue;
+            }
+            let mut n = 0;
+            for (j, field) in line.split(',').enumerate() {
+                let field = field.trim();
+                let v = field
+                    .parse::<f64>()
+                    .ok()
+                    .filter(|v| v.is_finite())
+                    .ok_or_else(|| HeightmapErrorKind::Number {
+                        line: i + 1,
+                        column: j + 1,
+                        text: field.to_string(),
+                    })?;
+                samples.push(v);
+                n += 1;
+            }
+            if rows == 0 {
+                cols = n;
+            } else if n != cols {
+                return Err(HeightmapErrorKind::Ragged {
+                    line: i + 1,
+                    columns: n,
+                    expected: cols,
+                }
+                .into());
+            }
+            rows += 1;
+        }
+        if rows == 0 {
+            return Err(HeightmapErrorKind::Empty.into());
+        }
+        Ok(spec.build(rows, cols, &samples)?)
+    }
+
+    /// Loads a CSV heightmap file (see [`HeightGrid::from_csv_str`]).
+    ///
+    /// # Errors
+    /// As [`HeightGrid::from_csv_str`], with the path; or the file cannot be read or is not
+    /// UTF-8.
+    pub fn from_csv_file(
+        path: impl AsRef<Path>,
+        spec: &HeightmapSpec,
+    ) -> Result<HeightGrid, HeightmapError> {
+        let path = path.as_ref();
+        let bytes = read(path)?;
+        let text = String::from_utf8(bytes).map_err(|e| HeightmapError {
+            path: Some(path.to_path_buf()),
+            kind: HeightmapErrorKind::Io(format!("not UTF-8 text: {e}")),
+        })?;
+        HeightGrid::from_csv_str(&text, spec).map_err(in_file(path))
+    }
+
+    /// Decodes a single-channel grayscale PNG (16-bit, or 8-bit) held in memory; each pixel
+    /// is one sample.
+    ///
+    /// # Errors
+    /// [`HeightmapError`] for a corrupt stream, another colour type or depth, fewer than
+    /// 2 × 2 pixels or an invalid spec.
+    pub fn from_png_bytes(
+        bytes: &[u8],
+        spec: &HeightmapSpec,
+    ) -> Result<HeightGrid, HeightmapError> {
+        spec.validate()?;
+        let png_err = |e: png::DecodingError| HeightmapErrorKind::Png(e.to_string());
+        let mut decoder = png::Decoder::new(std::io::Cursor::new(bytes));
+        decoder.set_transformations(png::Transformations::IDENTITY);
+        let mut reader = decoder.read_info().map_err(png_err)?;
+        let (color, depth) = {
+            let info = reader.info();
+            (info.color_type, info.bit_depth)
+        };
+        let bytes_per_sample = match (color, depth) {
+            (png::ColorType::Grayscale, png::BitDepth::Sixteen) => 2,
+            (png::ColorType::Grayscale, png::BitDepth::Eight) => 1,
+            _ => {
+                return Err(HeightmapErrorKind::PngFormat {
+                    color: format!("{color:?}"),
+                    bit_depth: depth as u8,
+                }
+                .into());
+            }
+        };
+        let size = reader
+            .output_buffer_size()
+            .ok_or_else(|| HeightmapErrorKind::Png("image too large".to_string()))?;
+        let mut buf = std::vec![0u8; size];
+        let frame = reader.next_frame(&mut buf).map_err(png_err)?;
+        let (w, h) = (frame.width as usize, frame.height as usize);
+        let mut samples = Vec::with_capacity(w * h);
+        for row in buf[..frame.buffer_size()]
+            .chunks_exact(frame.line_size)
+            .take(h)
+        {
+            let px = &row[..w * bytes_per_sample];
+            if bytes_per_sample == 2 {
+                samples.extend(
+                    px.chunks_exact(2)
+                        .map(|b| f64::from(u16::from_be_bytes([b[0], b[1]]))),
+                );
+            } else {
+                samples.extend(px.iter().map(|&b| f64::from(b)));
+            }
+        }
+        Ok(spec.build(h, w, &samples)?)
+    }
+
+    /// Loads a grayscale PNG heightmap file (see [`HeightGrid::from_png_bytes`]).
+    ///
+    /// # Errors
+    /// As [`HeightGrid::from_png_bytes`], with the path; or the file cannot be read.
+    pub fn from_png_file(
+        path: impl AsRef<Path>,
+        spec: &HeightmapSpec,
+    ) -> Result<HeightGrid, HeightmapError> {
+        let path = path.as_ref();
+        HeightGrid::from_png_bytes(&read(path)?, spec).map_err(in_file(path))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::terrain::Terrain;
+
+    fn spec() -> HeightmapSpec {
+        HeightmapSpec {
+            resolution: 0.5,
+            origin: [1.0, 2.0],
+            height_scale: 0.01,
+            height_offset: 0.1,
+            row_order: RowOrder::FirstRowMaxY,
+        }
+    }
+
+    fn png(color: png::ColorType, depth: png::BitDepth, w: u32, h: u32, data: &[u8]) -> Vec<u8> {
+        let mut out = Vec::new();
+        {
+            let mut enc = png::Encoder::new(&mut out, w, h);
+            enc.set_color(color);
+            enc.set_depth(depth);
+            let mut wr = enc.write_header().unwrap();
+            wr.write_image_data(data).unwrap();
+        }
+        out
+    }
+
+    #[test]
+    fn csv_rows_map_to_y_as_specified() {
+        // First line is the top (max y) row.
+        let text = "# comment\n 1, 2, 3\n4,5,6\n\n";
+        let g = HeightGrid::from_csv_str(text, &spec()).unwrap();
+        assert_eq!((g.rows(), g.cols()), (2, 3));
+        // Node (row 0 = y 2.0, col 2 = x 2.0) is the second line's third field.
+        assert!((g.height(2.0, 2.0) - (0.1 + 0.06)).abs() < 1e-15);
+        assert!((g.height(1.0, 2.5) - (0.1 + 0.01)).abs() < 1e-15);
+        let up = HeightmapSpec {
+            row_order: RowOrder::FirstRowMinY,
+            ..spec()
+        };
+        let g = HeightGrid::from_csv_str(text, &up).unwrap();
+        assert!((g.height(1.0, 2.0) - 0.11).abs() < 1e-15);
+    }
+
+    #[test]
+    fn csv_errors_say_where() {
+        let e = HeightGrid::from_csv_str("1,2\n3,x\n", &spec()).unwrap_err();
+        assert_eq!(
+            e.kind,
+            HeightmapErrorKind::Number {
+                line: 2,
+                column: 2,
+                text: "x".into()
+            }
+        );
+        assert!(e.to_string().contains("line 2, column 2"), "{e}");
+        let e = HeightGrid::from_csv_str("1,2\n\n3,4,5\n", &spec()).unwrap_err();
+        assert_eq!(
+            e.kind,
+            HeightmapErrorKind::Ragged {
+                line: 3,
+                columns: 3,
+                expected: 2
+            }
+        );
+        let e = HeightGrid::from_csv_str("1,nan\n1,2", &spec()).unwrap_err();
+        assert!(matches!(
+            e.kind,
+            HeightmapErrorKind::Number {
+                line: 1,
+                column: 2,
+                ..
+            }
+        ));
+        let e = HeightGrid::from_csv_str("1,2,3\n", &spec()).unwrap_err();
+        assert_eq!(e.kind, HeightmapErrorKind::TooSmall { rows: 1, cols: 3 });
+        let e = HeightGrid::from_csv_str("# only\n\n", &spec()).unwrap_err();
+        assert_eq!(e.kind, HeightmapErrorKind::Empty);
+        let bad = HeightmapSpec {
+            resolution: -1.0,
+            ..spec()
+        };
+        let e = HeightGrid::from_csv_str("1,2\n3,4", &bad).unwrap_err();
+        assert!(matches!(
+            e.kind,
+            HeightmapErrorKind::Spec {
+                name: "resolution",
+                ..
+            }
+        ));
+    }
+
+    #[test]
+    fn csv_file_errors_name_the_file() {
+        let dir = std::env::temp_dir().join(format!("hexapod-hm-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join("bad.csv");
+        std::fs::write(&p, "1,2\n3,,4\n").unwrap();
+        let e = HeightGrid::from_csv_file(&p, &spec()).unwrap_err();
+        assert_eq!(e.path.as_deref(), Some(p.as_path()));
+        assert!(
+            e.to_string()
+                .starts_with(&format!("{}: line 2, column 2", p.display())),
+            "{e}"
+        );
+        let e = HeightGrid::from_csv_file(dir.join("missing.csv"), &spec()).unwrap_err();
+        assert!(matches!(e.kind, HeightmapErrorKind::Io(_)));
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn png16_decodes_big_endian_samples() {
+        // 3 x 2 image; top row (max y) = 0, 1000, 65535; bottom row = 1, 2, 3.
+        let vals: [u16; 6] = [0, 1000, 65535, 1, 2, 3];
+        let data: Vec<u8> = vals.iter().flat_map(|v| v.to_be_bytes()).collect();
+        let bytes = png(
+            png::ColorType::Grayscale,
+            png::BitDepth::Sixteen,
+            3,
+            2,
+            &data,
+        );
+        let s = HeightmapSpec {
+            height_scale: 1e-4,
+            height_offset: 0.0,
+            ..spec()
+        };
+        let g = HeightGrid::from_png_bytes(&bytes, &s).unwrap();
+        assert_eq!((g.rows(), g.cols()), (2, 3));
+        assert!((g.node(1, 2).unwrap() - 6.5535).abs() < 1e-12);
+        assert!((g.node(1, 1).unwrap() - 0.1).abs() < 1e-12);
+        assert!((g.node(0, 2).unwrap() - 3e-4).abs() < 1e-15);
+        // Same values through an 8-bit image.
+        let bytes8 = png(
+            png::ColorType::Grayscale,
+            png::BitDepth::Eight,
+            2,
+            2,
+            &[10, 20, 30, 40],
+        );
+        let g8 = HeightGrid::from_png_bytes(&bytes8, &s).unwrap();
+        assert!((g8.node(0, 0).unwrap() - 30e-4).abs() < 1e-15);
+    }
+
+    #[test]
+    fn png_errors() {
+        let rgb = png(png::ColorType::Rgb, png::BitDepth::Eight, 2, 2, &[0; 12]);
+        let e = HeightGrid::from_png_bytes(&rgb, &spec()).unwrap_err();
+        assert_eq!(
+            e.kind,
+            HeightmapErrorKind::PngFormat {
+                color: "Rgb".into(),
+                bit_depth: 8
+            }
+        );
+        let one_px = png(
+            png::ColorType::Grayscale,
+            png::BitDepth::Sixteen,
+            1,
+            1,
+            &[0, 0],
+        );
+        let e = HeightGrid::from_png_bytes(&one_px, &spec()).unwrap_err();
+        assert_eq!(e.kind, HeightmapErrorKind::TooSmall { rows: 1, cols: 1 });
+        let mut truncated = png(
+            png::ColorType::Grayscale,
+            png::BitDepth::Sixteen,
+            4,
+            4,
+            &[7; 32],
+        );
+        truncated.truncate(truncated.len() / 2);
+        let e = HeightGrid::from_png_bytes(&truncated, &spec()).unwrap_err();
+        assert!(matches!(e.kind, HeightmapErrorKind::Png(_)), "{e}");
+        let e = HeightGrid::from_png_bytes(b"not a png", &spec()).unwrap_err();
+        assert!(matches!(e.kind, HeightmapErrorKind::Png(_)), "{e}");
+    }
+}
