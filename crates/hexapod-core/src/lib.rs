@@ -33,6 +33,7 @@ pub mod math;
 pub mod model;
 pub mod platform;
 pub mod terrain;
+pub mod terrain_fit;
 
 pub use kinematics::{IkError, LegFrames};
 pub use leg::{Joint, JointAngles, LegId, PerLeg};

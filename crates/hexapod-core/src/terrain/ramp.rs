@@ -51,7 +51,7 @@ impl Ramp {
     /// # Errors
     /// As [`Ramp::new`].
     pub fn validate(&self) -> Result<(), TerrainError> {
-        if !(self.angle.abs() < core::f64::consts::FRAC_PI_2) {
+        if self.angle.is_nan() || self.angle.abs() >= core::f64::consts::FRAC_PI_2 {
             return Err(TerrainError::RampAngle { value: self.angle });
         }
         finite("start.x", self.start[0])?;
