@@ -37,6 +37,7 @@ pub mod math;
 pub mod model;
 pub mod platform;
 pub mod terrain;
+pub mod terrain_fit;
 
 pub use command::{BodyPose, Command, CommandLimits, Twist};
 pub use controller::{Controller, ControllerConfig, ControllerData, ControllerError, TickInput};
