@@ -27,6 +27,7 @@ extern crate std;
 #[cfg(not(any(feature = "std", feature = "libm")))]
 compile_error!("hexapod-core needs floating-point math: enable the `std` or the `libm` feature");
 
+pub mod dynamics;
 pub mod kinematics;
 pub mod leg;
 pub mod math;
@@ -34,6 +35,7 @@ pub mod model;
 pub mod platform;
 pub mod terrain;
 
+pub use dynamics::{DynamicsData, DynamicsError, DynamicsModel};
 pub use kinematics::{IkError, LegFrames};
 pub use leg::{Joint, JointAngles, LegId, PerLeg};
 pub use model::{HexapodModel, Inertial, JointLimit, LegModel, ModelError, Stance};

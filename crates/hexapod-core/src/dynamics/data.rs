@@ -1,0 +1,198 @@
+//! The per-tick workspace of the dynamic model and the torque queries of (53) and
+//! Algorithm 1.
+
+use super::DynamicsError;
+use super::euler::EulerMap;
+use super::model::DynamicsModel;
+use super::rnea::{body_generalized_force, inverse_dynamics};
+use super::state::State;
+use super::support::{contact_force, gram_term, loaded_leg_torques, solve_gram};
+use crate::kinematics;
+use crate::leg::{LegId, PerLeg};
+use nalgebra::{Matrix3, Matrix6, SVector, Vector3, Vector6};
+
+/// Constrained actuator torques of (53) for one choice of stance flags ip.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ConstrainedTorques {
+    /// τ = τ_a + (−A_c⁺ B_c)ᵀ τ_b (53): the 18 actuator torques (N·m, leg-major, about each
+    /// joint's +axis, applied by the servo to its child link).
+    pub tau: SVector<f64, 18>,
+    /// (A_c⁺)ᵀ τ_b per leg: the minimum-norm force of the ground on each stance foot (N,
+    /// world axes); zero for swing legs. The feet push on the ground with the opposite force.
+    pub contact_forces: PerLeg<Vector3<f64>>,
+}
+
+/// Preallocated workspace and results of the dynamic model for one state (the *Data* half of
+/// the Model/Data split).
+///
+/// [`DynamicsData::update`] evaluates τ_a, τ_b of (56)-(57) and caches everything (53) needs
+/// that does not depend on the stance flags: the body wrench, the body-frame feet and foot
+/// Jacobians, and each leg's term of A_cᵀA_c. [`DynamicsData::torques`] then evaluates (53)
+/// for any ip, and [`DynamicsData::touchdown`] the hypothetical "leg i grounded now" of
+/// Algorithm 1, each for the price of a 6×6 Cholesky solve. Nothing allocates.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DynamicsData {
+    tau_a: SVector<f64, 18>,
+    tau_b: Vector6<f64>,
+    wrench: Vector6<f64>,
+    rotation: Matrix3<f64>,
+    feet: PerLeg<Vector3<f64>>,
+    jacobians: PerLeg<Matrix3<f64>>,
+    gram: PerLeg<Matrix6<f64>>,
+}
+
+impl DynamicsData {
+    /// A workspace for `model`, holding the results of the all-zero state (body at the world
+    /// origin, legs stretched horizontally, at rest) until the first [`DynamicsData::update`].
+    pub fn new(model: &DynamicsModel) -> Self {
+        let mut data = DynamicsData {
+            tau_a: SVector::zeros(),
+            tau_b: Vector6::zeros(),
+            wrench: Vector6::zeros(),
+            rotation: Matrix3::identity(),
+            feet: PerLeg([Vector3::zeros(); 6]),
+            jacobians: PerLeg([Matrix3::zeros(); 6]),
+            gram: PerLeg([Matrix6::zeros(); 6]),
+        };
+        // Only a non-finite gravity can fail here; the zero results are then kept.
+        let _ = data.evaluate(model, &State::default());
+        data
+    }
+
+    /// Evaluates τ_a and τ_b of (56)-(57) for `state` and caches the stance-independent parts
+    /// of (53). On error the previous results are kept.
+    ///
+    /// # Errors
+    /// [`DynamicsError::NonFinite`] naming the first NaN or infinite input, or
+    /// [`DynamicsError::Overflow`] if a finite but huge input overflowed a result.
+    pub fn update(&mut self, model: &DynamicsModel, state: &State) -> Result<(), DynamicsError> {
+        state.check_finite()?;
+        self.evaluate(model, state)
+    }
+
+    fn evaluate(&mut self, model: &DynamicsModel, state: &State) -> Result<(), DynamicsError> {
+        let eta = state.body.q.fixed_rows::<3>(3).into_owned();
+        let euler = EulerMap::new(&eta);
+        let (tau_a, w) = inverse_dynamics(model, state, &euler);
+        let tau_b = body_generalized_force(&euler, &w);
+        if !tau_a.iter().all(|v| v.is_finite()) {
+            return Err(DynamicsError::Overflow { field: "tau_a" });
+        }
+        if !tau_b.iter().all(|v| v.is_finite()) {
+            return Err(DynamicsError::Overflow { field: "tau_b" });
+        }
+        self.tau_a = tau_a;
+        self.tau_b = tau_b;
+        self.wrench = Vector6::new(w.lin.x, w.lin.y, w.lin.z, w.ang.x, w.ang.y, w.ang.z);
+        self.rotation = euler.rotation;
+        for leg in LegId::ALL {
+            let (l, q) = (model.leg(leg), state.leg_angles(leg));
+            self.feet[leg] = kinematics::leg_fk(l, &q);
+            self.jacobians[leg] = kinematics::leg_jacobian(l, &q);
+            self.gram[leg] = gram_term(&self.feet[leg]);
+        }
+        Ok(())
+    }
+
+    /// τ_a of (56): generalised forces of the 18 joint coordinates of the unconstrained robot
+    /// (N·m, leg-major).
+    #[inline]
+    pub fn tau_a(&self) -> &SVector<f64, 18> {
+        &self.tau_a
+    }
+
+    /// τ_b of (57): generalised forces of X_b = [x, y, z, rot_x, rot_y, rot_z] of the
+    /// unconstrained robot (N along world x, y, z; N·m conjugate to the plain Euler-angle
+    /// rates).
+    #[inline]
+    pub fn tau_b(&self) -> &Vector6<f64> {
+        &self.tau_b
+    }
+
+    /// The wrench W = Ψ⁻ᵀ τ_b the body needs, [force; moment about the body origin], in body
+    /// coordinates (N, N·m): what the free-flyer joint of a floating-base RNEA reports.
+    #[inline]
+    pub fn body_wrench(&self) -> &Vector6<f64> {
+        &self.wrench
+    }
+
+    /// Body-frame foot positions of the evaluated state (m).
+    #[inline]
+    pub fn feet(&self) -> &PerLeg<Vector3<f64>> {
+        &self.feet
+    }
+
+    /// The constrained actuator torques of (53) for stance flags `ip` (49)-(50).
+    ///
+    /// With no leg in stance the body is free and τ = τ_a.
+    ///
+    /// # Errors
+    /// [`DynamicsError::TooFewStanceLegs`] for one or two stance legs, and
+    /// [`DynamicsError::DegenerateSupport`] for collinear stance feet: then A_c has rank below
+    /// 6 and A_c⁺ of (53) does not exist. A singular stance leg (B_{c,l} singular) is no error
+    /// here: (53) never inverts B_c; the force component that leg cannot feel gives it no
+    /// torque.
+    pub fn torques(&self, ip: &PerLeg<bool>) -> Result<ConstrainedTorques, DynamicsError> {
+        let count = ip.0.iter().filter(|&&s| s).count();
+        if count == 0 {
+            return Ok(ConstrainedTorques {
+                tau: self.tau_a,
+                contact_forces: PerLeg([Vector3::zeros(); 6]),
+            });
+        }
+        if count < 3 {
+            return Err(DynamicsError::TooFewStanceLegs { count });
+        }
+        let mut g = Matrix6::zeros();
+        for (leg, &s) in ip.iter() {
+            if s {
+                g += self.gram[leg];
+            }
+        }
+        self.solve(ip, &g)
+    }
+
+    /// Algorithm 1, lines 5-7: the torques of (53) if `leg` touched down now, i.e. with
+    /// ip_leg set to 1 on top of `ip`. Adds the leg's rank-3 term to A_cᵀA_c; the cached
+    /// τ_a, τ_b are reused.
+    ///
+    /// # Errors
+    /// As [`DynamicsData::torques`] for the stance set `ip` ∪ {leg}.
+    pub fn touchdown(
+        &self,
+        ip: &PerLeg<bool>,
+        leg: LegId,
+    ) -> Result<ConstrainedTorques, DynamicsError> {
+        let mut with = *ip;
+        with[leg] = true;
+        self.torques(&with)
+    }
+
+    fn solve(
+        &self,
+        ip: &PerLeg<bool>,
+        g: &Matrix6<f64>,
+    ) -> Result<ConstrainedTorques, DynamicsError> {
+        let y = solve_gram(g, &self.wrench)?;
+        let mut tau = self.tau_a;
+        let mut contact_forces = PerLeg([Vector3::zeros(); 6]);
+        for (leg, &s) in ip.iter() {
+            if !s {
+                continue;
+            }
+            let f = contact_force(&self.feet[leg], &y);
+            let i = 3 * leg.index();
+            let t = tau.fixed_rows::<3>(i).into_owned();
+            tau.fixed_rows_mut::<3>(i)
+                .copy_from(&loaded_leg_torques(&t, &self.jacobians[leg], &f));
+            contact_forces[leg] = self.rotation * f;
+        }
+        if !tau.iter().all(|v| v.is_finite()) {
+            return Err(DynamicsError::Overflow { field: "tau" });
+        }
+        Ok(ConstrainedTorques {
+            tau,
+            contact_forces,
+        })
+    }
+}

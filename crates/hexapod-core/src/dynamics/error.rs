@@ -1,0 +1,61 @@
+//! Errors of the dynamic model.
+
+use crate::leg::LegId;
+
+/// Why the dynamic model (eqs 35-57) cannot produce torques for a state.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum DynamicsError {
+    /// An input coordinate is NaN or infinite.
+    #[error("{field}[{index}] = {value} is not finite")]
+    NonFinite {
+        /// Which input: `body.q`, `body.qd`, `body.qdd`, `joints.q`, `joints.qd` or
+        /// `joints.qdd`.
+        field: &'static str,
+        /// Index within that vector.
+        index: usize,
+        /// The offending value.
+        value: f64,
+    },
+    /// The inputs are finite but so large that a result overflowed.
+    #[error("{field} overflowed to a non-finite value: the state is too large to evaluate")]
+    Overflow {
+        /// Which result: `tau_a`, `tau_b` or `tau`.
+        field: &'static str,
+    },
+    /// Fewer than three legs are in stance: the stacked constraint matrix A_c of (49) has
+    /// rank below 6, so its left pseudo-inverse in (53) does not exist.
+    #[error(
+        "{count} stance leg(s): A_c (49) needs at least 3 grounded feet to have full column rank 6"
+    )]
+    TooFewStanceLegs {
+        /// Number of legs with ip_i = 1.
+        count: usize,
+    },
+    /// Three or more legs are in stance but their feet are (nearly) collinear, so A_c still
+    /// loses rank: the support cannot resist a moment about that line.
+    #[error(
+        "stance feet are collinear: A_c (49) is rank deficient (relative pivot {pivot:e} of A_c^T A_c below {tolerance:e})"
+    )]
+    DegenerateSupport {
+        /// Smallest pivot of the Cholesky factor of A_c^T A_c divided by its diagonal entry.
+        pivot: f64,
+        /// The threshold it fell below.
+        tolerance: f64,
+    },
+    /// A leg's constraint Jacobian B_{c,l} (47) is singular (leg stretched straight or foot on
+    /// the coxa axis), so its joint rates cannot follow the body by (46).
+    #[error("{leg}: B_c,l (47) is singular (|det| = {det:e} m^3), eq (46) has no solution")]
+    SingularLeg {
+        /// Leg.
+        leg: LegId,
+        /// Determinant of the leg's foot Jacobian (m³).
+        det: f64,
+    },
+    /// The Euler-angle map Ψ of (48) is singular (rot_y = ±π/2, gimbal lock).
+    #[error("rot_y = {rot_y} rad: the Euler-rate map Psi of (48) is singular (cos rot_y = 0)")]
+    GimbalLock {
+        /// The body pitch angle (rad).
+        rot_y: f64,
+    },
+}
