@@ -1,0 +1,121 @@
+//! The AX-12A position controller: compliance margin, slope and punch (dynamixel-ax12a.md
+//! §8.3, [E4 compliance_slope][M2]).
+
+/// The "representative value" (ticks) the firmware uses for a Compliance Slope register
+/// value: the slope is quantised to 7 steps (§8.3 table): 0–3 → 2, 4–7 → 4, 8–15 → 8,
+/// 16–31 → 16, 32–63 → 32, 64–127 → 64, 128–254 → 128.
+pub fn slope_steps(register: u8) -> f64 {
+    match register {
+        0..=3 => 2.0,
+        4..=7 => 4.0,
+        8..=15 => 8.0,
+        16..=31 => 16.0,
+        32..=63 => 32.0,
+        64..=127 => 64.0,
+        _ => 128.0,
+    }
+}
+
+/// One side (CW or CCW) of the compliance law.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ComplianceSide {
+    /// Dead band half-width (ticks).
+    pub margin: f64,
+    /// Ramp length from the margin edge to full drive (ticks, the representative value).
+    pub slope: f64,
+}
+
+/// Drive duty (fraction of full drive, signed) for a position error `error` (ticks,
+/// goal − present; positive means the goal lies CCW): the saturated P-law of §8.3,
+///
+/// d = 0 for |e| ≤ margin, else d = sign(e) · min(limit, punch + (|e| − margin)/slope),
+///
+/// with the CCW side's margin and slope for e > 0 and the CW side's for e < 0, `punch` and
+/// `limit` as fractions of full drive (register/1023).
+pub fn compliance_duty(
+    error: f64,
+    cw: ComplianceSide,
+    ccw: ComplianceSide,
+    punch: f64,
+    limit: f64,
+) -> f64 {
+    let side = if error >= 0.0 { ccw } else { cw };
+    let excess = error.abs() - side.margin;
+    if excess <= 0.0 {
+        return 0.0;
+    }
+    (punch + excess / side.slope).min(limit).copysign(error)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const SIDE: ComplianceSide = ComplianceSide {
+        margin: 1.0,
+        slope: 32.0,
+    };
+
+    #[test]
+    fn slope_is_quantised_to_seven_steps() {
+        let cases = [
+            (0u8, 2.0),
+            (3, 2.0),
+            (4, 4.0),
+            (7, 4.0),
+            (8, 8.0),
+            (15, 8.0),
+            (16, 16.0),
+            (31, 16.0),
+            (32, 32.0),
+            (63, 32.0),
+            (64, 64.0),
+            (127, 64.0),
+            (128, 128.0),
+            (254, 128.0),
+        ];
+        for (reg, steps) in cases {
+            assert_eq!(slope_steps(reg), steps, "register {reg}");
+        }
+    }
+
+    /// The RX-64 manual's worked example (§8.3 [M2]): goal 512, slope 16, margin 5, punch 10.
+    /// Full torque up to 491 (= 512 − 16 − 5), a ramp down to punch from 491 to 507, nothing
+    /// from 507 to 517.
+    #[test]
+    fn rx64_worked_example() {
+        let side = ComplianceSide {
+            margin: 5.0,
+            slope: 16.0,
+        };
+        let punch = 10.0 / 1023.0;
+        let duty = |present: f64| compliance_duty(512.0 - present, side, side, punch, 1.0);
+        assert_eq!(duty(200.0), 1.0);
+        // From 491 on the drive is below full and falls linearly to punch at 507.
+        assert!((duty(491.0) - (punch + 16.0 / 16.0).min(1.0)).abs() < 1e-12);
+        assert!(duty(495.0) < 1.0);
+        assert!((duty(499.0) - (punch + 8.0 / 16.0)).abs() < 1e-12);
+        assert!((duty(506.999) - punch).abs() < 1e-3);
+        for p in [507.0, 510.0, 512.0, 515.0, 517.0] {
+            assert_eq!(duty(p), 0.0, "present {p}");
+        }
+        assert!((duty(518.0) + (punch + 1.0 / 16.0)).abs() < 1e-12);
+        assert_eq!(duty(900.0), -1.0);
+    }
+
+    #[test]
+    fn limit_caps_the_drive_and_sides_are_separate() {
+        let stiff = ComplianceSide {
+            margin: 0.0,
+            slope: 2.0,
+        };
+        assert_eq!(compliance_duty(100.0, SIDE, SIDE, 0.03, 0.4), 0.4);
+        assert_eq!(compliance_duty(-100.0, SIDE, SIDE, 0.03, 0.4), -0.4);
+        // CCW errors use the CCW side, CW errors the CW side.
+        assert!((compliance_duty(1.0, SIDE, stiff, 0.0, 1.0) - 0.5).abs() < 1e-12);
+        assert_eq!(compliance_duty(-1.0, SIDE, stiff, 0.0, 1.0), 0.0);
+        // Punch larger than the limit is capped too.
+        assert_eq!(compliance_duty(2.0, SIDE, SIDE, 0.5, 0.2), 0.2);
+        assert_eq!(compliance_duty(5.0, SIDE, SIDE, 0.0, 0.0), 0.0);
+    }
+}
