@@ -1,0 +1,166 @@
+//! Construction of the rapier world: the robot as one multibody, the ground and obstacles.
+
+use super::convert::{pose_to_rapier, to_rapier};
+use crate::config::SimConfig;
+use crate::ground::{Ground, HeightGrid, Obstacle};
+use hexapod_core::{Inertial, Isometry3, Joint, LegModel, UnitQuaternion, Vector3};
+use rapier3d::math::{Pose, Rotation, Vector};
+use rapier3d::parry::utils::Array2;
+use rapier3d::prelude::{
+    ColliderBuilder, ColliderHandle, GenericJoint, GenericJointBuilder, Group, InteractionGroups,
+    InteractionTestMode, JointAxesMask, JointAxis, MassProperties, PhysicsWorld,
+    RigidBodyBuilder, RigidBodyHandle,
+};
+
+/// Collision group of the robot's colliders.
+const ROBOT: Group = Group::GROUP_1;
+/// Collision group of the environment's colliders.
+const ENVIRONMENT: Group = Group::GROUP_2;
+
+/// The robot touches only the environment: no self-collisions.
+pub fn robot_groups() -> InteractionGroups {
+    InteractionGroups::new(ROBOT, ENVIRONMENT, InteractionTestMode::And)
+}
+
+/// The environment touches only the robot.
+pub fn environment_groups() -> InteractionGroups {
+    InteractionGroups::new(ENVIRONMENT, ROBOT, InteractionTestMode::And)
+}
+
+/// Rapier mass properties of a link's inertia (CoM and tensor in the link frame).
+pub fn mass_properties(inertial: &Inertial) -> MassProperties {
+    let i = &inertial.inertia;
+    let m = rapier3d::math::Matrix::from_cols(
+        Vector::new(i[(0, 0)] as f32, i[(1, 0)] as f32, i[(2, 0)] as f32),
+        Vector::new(i[(0, 1)] as f32, i[(1, 1)] as f32, i[(2, 1)] as f32),
+        Vector::new(i[(0, 2)] as f32, i[(1, 2)] as f32, i[(2, 2)] as f32),
+    );
+    MassProperties::with_inertia_matrix(to_rapier(&inertial.com), inertial.mass as f32, m)
+}
+
+/// A dynamic rigid body at `pose` with the link's inertia, never sleeping.
+pub fn link_body(world: &mut PhysicsWorld, pose: &Isometry3<f64>, inertial: &Inertial) -> RigidBodyHandle {
+    let rb = RigidBodyBuilder::dynamic()
+        .pose(pose_to_rapier(pose))
+        .additional_mass_properties(mass_properties(inertial))
+        .can_sleep(false)
+        .build();
+    world.bodies.insert(rb)
+}
+
+/// The local joint axis of `joint` in its child link frame: +z for the coxa (eq 38), +y for
+/// the femur and tibia (eqs 39-40).
+pub fn joint_axis(joint: Joint) -> Vector3<f64> {
+    match joint {
+        Joint::Coxa => Vector3::z(),
+        _ => Vector3::y(),
+    }
+}
+
+/// Rotation taking the joint frame's x axis (rapier's revolute axis, `AngX`) onto `axis`.
+fn x_to(axis: &Vector3<f64>) -> UnitQuaternion<f64> {
+    UnitQuaternion::rotation_between(&Vector3::x(), axis)
+        .unwrap_or_else(UnitQuaternion::identity)
+}
+
+/// The revolute joint of `joint` of `leg`: frame 1 at the link origin in the parent
+/// (mount yawed by ε for the coxa, (l_c, 0, 0) and (l_f, 0, 0) for the femur and tibia),
+/// frame 2 at the child origin, free about the joint axis, limited as the model says.
+pub fn revolute(leg: &LegModel, joint: Joint) -> GenericJoint {
+    let origin = match joint {
+        Joint::Coxa => Isometry3::from_parts(
+            leg.mount.into(),
+            UnitQuaternion::from_axis_angle(&Vector3::z_axis(), leg.epsilon),
+        ),
+        Joint::Femur => Isometry3::translation(leg.coxa_length, 0.0, 0.0),
+        Joint::Tibia => Isometry3::translation(leg.femur_length, 0.0, 0.0),
+    };
+    let align = x_to(&joint_axis(joint));
+    let frame1 = origin * Isometry3::from_parts(Vector3::zeros().into(), align);
+    let frame2 = Isometry3::from_parts(Vector3::zeros().into(), align);
+    let limit = leg.limit(joint);
+    GenericJointBuilder::new(JointAxesMask::LOCKED_REVOLUTE_AXES)
+        .local_frame1(pose_to_rapier(&frame1))
+        .local_frame2(pose_to_rapier(&frame2))
+        .limits(JointAxis::AngX, [limit.lower as f32, limit.upper as f32])
+        .contacts_enabled(false)
+        .build()
+}
+
+/// Attaches a robot collider to `body`.
+pub fn robot_collider(
+    world: &mut PhysicsWorld,
+    body: RigidBodyHandle,
+    builder: ColliderBuilder,
+    config: &SimConfig,
+) -> ColliderHandle {
+    let c = builder
+        .density(0.0)
+        .friction(config.contact.friction as f32)
+        .restitution(config.contact.restitution as f32)
+        .collision_groups(robot_groups())
+        .build();
+    world
+        .colliders
+        .insert_with_parent(c, body, &mut world.bodies)
+}
+
+/// A capsule along the link x axis from `x0` to `x1` (m) of radius `r`.
+pub fn capsule_x(x0: f64, x1: f64, r: f64) -> ColliderBuilder {
+    ColliderBuilder::capsule_from_endpoints(
+        Vector::new(x0 as f32, 0.0, 0.0),
+        Vector::new(x1.max(x0) as f32, 0.0, 0.0),
+        r as f32,
+    )
+}
+
+fn environment(builder: ColliderBuilder, config: &SimConfig) -> ColliderBuilder {
+    builder
+        .friction(config.contact.friction as f32)
+        .restitution(config.contact.restitution as f32)
+        .collision_groups(environment_groups())
+}
+
+/// Inserts the ground collider (fixed, no body).
+pub fn insert_ground(world: &mut PhysicsWorld, ground: &Ground, config: &SimConfig) -> ColliderHandle {
+    let builder = match ground {
+        Ground::Flat { height } => ColliderBuilder::halfspace(rapier3d::na::Unit::new_unchecked(Vector::Z))
+        .translation(Vector::new(0.0, 0.0, *height as f32)),
+        Ground::Heightfield(grid) => heightfield(grid),
+    };
+    world.colliders.insert(environment(builder, config).build())
+}
+
+/// The heightfield collider of `grid`. Parry's heightfield is y-up with rows along its local
+/// z; a +90° rotation about x maps local y to world z and local z to world −y, so row r holds
+/// world y = y_max − r·dy.
+fn heightfield(grid: &HeightGrid) -> ColliderBuilder {
+    let (nx, ny) = grid.dims();
+    let rect = grid.rect();
+    let mut data = Vec::with_capacity(nx * ny);
+    // Array2 is column-major: index r + c·nrows, rows = local z (world −y), columns = x.
+    for c in 0..nx {
+        for r in 0..ny {
+            data.push(grid.get(c, ny - 1 - r) as f32);
+        }
+    }
+    let heights = Array2::new(ny, nx, data);
+    let size = rect.max - rect.min;
+    let centre = 0.5 * (rect.max + rect.min);
+    let scale = Vector::new(size.x as f32, 1.0, size.y as f32);
+    ColliderBuilder::heightfield(heights, scale).position(Pose::from_parts(
+        Vector::new(centre.x as f32, centre.y as f32, 0.0),
+        Rotation::from_rotation_x(core::f32::consts::FRAC_PI_2),
+    ))
+}
+
+/// Inserts a box obstacle (fixed, no body).
+pub fn insert_obstacle(world: &mut PhysicsWorld, o: &Obstacle, config: &SimConfig) -> ColliderHandle {
+    let [sx, sy, sz] = o.size;
+    let builder = ColliderBuilder::cuboid(0.5 * sx as f32, 0.5 * sy as f32, 0.5 * sz as f32)
+        .position(Pose::from_parts(
+            Vector::new(o.center[0] as f32, o.center[1] as f32, o.center[2] as f32),
+            Rotation::from_rotation_z(o.yaw as f32),
+        ));
+    world.colliders.insert(environment(builder, config).build())
+}

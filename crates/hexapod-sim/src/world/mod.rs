@@ -1,0 +1,392 @@
+//! The rapier world: the robot as one reduced-coordinate multibody on the ground.
+//!
+//! [`SimWorld`] is pure physics: it takes one [`Drive`] per joint each step (an explicit
+//! joint torque plus an implicit joint damping, which is how the servo model acts) and
+//! reports joint states and ground truth. The servos live in [`crate::SimPlatform`].
+
+mod build;
+mod convert;
+pub mod truth;
+
+use crate::config::SimConfig;
+use crate::error::SimError;
+use crate::ground::Scene;
+use crate::servo::Drive;
+use convert::{pose_to_na, to_na, to_rapier};
+use hexapod_core::{HexapodModel, Isometry3, Joint, LegId, PerLeg, Vector3};
+use rapier3d::dynamics::{IntegrationParameters, SpringCoefficients};
+use rapier3d::math::Vector;
+use rapier3d::prelude::{
+    ColliderBuilder, ColliderHandle, MultibodyIndex, MultibodyJointHandle, PhysicsWorld,
+    RigidBodyHandle,
+};
+use truth::{BodyPose, BodyVelocity, FootState, RobotPoses, euler_rates};
+
+/// Contact points closer than this (m) count as touching.
+const TOUCH_DISTANCE: f32 = 1e-3;
+
+/// Gravity (m/s²), world −z.
+pub const GRAVITY: f64 = 9.81;
+
+/// The simulated robot and its environment.
+pub struct SimWorld {
+    physics: PhysicsWorld,
+    dt: f64,
+    steps: u64,
+    body: RigidBodyHandle,
+    /// Coxa, femur, tibia bodies per leg.
+    links: PerLeg<[RigidBodyHandle; 3]>,
+    multibody: MultibodyIndex,
+    /// Generalised-coordinate index of each joint in the multibody, leg-major.
+    dofs: [usize; 18],
+    /// Link id of each joint's child in the multibody, leg-major.
+    link_ids: [usize; 18],
+    body_collider: ColliderHandle,
+    link_colliders: PerLeg<[ColliderHandle; 3]>,
+    foot_colliders: PerLeg<ColliderHandle>,
+    tibia_lengths: PerLeg<f64>,
+    total_mass: f64,
+}
+
+impl SimWorld {
+    /// Builds the world: `model`'s body and 18 links (masses, CoMs, inertias of the model,
+    /// revolute joints with the model's limits) as one multibody, spawned per
+    /// `config.spawn` with the neutral joint angles, plus `scene`'s ground and obstacles.
+    ///
+    /// # Errors
+    /// [`SimError::InvalidParameter`] if `config` or an obstacle does not validate.
+    pub fn new(model: &HexapodModel, config: &SimConfig, scene: &Scene) -> Result<Self, SimError> {
+        config.validate()?;
+        for o in &scene.obstacles {
+            o.validate()?;
+        }
+        let mut physics = PhysicsWorld::new();
+        physics.gravity = Vector::new(0.0, 0.0, -GRAVITY as f32);
+        physics.integration_parameters = integration_parameters(config);
+
+        let q0 = model.neutral_joints();
+        let spawn = spawn_pose(model, config, scene, &q0);
+        let body = build::link_body(&mut physics, &spawn, model.body());
+        let g = &config.geometry;
+        let [hx, hy, hz] = g.body_half_extents;
+        let body_collider = build::robot_collider(
+            &mut physics,
+            body,
+            ColliderBuilder::cuboid(hx as f32, hy as f32, hz as f32),
+            config,
+        );
+
+        let mut links = PerLeg([[body; 3]; 6]);
+        let mut link_colliders = PerLeg([[body_collider; 3]; 6]);
+        let mut foot_colliders = PerLeg([body_collider; 6]);
+        let mut handles = Vec::with_capacity(18);
+        for leg in LegId::ALL {
+            let lm = model.leg(leg);
+            let frames = model.leg_frames(leg, &q0[leg]);
+            let poses = [frames.coxa, frames.femur, frames.tibia].map(|f| spawn * f);
+            let lengths = [lm.coxa_length, lm.femur_length, lm.tibia_length - g.tibia_clearance];
+            let radii = [g.coxa_radius, g.femur_radius, g.tibia_radius];
+            let mut parent = body;
+            for joint in Joint::ALL {
+                let j = joint.index();
+                let child = build::link_body(&mut physics, &poses[j], &lm.links[j]);
+                link_colliders[leg][j] = build::robot_collider(
+                    &mut physics,
+                    child,
+                    build::capsule_x(0.0, lengths[j], radii[j]),
+                    config,
+                );
+                let handle = physics
+                    .multibody_joints
+                    .insert(parent, child, build::revolute(lm, joint), true)
+                    .ok_or(SimError::InvalidParameter {
+                        name: "model",
+                        value: (3 * leg.index() + j) as f64,
+                        reason: "joint could not be added to the multibody",
+                    })?;
+                handles.push(handle);
+                links[leg][j] = child;
+                parent = child;
+            }
+            foot_colliders[leg] = build::robot_collider(
+                &mut physics,
+                parent,
+                ColliderBuilder::ball(g.foot_radius as f32)
+                    .translation(Vector::new(lm.tibia_length as f32, 0.0, 0.0)),
+                config,
+            );
+        }
+        build::insert_ground(&mut physics, &scene.ground, config);
+        for o in &scene.obstacles {
+            build::insert_obstacle(&mut physics, o, config);
+        }
+
+        let multibody = physics
+            .multibody_joints
+            .rigid_body_link(body)
+            .map(|l| l.multibody)
+            .ok_or(SimError::InvalidParameter {
+                name: "model",
+                value: 0.0,
+                reason: "the body is not part of a multibody",
+            })?;
+        let mut world = SimWorld {
+            physics,
+            dt: config.physics_dt(),
+            steps: 0,
+            body,
+            links,
+            multibody,
+            dofs: [0; 18],
+            link_ids: [0; 18],
+            body_collider,
+            link_colliders,
+            foot_colliders,
+            tibia_lengths: model.legs().map(|l| l.tibia_length),
+            total_mass: model.total_mass(),
+        };
+        world.index_joints(&handles);
+        world.set_initial_state(&q0.to_array(), config.servo.armature());
+        Ok(world)
+    }
+
+    fn index_joints(&mut self, handles: &[MultibodyJointHandle]) {
+        for (k, h) in handles.iter().enumerate() {
+            if let Some((mb, link_id)) = self.physics.multibody_joints.get(*h) {
+                self.link_ids[k] = link_id;
+                self.dofs[k] = mb.link(link_id).map_or(0, |l| l.assembly_id());
+            }
+        }
+    }
+
+    /// Puts the joints at `q` (rad), sets the armature and clears the default damping.
+    fn set_initial_state(&mut self, q: &[f64; 18], armature: f64) {
+        let bodies = &mut self.physics.bodies;
+        if let Some(mb) = self.physics.multibody_joints.get_multibody_mut(self.multibody) {
+            let mut disp = vec![0.0f32; mb.ndofs()];
+            for k in 0..18 {
+                disp[self.dofs[k]] = q[k] as f32;
+                mb.armature_mut()[self.dofs[k]] = armature as f32;
+            }
+            mb.damping_mut().fill(0.0);
+            mb.apply_displacements(&disp);
+            mb.forward_kinematics(bodies, true);
+            mb.update_rigid_bodies(bodies, true);
+        }
+    }
+
+    /// Physics step h (s).
+    pub fn physics_dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// Simulated time (s): steps × h.
+    pub fn time(&self) -> f64 {
+        self.steps as f64 * self.dt
+    }
+
+    /// Number of physics steps taken.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// Total robot mass (kg).
+    pub fn total_mass(&self) -> f64 {
+        self.total_mass
+    }
+
+    /// True joint angles (rad), leg-major, in the model's convention (eqs 38-40).
+    pub fn joint_positions(&self) -> [f64; 18] {
+        let mut q = [0.0; 18];
+        if let Some(mb) = self.physics.multibody_joints.get_multibody(self.multibody) {
+            for (k, qk) in q.iter_mut().enumerate() {
+                *qk = mb
+                    .link(self.link_ids[k])
+                    .map_or(0.0, |l| f64::from(l.joint().coords()[3]));
+            }
+        }
+        q
+    }
+
+    /// True joint velocities (rad/s), leg-major.
+    pub fn joint_velocities(&self) -> [f64; 18] {
+        let mut v = [0.0; 18];
+        if let Some(mb) = self.physics.multibody_joints.get_multibody(self.multibody) {
+            let gv = mb.generalized_velocity();
+            for (k, vk) in v.iter_mut().enumerate() {
+                *vk = f64::from(gv[self.dofs[k]]);
+            }
+        }
+        v
+    }
+
+    /// Advances the physics by one step h with `drives` (leg-major) acting on the joints:
+    /// each joint gets the torque pair ±τ·axis on its child and parent links (an exact
+    /// generalised force on that joint alone) and its implicit damping coefficient.
+    ///
+    /// # Errors
+    /// [`SimError::Diverged`] if the body state becomes non-finite.
+    pub fn step(&mut self, drives: &[Drive; 18]) -> Result<(), SimError> {
+        let bodies = &mut self.physics.bodies;
+        bodies[self.body].reset_torques(false);
+        for leg in LegId::ALL {
+            for h in self.links[leg] {
+                bodies[h].reset_torques(false);
+            }
+        }
+        for leg in LegId::ALL {
+            let mut parent = self.body;
+            for joint in Joint::ALL {
+                let child = self.links[leg][joint.index()];
+                let d = drives[3 * leg.index() + joint.index()];
+                let axis = bodies[child].rotation() * to_rapier(&build::joint_axis(joint));
+                let t = axis * d.torque as f32;
+                bodies[child].add_torque(t, false);
+                bodies[parent].add_torque(-t, false);
+                parent = child;
+            }
+        }
+        if let Some(mb) = self.physics.multibody_joints.get_multibody_mut(self.multibody) {
+            let damping = mb.damping_mut();
+            damping.fill(0.0);
+            for (k, d) in drives.iter().enumerate() {
+                damping[self.dofs[k]] = d.damping as f32;
+            }
+        }
+        self.physics.step();
+        self.steps += 1;
+        let p = self.physics.bodies[self.body].translation();
+        if !(p.is_finite() && self.physics.bodies[self.body].linvel().is_finite()) {
+            return Err(SimError::Diverged {
+                time: self.time(),
+                what: "body pose",
+            });
+        }
+        Ok(())
+    }
+
+    /// Pose of the body (`base_link`) in the world.
+    pub fn body_pose(&self) -> BodyPose {
+        BodyPose::from_isometry(pose_to_na(self.physics.bodies[self.body].position()))
+    }
+
+    /// Velocity of the body origin and the body's angular velocity, world frame, with Ẋ_b.
+    pub fn body_velocity(&self) -> BodyVelocity {
+        let rb = &self.physics.bodies[self.body];
+        let omega = to_na(rb.angvel());
+        let com = to_na(rb.center_of_mass());
+        let origin = to_na(rb.translation());
+        let linear = to_na(rb.linvel()) + omega.cross(&(origin - com));
+        let pose = self.body_pose();
+        let x_b_dot = euler_rates(pose.x_b[3], pose.x_b[4], pose.x_b[5], &omega)
+            .map(|r| [linear.x, linear.y, linear.z, r.x, r.y, r.z]);
+        BodyVelocity {
+            linear,
+            angular: omega,
+            x_b_dot,
+        }
+    }
+
+    /// World poses of the body, the 18 links and the 6 foot frames.
+    pub fn robot_poses(&self) -> RobotPoses {
+        let bodies = &self.physics.bodies;
+        RobotPoses {
+            body: pose_to_na(bodies[self.body].position()),
+            legs: PerLeg::from_fn(|leg| {
+                let [c, f, t] = self.links[leg].map(|h| pose_to_na(bodies[h].position()));
+                let foot = t * Isometry3::translation(self.tibia_lengths[leg], 0.0, 0.0);
+                [c, f, t, foot]
+            }),
+        }
+    }
+
+    /// Ground truth of every foot: position, contact and contact force.
+    pub fn feet(&self) -> PerLeg<FootState> {
+        let poses = self.robot_poses();
+        PerLeg::from_fn(|leg| {
+            let (force, normal_force, in_contact) = self.contact_force(self.foot_colliders[leg]);
+            FootState {
+                position: poses.legs[leg][3].translation.vector,
+                in_contact,
+                force,
+                normal_force,
+            }
+        })
+    }
+
+    /// True if the body box touches the ground or an obstacle (a fall criterion).
+    pub fn body_in_contact(&self) -> bool {
+        self.contact_force(self.body_collider).2
+    }
+
+    /// Per leg, whether the coxa, femur and tibia capsules touch the environment (a leg
+    /// striking an obstacle with something other than its foot).
+    pub fn link_contacts(&self) -> PerLeg<[bool; 3]> {
+        PerLeg::from_fn(|leg| self.link_colliders[leg].map(|c| self.contact_force(c).2))
+    }
+
+    /// Contact force on `collider` from the environment (N, world), the sum of the normal
+    /// magnitudes (N), and whether any contact point lies within [`TOUCH_DISTANCE`].
+    fn contact_force(&self, collider: ColliderHandle) -> (Vector3<f64>, f64, bool) {
+        let mut force = Vector::ZERO;
+        let mut normal = 0.0f32;
+        let mut touching = false;
+        for pair in self.physics.narrow_phase.contact_pairs_with(collider) {
+            // Impulses act on collider1 along −normal (the normal points from 1 to 2).
+            let sign = if pair.collider1 == collider { -1.0 } else { 1.0 };
+            for m in pair.solver_manifolds() {
+                for p in &m.points {
+                    touching |= p.dist <= TOUCH_DISTANCE;
+                    normal += p.data.impulse;
+                    force += (m.data.normal * p.data.impulse - p.data.warmstart_tangent_world)
+                        * sign;
+                }
+            }
+        }
+        let inv_dt = 1.0 / self.dt;
+        (
+            to_na(force) * inv_dt,
+            f64::from(normal) * inv_dt,
+            touching,
+        )
+    }
+}
+
+fn integration_parameters(config: &SimConfig) -> IntegrationParameters {
+    let mut p = IntegrationParameters {
+        dt: config.physics_dt() as f32,
+        num_solver_iterations: config.solver_iterations,
+        // Recycling keeps stale contacts for up to 5 cm of drift: wrong for small feet.
+        contact_recycling: false,
+        ..IntegrationParameters::default()
+    };
+    let soft = SpringCoefficients::new(
+        config.contact.natural_frequency as f32,
+        config.contact.damping_ratio as f32,
+    );
+    p.contact_softness = soft;
+    p.static_contact_softness = soft;
+    p
+}
+
+/// The spawn pose of the body: level, at `config.spawn` (x, y, yaw), high enough that the
+/// lowest neutral foot sphere is `clearance` above the highest ground under the feet.
+fn spawn_pose(
+    model: &HexapodModel,
+    config: &SimConfig,
+    scene: &Scene,
+    q0: &PerLeg<hexapod_core::JointAngles>,
+) -> Isometry3<f64> {
+    let s = &config.spawn;
+    let yawed = Isometry3::new(Vector3::new(s.x, s.y, 0.0), Vector3::z() * s.yaw);
+    let mut z = f64::NEG_INFINITY;
+    for leg in LegId::ALL {
+        let foot = yawed * nalgebra::Point3::from(model.leg_fk(leg, &q0[leg]));
+        let ground = scene.ground.height_at(foot.x, foot.y);
+        z = z.max(ground - foot.z);
+    }
+    Isometry3::new(
+        Vector3::new(s.x, s.y, z + config.geometry.foot_radius + s.clearance),
+        Vector3::z() * s.yaw,
+    )
+}
