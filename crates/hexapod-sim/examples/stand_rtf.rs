@@ -2,7 +2,7 @@
 //!
 //! `cargo run --release -p hexapod-sim --example stand_rtf`
 
-use hexapod_core::{Platform, HexapodModel};
+use hexapod_core::{HexapodModel, Platform};
 use hexapod_sim::{Scene, SimConfig, SimPlatform};
 use std::time::Instant;
 
@@ -24,7 +24,12 @@ fn main() -> Result<(), hexapod_sim::SimError> {
         config.physics_rate,
         seconds / wall
     );
-    println!("body height {:.4} m, roll {:.3e} rad, pitch {:.3e} rad", pose.x_b[2], pose.roll(), pose.pitch());
+    println!(
+        "body height {:.4} m, roll {:.3e} rad, pitch {:.3e} rad",
+        pose.x_b[2],
+        pose.roll(),
+        pose.pitch()
+    );
     let feet = sim.world().feet();
     let fz: f64 = feet.0.iter().map(|f| f.force.z).sum();
     println!(
@@ -33,7 +38,12 @@ fn main() -> Result<(), hexapod_sim::SimError> {
         sim.world().total_mass() * 9.81
     );
     for (leg, f) in feet.iter() {
-        println!("{leg}: pos {:?} contact {} force {:?}", f.position.as_slice(), f.in_contact, f.force.as_slice());
+        println!(
+            "{leg}: pos {:?} contact {} force {:?}",
+            f.position.as_slice(),
+            f.in_contact,
+            f.force.as_slice()
+        );
     }
     Ok(())
 }

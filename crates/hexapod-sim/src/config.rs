@@ -30,7 +30,7 @@ impl Default for SimConfig {
     fn default() -> Self {
         SimConfig {
             physics_rate: 1000.0,
-            solver_iterations: 4,
+            solver_iterations: 1,
             contact: ContactParams::default(),
             geometry: CollisionGeometry::default(),
             spawn: Spawn::default(),
@@ -166,7 +166,12 @@ impl SimConfig {
             "must be 1..=100",
         )?;
         let c = &self.contact;
-        check(nonneg(c.friction), "contact.friction", c.friction, "must be >= 0")?;
+        check(
+            nonneg(c.friction),
+            "contact.friction",
+            c.friction,
+            "must be >= 0",
+        )?;
         check(
             nonneg(c.restitution) && c.restitution <= 1.0,
             "contact.restitution",
@@ -186,7 +191,12 @@ impl SimConfig {
             "must be >= 0",
         )?;
         let g = &self.geometry;
-        check(pos(g.foot_radius), "geometry.foot_radius", g.foot_radius, "must be > 0")?;
+        check(
+            pos(g.foot_radius),
+            "geometry.foot_radius",
+            g.foot_radius,
+            "must be > 0",
+        )?;
         for (i, name) in [
             "geometry.body_half_extents[0]",
             "geometry.body_half_extents[1]",
@@ -195,11 +205,31 @@ impl SimConfig {
         .into_iter()
         .enumerate()
         {
-            check(pos(g.body_half_extents[i]), name, g.body_half_extents[i], "must be > 0")?;
+            check(
+                pos(g.body_half_extents[i]),
+                name,
+                g.body_half_extents[i],
+                "must be > 0",
+            )?;
         }
-        check(pos(g.coxa_radius), "geometry.coxa_radius", g.coxa_radius, "must be > 0")?;
-        check(pos(g.femur_radius), "geometry.femur_radius", g.femur_radius, "must be > 0")?;
-        check(pos(g.tibia_radius), "geometry.tibia_radius", g.tibia_radius, "must be > 0")?;
+        check(
+            pos(g.coxa_radius),
+            "geometry.coxa_radius",
+            g.coxa_radius,
+            "must be > 0",
+        )?;
+        check(
+            pos(g.femur_radius),
+            "geometry.femur_radius",
+            g.femur_radius,
+            "must be > 0",
+        )?;
+        check(
+            pos(g.tibia_radius),
+            "geometry.tibia_radius",
+            g.tibia_radius,
+            "must be > 0",
+        )?;
         check(
             nonneg(g.tibia_clearance),
             "geometry.tibia_clearance",
@@ -210,7 +240,12 @@ impl SimConfig {
         check(s.x.is_finite(), "spawn.x", s.x, "must be finite")?;
         check(s.y.is_finite(), "spawn.y", s.y, "must be finite")?;
         check(s.yaw.is_finite(), "spawn.yaw", s.yaw, "must be finite")?;
-        check(nonneg(s.clearance), "spawn.clearance", s.clearance, "must be >= 0")?;
+        check(
+            nonneg(s.clearance),
+            "spawn.clearance",
+            s.clearance,
+            "must be >= 0",
+        )?;
         self.servo.validate()
     }
 }
@@ -226,13 +261,19 @@ mod tests {
         c.contact.natural_frequency = 600.0;
         assert!(matches!(
             c.validate(),
-            Err(SimError::InvalidParameter { name: "contact.natural_frequency", .. })
+            Err(SimError::InvalidParameter {
+                name: "contact.natural_frequency",
+                ..
+            })
         ));
         let mut c = SimConfig::default();
         c.servo.punch = 5;
         assert!(matches!(
             c.validate(),
-            Err(SimError::InvalidParameter { name: "servo.punch", .. })
+            Err(SimError::InvalidParameter {
+                name: "servo.punch",
+                ..
+            })
         ));
     }
 

@@ -107,7 +107,8 @@ impl Platform for SimPlatform {
         for (k, s) in self.servos.iter().enumerate() {
             fb.position[k] = units::ticks_to_angle(s.present_position());
             fb.velocity[k] = units::decode_speed(s.present_speed());
-            fb.load[k] = units::decode_load(s.present_load(&mut self.rng)) * s.params().stall_torque;
+            fb.load[k] =
+                units::decode_load(s.present_load(&mut self.rng)) * s.params().stall_torque;
         }
         Ok(fb)
     }
@@ -117,17 +118,19 @@ impl Platform for SimPlatform {
         let mut goals = [0u16; 18];
         let mut speeds = [0u16; 18];
         for k in 0..18 {
-            goals[k] = units::angle_to_ticks(targets.position[k]).ok_or(SimError::GoalOutOfRange {
-                joint: k,
-                value: targets.position[k],
-                limit: units::max_goal_angle(),
-            })?;
-            speeds[k] =
-                units::moving_speed_register(targets.speed[k]).ok_or(SimError::SpeedOutOfRange {
+            goals[k] =
+                units::angle_to_ticks(targets.position[k]).ok_or(SimError::GoalOutOfRange {
+                    joint: k,
+                    value: targets.position[k],
+                    limit: units::max_goal_angle(),
+                })?;
+            speeds[k] = units::moving_speed_register(targets.speed[k]).ok_or(
+                SimError::SpeedOutOfRange {
                     joint: k,
                     value: targets.speed[k],
                     limit: units::max_moving_speed(),
-                })?;
+                },
+            )?;
         }
         for (k, s) in self.servos.iter_mut().enumerate() {
             s.set_torque_enabled(targets.enabled[k]);

@@ -72,10 +72,18 @@ impl HeightGrid {
         }
         let size = rect.max - rect.min;
         if size.x <= 0.0 {
-            return Err(bad("heightfield.rect.max.x", rect.max.x, "must exceed min.x"));
+            return Err(bad(
+                "heightfield.rect.max.x",
+                rect.max.x,
+                "must exceed min.x",
+            ));
         }
         if size.y <= 0.0 {
-            return Err(bad("heightfield.rect.max.y", rect.max.y, "must exceed min.y"));
+            return Err(bad(
+                "heightfield.rect.max.y",
+                rect.max.y,
+                "must exceed min.y",
+            ));
         }
         let cells = |len: f64| (len / resolution).ceil().max(1.0);
         let (cx, cy) = (cells(size.x), cells(size.y));
@@ -194,11 +202,29 @@ mod tests {
     #[test]
     fn bad_input_is_named() {
         let e = HeightGrid::sample(&Plane, Rect::new(0.0, 0.0, 1.0, 1.0), 0.0).unwrap_err();
-        assert!(matches!(e, SimError::InvalidParameter { name: "heightfield.resolution", .. }));
+        assert!(matches!(
+            e,
+            SimError::InvalidParameter {
+                name: "heightfield.resolution",
+                ..
+            }
+        ));
         let e = HeightGrid::sample(&Plane, Rect::new(1.0, 0.0, 1.0, 1.0), 0.1).unwrap_err();
-        assert!(matches!(e, SimError::InvalidParameter { name: "heightfield.rect.max.x", .. }));
+        assert!(matches!(
+            e,
+            SimError::InvalidParameter {
+                name: "heightfield.rect.max.x",
+                ..
+            }
+        ));
         let e = HeightGrid::sample(&Plane, Rect::new(0.0, 0.0, 100.0, 100.0), 1e-3).unwrap_err();
-        assert!(matches!(e, SimError::InvalidParameter { name: "heightfield.resolution", .. }));
+        assert!(matches!(
+            e,
+            SimError::InvalidParameter {
+                name: "heightfield.resolution",
+                ..
+            }
+        ));
         struct Nan;
         impl Terrain for Nan {
             fn height(&self, x: f64, _y: f64) -> f64 {

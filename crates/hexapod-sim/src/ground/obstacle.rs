@@ -43,7 +43,11 @@ impl Obstacle {
     /// # Errors
     /// [`SimError::InvalidParameter`] naming the bad field.
     pub fn validate(&self) -> Result<(), SimError> {
-        const CENTER: [&str; 3] = ["obstacle.center[0]", "obstacle.center[1]", "obstacle.center[2]"];
+        const CENTER: [&str; 3] = [
+            "obstacle.center[0]",
+            "obstacle.center[1]",
+            "obstacle.center[2]",
+        ];
         const SIZE: [&str; 3] = ["obstacle.size[0]", "obstacle.size[1]", "obstacle.size[2]"];
         for i in 0..3 {
             if !self.center[i].is_finite() {

@@ -8,8 +8,8 @@ use rapier3d::math::{Pose, Rotation, Vector};
 use rapier3d::parry::utils::Array2;
 use rapier3d::prelude::{
     ColliderBuilder, ColliderHandle, GenericJoint, GenericJointBuilder, Group, InteractionGroups,
-    InteractionTestMode, JointAxesMask, JointAxis, MassProperties, PhysicsWorld,
-    RigidBodyBuilder, RigidBodyHandle,
+    InteractionTestMode, JointAxesMask, JointAxis, MassProperties, PhysicsWorld, RigidBodyBuilder,
+    RigidBodyHandle,
 };
 
 /// Collision group of the robot's colliders.
@@ -39,7 +39,11 @@ pub fn mass_properties(inertial: &Inertial) -> MassProperties {
 }
 
 /// A dynamic rigid body at `pose` with the link's inertia, never sleeping.
-pub fn link_body(world: &mut PhysicsWorld, pose: &Isometry3<f64>, inertial: &Inertial) -> RigidBodyHandle {
+pub fn link_body(
+    world: &mut PhysicsWorld,
+    pose: &Isometry3<f64>,
+    inertial: &Inertial,
+) -> RigidBodyHandle {
     let rb = RigidBodyBuilder::dynamic()
         .pose(pose_to_rapier(pose))
         .additional_mass_properties(mass_properties(inertial))
@@ -59,8 +63,7 @@ pub fn joint_axis(joint: Joint) -> Vector3<f64> {
 
 /// Rotation taking the joint frame's x axis (rapier's revolute axis, `AngX`) onto `axis`.
 fn x_to(axis: &Vector3<f64>) -> UnitQuaternion<f64> {
-    UnitQuaternion::rotation_between(&Vector3::x(), axis)
-        .unwrap_or_else(UnitQuaternion::identity)
+    UnitQuaternion::rotation_between(&Vector3::x(), axis).unwrap_or_else(UnitQuaternion::identity)
 }
 
 /// The revolute joint of `joint` of `leg`: frame 1 at the link origin in the parent
@@ -122,10 +125,16 @@ fn environment(builder: ColliderBuilder, config: &SimConfig) -> ColliderBuilder 
 }
 
 /// Inserts the ground collider (fixed, no body).
-pub fn insert_ground(world: &mut PhysicsWorld, ground: &Ground, config: &SimConfig) -> ColliderHandle {
+pub fn insert_ground(
+    world: &mut PhysicsWorld,
+    ground: &Ground,
+    config: &SimConfig,
+) -> ColliderHandle {
     let builder = match ground {
-        Ground::Flat { height } => ColliderBuilder::halfspace(rapier3d::na::Unit::new_unchecked(Vector::Z))
-        .translation(Vector::new(0.0, 0.0, *height as f32)),
+        Ground::Flat { height } => {
+            ColliderBuilder::halfspace(rapier3d::na::Unit::new_unchecked(Vector::Z))
+                .translation(Vector::new(0.0, 0.0, *height as f32))
+        }
         Ground::Heightfield(grid) => heightfield(grid),
     };
     world.colliders.insert(environment(builder, config).build())
@@ -155,7 +164,11 @@ fn heightfield(grid: &HeightGrid) -> ColliderBuilder {
 }
 
 /// Inserts a box obstacle (fixed, no body).
-pub fn insert_obstacle(world: &mut PhysicsWorld, o: &Obstacle, config: &SimConfig) -> ColliderHandle {
+pub fn insert_obstacle(
+    world: &mut PhysicsWorld,
+    o: &Obstacle,
+    config: &SimConfig,
+) -> ColliderHandle {
     let [sx, sy, sz] = o.size;
     let builder = ColliderBuilder::cuboid(0.5 * sx as f32, 0.5 * sy as f32, 0.5 * sz as f32)
         .position(Pose::from_parts(

@@ -34,12 +34,18 @@ pub fn rot_to_rapier(q: &UnitQuaternion<f64>) -> Rotation {
 
 /// f64 isometry of a rapier pose.
 pub fn pose_to_na(p: &Pose) -> Isometry3<f64> {
-    Isometry3::from_parts(Translation3::from(to_na(p.translation)), rot_to_na(p.rotation))
+    Isometry3::from_parts(
+        Translation3::from(to_na(p.translation)),
+        rot_to_na(p.rotation),
+    )
 }
 
 /// Rapier pose of an f64 isometry.
 pub fn pose_to_rapier(iso: &Isometry3<f64>) -> Pose {
-    Pose::from_parts(to_rapier(&iso.translation.vector), rot_to_rapier(&iso.rotation))
+    Pose::from_parts(
+        to_rapier(&iso.translation.vector),
+        rot_to_rapier(&iso.rotation),
+    )
 }
 
 #[cfg(test)]

@@ -17,7 +17,7 @@ use hexapod_core::{HexapodModel, Isometry3, Joint, LegId, PerLeg, Vector3};
 use rapier3d::dynamics::{IntegrationParameters, SpringCoefficients};
 use rapier3d::math::Vector;
 use rapier3d::prelude::{
-    ColliderBuilder, ColliderHandle, MultibodyIndex, MultibodyJointHandle, PhysicsWorld,
+    ColliderBuilder, ColliderHandle, MultibodyIndex, MultibodyJointHandle, PhysicsWorld, Ray,
     RigidBodyHandle,
 };
 use truth::{BodyPose, BodyVelocity, FootState, RobotPoses, euler_rates};
@@ -44,6 +44,8 @@ pub struct SimWorld {
     body_collider: ColliderHandle,
     link_colliders: PerLeg<[ColliderHandle; 3]>,
     foot_colliders: PerLeg<ColliderHandle>,
+    /// Ground and obstacle colliders.
+    environment: Vec<ColliderHandle>,
     tibia_lengths: PerLeg<f64>,
     total_mass: f64,
 }
@@ -84,7 +86,11 @@ impl SimWorld {
             let lm = model.leg(leg);
             let frames = model.leg_frames(leg, &q0[leg]);
             let poses = [frames.coxa, frames.femur, frames.tibia].map(|f| spawn * f);
-            let lengths = [lm.coxa_length, lm.femur_length, lm.tibia_length - g.tibia_clearance];
+            let lengths = [
+                lm.coxa_length,
+                lm.femur_length,
+                lm.tibia_length - g.tibia_clearance,
+            ];
             let radii = [g.coxa_radius, g.femur_radius, g.tibia_radius];
             let mut parent = body;
             for joint in Joint::ALL {
@@ -111,14 +117,17 @@ impl SimWorld {
             foot_colliders[leg] = build::robot_collider(
                 &mut physics,
                 parent,
-                ColliderBuilder::ball(g.foot_radius as f32)
-                    .translation(Vector::new(lm.tibia_length as f32, 0.0, 0.0)),
+                ColliderBuilder::ball(g.foot_radius as f32).translation(Vector::new(
+                    lm.tibia_length as f32,
+                    0.0,
+                    0.0,
+                )),
                 config,
             );
         }
-        build::insert_ground(&mut physics, &scene.ground, config);
+        let mut environment = vec![build::insert_ground(&mut physics, &scene.ground, config)];
         for o in &scene.obstacles {
-            build::insert_obstacle(&mut physics, o, config);
+            environment.push(build::insert_obstacle(&mut physics, o, config));
         }
 
         let multibody = physics
@@ -142,6 +151,7 @@ impl SimWorld {
             body_collider,
             link_colliders,
             foot_colliders,
+            environment,
             tibia_lengths: model.legs().map(|l| l.tibia_length),
             total_mass: model.total_mass(),
         };
@@ -162,7 +172,11 @@ impl SimWorld {
     /// Puts the joints at `q` (rad), sets the armature and clears the default damping.
     fn set_initial_state(&mut self, q: &[f64; 18], armature: f64) {
         let bodies = &mut self.physics.bodies;
-        if let Some(mb) = self.physics.multibody_joints.get_multibody_mut(self.multibody) {
+        if let Some(mb) = self
+            .physics
+            .multibody_joints
+            .get_multibody_mut(self.multibody)
+        {
             let mut disp = vec![0.0f32; mb.ndofs()];
             for k in 0..18 {
                 disp[self.dofs[k]] = q[k] as f32;
@@ -246,7 +260,11 @@ impl SimWorld {
                 parent = child;
             }
         }
-        if let Some(mb) = self.physics.multibody_joints.get_multibody_mut(self.multibody) {
+        if let Some(mb) = self
+            .physics
+            .multibody_joints
+            .get_multibody_mut(self.multibody)
+        {
             let damping = mb.damping_mut();
             damping.fill(0.0);
             for (k, d) in drives.iter().enumerate() {
@@ -325,6 +343,35 @@ impl SimWorld {
         PerLeg::from_fn(|leg| self.link_colliders[leg].map(|c| self.contact_force(c).2))
     }
 
+    /// Height (m) of the highest environment surface (ground or obstacle, hidden or not)
+    /// under world (x, y), probed by a vertical ray from 10 m; `None` if nothing is there.
+    pub fn surface_height(&self, x: f64, y: f64) -> Option<f64> {
+        // Each environment shape is tested directly (a handful of colliders), which needs no
+        // broad-phase state. Parry's heightfield ray test is not watertight for a vertical
+        // ray through a cell edge or corner, so a miss is retried 10 µm off each diagonal
+        // (a height error of slope × 10 µm).
+        const TOP: f32 = 10.0;
+        const NUDGE: f64 = 1e-5;
+        let probe = |x: f64, y: f64| {
+            let ray = Ray::new(Vector::new(x as f32, y as f32, TOP), Vector::NEG_Z);
+            self.environment
+                .iter()
+                .filter_map(|h| {
+                    let c = &self.physics.colliders[*h];
+                    c.shape().cast_ray(c.position(), &ray, 2.0 * TOP, true)
+                })
+                .reduce(f32::min)
+        };
+        probe(x, y)
+            .or_else(|| {
+                [(1.0, 1.0), (-1.0, 1.0), (1.0, -1.0), (-1.0, -1.0)]
+                    .into_iter()
+                    .filter_map(|(sx, sy)| probe(x + sx * NUDGE, y + sy * NUDGE))
+                    .reduce(f32::min)
+            })
+            .map(|toi| f64::from(TOP - toi))
+    }
+
     /// Contact force on `collider` from the environment (N, world), the sum of the normal
     /// magnitudes (N), and whether any contact point lies within [`TOUCH_DISTANCE`].
     fn contact_force(&self, collider: ColliderHandle) -> (Vector3<f64>, f64, bool) {
@@ -333,22 +380,22 @@ impl SimWorld {
         let mut touching = false;
         for pair in self.physics.narrow_phase.contact_pairs_with(collider) {
             // Impulses act on collider1 along −normal (the normal points from 1 to 2).
-            let sign = if pair.collider1 == collider { -1.0 } else { 1.0 };
+            let sign = if pair.collider1 == collider {
+                -1.0
+            } else {
+                1.0
+            };
             for m in pair.solver_manifolds() {
                 for p in &m.points {
                     touching |= p.dist <= TOUCH_DISTANCE;
                     normal += p.data.impulse;
-                    force += (m.data.normal * p.data.impulse - p.data.warmstart_tangent_world)
-                        * sign;
+                    force +=
+                        (m.data.normal * p.data.impulse - p.data.warmstart_tangent_world) * sign;
                 }
             }
         }
         let inv_dt = 1.0 / self.dt;
-        (
-            to_na(force) * inv_dt,
-            f64::from(normal) * inv_dt,
-            touching,
-        )
+        (to_na(force) * inv_dt, f64::from(normal) * inv_dt, touching)
     }
 }
 

@@ -186,7 +186,12 @@ mod tests {
         let omega = d.scaled_axis() / (2.0 * h);
         let r = euler_rates(a[0], a[1], a[2], &omega).unwrap();
         for k in 0..3 {
-            assert!((r[k] - rate[k]).abs() < 1e-6, "{k}: {} vs {}", r[k], rate[k]);
+            assert!(
+                (r[k] - rate[k]).abs() < 1e-6,
+                "{k}: {} vs {}",
+                r[k],
+                rate[k]
+            );
         }
         assert!(euler_rates(0.0, core::f64::consts::FRAC_PI_2, 0.0, &omega).is_none());
     }

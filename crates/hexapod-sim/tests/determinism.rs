@@ -1,0 +1,114 @@
+//! Same seed, bit-identical run; the control rate does not change the physics.
+
+mod common;
+
+use common::standing;
+use hexapod_core::{JointTargets, Platform};
+use hexapod_sim::{Scene, SimConfig, SimError, SimPlatform};
+
+/// A short scripted run: stand, then swing every coxa 10° at a limited speed; returns all
+/// feedback and the final body pose bits.
+fn script(seed: u64, control_dt: f64) -> (Vec<u64>, Vec<u64>) {
+    let config = SimConfig {
+        seed,
+        ..SimConfig::default()
+    };
+    let (model, mut sim) = standing(&config, &Scene::flat());
+    let mut targets = JointTargets {
+        position: model.neutral_joints().to_array(),
+        ..JointTargets::default()
+    };
+    let mut feedback = Vec::new();
+    let steps = (0.6 / control_dt).round() as usize;
+    for i in 0..steps {
+        if i == steps / 2 {
+            for leg in 0..6 {
+                targets.position[3 * leg] += 0.17;
+                targets.speed[3 * leg] = 1.0;
+            }
+            sim.write(&targets).unwrap();
+        }
+        let fb = sim.read().unwrap();
+        feedback.extend(fb.position.iter().chain(&fb.load).map(|x| x.to_bits()));
+        sim.advance(control_dt).unwrap();
+    }
+    let pose = sim.world().body_pose().x_b.map(f64::to_bits).to_vec();
+    (feedback, pose)
+}
+
+#[test]
+fn same_seed_gives_bit_identical_runs() {
+    let a = script(7, 0.02);
+    let b = script(7, 0.02);
+    assert_eq!(a, b);
+    // Another seed changes the load noise, not the physics (noise is only in the readings).
+    let c = script(8, 0.02);
+    assert_ne!(a.0, c.0);
+    assert_eq!(a.1, c.1);
+}
+
+#[test]
+fn physics_does_not_depend_on_how_time_is_chunked() {
+    let config = SimConfig::default();
+    let (_, mut a) = standing(&config, &Scene::flat());
+    let (_, mut b) = standing(&config, &Scene::flat());
+    a.advance(0.3).unwrap();
+    for _ in 0..30 {
+        b.advance(0.01).unwrap();
+    }
+    assert_eq!(a.world().steps(), 300);
+    assert_eq!(b.world().steps(), 300);
+    assert_eq!(
+        a.world().body_pose().x_b.map(f64::to_bits),
+        b.world().body_pose().x_b.map(f64::to_bits)
+    );
+    // 1/60 s control ticks at 1 kHz: steps never drift from round(t / h).
+    let (_, mut c) = standing(&config, &Scene::flat());
+    for _ in 0..60 {
+        c.advance(1.0 / 60.0).unwrap();
+    }
+    assert_eq!(c.world().steps(), 1000);
+}
+
+#[test]
+fn bad_commands_are_rejected_without_effect() {
+    let model = hexapod_core::HexapodModel::phantomx();
+    let mut sim = SimPlatform::new(&model, &SimConfig::default(), &Scene::flat()).unwrap();
+    let mut t = JointTargets {
+        position: model.neutral_joints().to_array(),
+        ..JointTargets::default()
+    };
+    let before: Vec<u16> = (0..18)
+        .map(|k| sim.servo(k).unwrap().goal_position())
+        .collect();
+    t.position[0] = 0.3;
+    t.position[7] = 3.0;
+    assert_eq!(
+        sim.write(&t),
+        Err(SimError::GoalOutOfRange {
+            joint: 7,
+            value: 3.0,
+            limit: hexapod_sim::servo::units::max_goal_angle()
+        })
+    );
+    t.position[7] = 0.0;
+    t.speed[4] = -1.0;
+    assert!(matches!(
+        sim.write(&t),
+        Err(SimError::SpeedOutOfRange { joint: 4, .. })
+    ));
+    t.speed[4] = f64::NAN;
+    assert!(matches!(
+        sim.write(&t),
+        Err(SimError::SpeedOutOfRange { joint: 4, .. })
+    ));
+    let after: Vec<u16> = (0..18)
+        .map(|k| sim.servo(k).unwrap().goal_position())
+        .collect();
+    assert_eq!(before, after);
+    assert_eq!(sim.advance(-0.1), Err(SimError::InvalidTimeStep(-0.1)));
+    assert!(matches!(
+        sim.advance(f64::NAN),
+        Err(SimError::InvalidTimeStep(_))
+    ));
+}
