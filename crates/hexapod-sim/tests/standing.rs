@@ -61,15 +61,18 @@ fn neutral_stance_settles_level_at_the_expected_height() {
     assert!(pose.yaw().abs() < 1e-3, "yaw {}", pose.yaw());
 
     // The simulated chain is the model's: feet at body · FK(q) for the true joint angles.
+    // Femur and tibia joints are exact (reduced coordinates); the coxa impulse joint holds
+    // its anchor to about 0.1 mm under the standing load.
     let q = hexapod_core::PerLeg::from_array(&w.joint_positions());
     let feet = w.feet();
     for leg in LegId::ALL {
         let fk = pose.isometry * nalgebra::Point3::from(model.leg_fk(leg, &q[leg]));
-        assert!((feet[leg].position - fk.coords).norm() < 2e-5, "{leg}");
+        let err = (feet[leg].position - fk.coords).norm();
+        assert!(err < 1.5e-4, "{leg}: {err}");
         assert!(feet[leg].in_contact, "{leg} not in contact");
-        // Sphere centre one radius above the ground, up to 0.3 mm of penetration.
+        // Sphere centre one radius above the ground, up to 0.5 mm of (soft-contact) penetration.
         let pen = config.geometry.foot_radius - feet[leg].position.z;
-        assert!((0.0..3e-4).contains(&pen), "{leg} penetration {pen}");
+        assert!((0.0..5e-4).contains(&pen), "{leg} penetration {pen}");
         // No slip over the second second.
         let slip = (feet[leg].position.xy() - feet_at_1s[leg].position.xy()).norm();
         assert!(slip < 2e-4, "{leg} slipped {slip} m");

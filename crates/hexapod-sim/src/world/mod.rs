@@ -17,8 +17,8 @@ use hexapod_core::{HexapodModel, Isometry3, Joint, LegId, PerLeg, Vector3};
 use rapier3d::dynamics::{IntegrationParameters, SpringCoefficients};
 use rapier3d::math::Vector;
 use rapier3d::prelude::{
-    ColliderBuilder, ColliderHandle, MultibodyIndex, MultibodyJointHandle, PhysicsWorld, Ray,
-    RigidBodyHandle,
+    ColliderBuilder, ColliderHandle, ImpulseJointHandle, JointAxis, MotorModel, MultibodyIndex,
+    PhysicsWorld, Ray, RigidBodyHandle,
 };
 use truth::{BodyPose, BodyVelocity, FootState, RobotPoses, euler_rates};
 
@@ -36,11 +36,18 @@ pub struct SimWorld {
     body: RigidBodyHandle,
     /// Coxa, femur, tibia bodies per leg.
     links: PerLeg<[RigidBodyHandle; 3]>,
-    multibody: MultibodyIndex,
-    /// Generalised-coordinate index of each joint in the multibody, leg-major.
-    dofs: [usize; 18],
-    /// Link id of each joint's child in the multibody, leg-major.
-    link_ids: [usize; 18],
+    /// The coxa joints: impulse joints between the body and each leg's root.
+    coxa_joints: PerLeg<ImpulseJointHandle>,
+    /// Implicit damping currently set on each coxa joint's motor (N·m·s/rad).
+    coxa_damping: PerLeg<f64>,
+    /// Each leg's multibody (coxa link as free root, femur and tibia joints).
+    leg_multibodies: PerLeg<MultibodyIndex>,
+    /// Multibody link ids of the femur and tibia links.
+    leg_links: PerLeg<[usize; 2]>,
+    /// Generalised-coordinate indices of the femur and tibia joints in their multibody.
+    leg_dofs: PerLeg<[usize; 2]>,
+    /// Mount yaw ε of each coxa (rad).
+    epsilon: PerLeg<f64>,
     body_collider: ColliderHandle,
     link_colliders: PerLeg<[ColliderHandle; 3]>,
     foot_colliders: PerLeg<ColliderHandle>,
@@ -81,7 +88,8 @@ impl SimWorld {
         let mut links = PerLeg([[body; 3]; 6]);
         let mut link_colliders = PerLeg([[body_collider; 3]; 6]);
         let mut foot_colliders = PerLeg([body_collider; 6]);
-        let mut handles = Vec::with_capacity(18);
+        let mut coxa_joints = Vec::with_capacity(6);
+        let mut leg_handles = Vec::with_capacity(6);
         for leg in LegId::ALL {
             let lm = model.leg(leg);
             let frames = model.leg_frames(leg, &q0[leg]);
@@ -93,6 +101,7 @@ impl SimWorld {
             ];
             let radii = [g.coxa_radius, g.femur_radius, g.tibia_radius];
             let mut parent = body;
+            let mut handles = [None; 2];
             for joint in Joint::ALL {
                 let j = joint.index();
                 let child = build::link_body(&mut physics, &poses[j], &lm.links[j]);
@@ -102,18 +111,25 @@ impl SimWorld {
                     build::capsule_x(0.0, lengths[j], radii[j]),
                     config,
                 );
-                let handle = physics
-                    .multibody_joints
-                    .insert(parent, child, build::revolute(lm, joint), true)
-                    .ok_or(SimError::InvalidParameter {
-                        name: "model",
-                        value: (3 * leg.index() + j) as f64,
-                        reason: "joint could not be added to the multibody",
-                    })?;
-                handles.push(handle);
+                if joint == Joint::Coxa {
+                    coxa_joints.push(physics.impulse_joints.insert(
+                        parent,
+                        child,
+                        build::revolute(lm, joint),
+                        true,
+                    ));
+                } else {
+                    handles[j - 1] = physics.multibody_joints.insert(
+                        parent,
+                        child,
+                        build::revolute(lm, joint),
+                        true,
+                    );
+                }
                 links[leg][j] = child;
                 parent = child;
             }
+            leg_handles.push(handles);
             foot_colliders[leg] = build::robot_collider(
                 &mut physics,
                 parent,
@@ -130,24 +146,41 @@ impl SimWorld {
             environment.push(build::insert_obstacle(&mut physics, o, config));
         }
 
-        let multibody = physics
-            .multibody_joints
-            .rigid_body_link(body)
-            .map(|l| l.multibody)
-            .ok_or(SimError::InvalidParameter {
+        let mut leg_multibodies = Vec::with_capacity(6);
+        let mut leg_links = PerLeg([[0; 2]; 6]);
+        let mut leg_dofs = PerLeg([[0; 2]; 6]);
+        for leg in LegId::ALL {
+            let not_built = SimError::InvalidParameter {
                 name: "model",
-                value: 0.0,
-                reason: "the body is not part of a multibody",
-            })?;
+                value: leg.index() as f64,
+                reason: "the leg's femur and tibia joints could not form a multibody",
+            };
+            let index = physics
+                .multibody_joints
+                .rigid_body_link(links[leg][0])
+                .map(|l| l.multibody)
+                .ok_or(not_built.clone())?;
+            for (k, h) in leg_handles[leg.index()].iter().enumerate() {
+                let (mb, link_id) = h
+                    .and_then(|h| physics.multibody_joints.get(h))
+                    .ok_or(not_built.clone())?;
+                leg_links[leg][k] = link_id;
+                leg_dofs[leg][k] = mb.link(link_id).map_or(0, |l| l.assembly_id());
+            }
+            leg_multibodies.push(index);
+        }
         let mut world = SimWorld {
             physics,
             dt: config.physics_dt(),
             steps: 0,
             body,
             links,
-            multibody,
-            dofs: [0; 18],
-            link_ids: [0; 18],
+            coxa_joints: PerLeg::from_fn(|l| coxa_joints[l.index()]),
+            coxa_damping: PerLeg([f64::NAN; 6]),
+            leg_multibodies: PerLeg::from_fn(|l| leg_multibodies[l.index()]),
+            leg_links,
+            leg_dofs,
+            epsilon: model.legs().map(|l| l.epsilon),
             body_collider,
             link_colliders,
             foot_colliders,
@@ -155,37 +188,48 @@ impl SimWorld {
             tibia_lengths: model.legs().map(|l| l.tibia_length),
             total_mass: model.total_mass(),
         };
-        world.index_joints(&handles);
-        world.set_initial_state(&q0.to_array(), config.servo.armature());
+        world.set_initial_state(&q0);
+        world.set_coxa_damping(&[0.0; 6]);
         Ok(world)
     }
 
-    fn index_joints(&mut self, handles: &[MultibodyJointHandle]) {
-        for (k, h) in handles.iter().enumerate() {
-            if let Some((mb, link_id)) = self.physics.multibody_joints.get(*h) {
-                self.link_ids[k] = link_id;
-                self.dofs[k] = mb.link(link_id).map_or(0, |l| l.assembly_id());
-            }
-        }
-    }
-
-    /// Puts the joints at `q` (rad), sets the armature and clears the default damping.
-    fn set_initial_state(&mut self, q: &[f64; 18], armature: f64) {
+    /// Puts the femur and tibia joints at `q` (rad; the coxa links were spawned at their
+    /// angle) and clears rapier's default multibody damping.
+    fn set_initial_state(&mut self, q: &PerLeg<hexapod_core::JointAngles>) {
         let bodies = &mut self.physics.bodies;
-        if let Some(mb) = self
-            .physics
-            .multibody_joints
-            .get_multibody_mut(self.multibody)
-        {
+        for leg in LegId::ALL {
+            let Some(mb) = self
+                .physics
+                .multibody_joints
+                .get_multibody_mut(self.leg_multibodies[leg])
+            else {
+                continue;
+            };
             let mut disp = vec![0.0f32; mb.ndofs()];
-            for k in 0..18 {
-                disp[self.dofs[k]] = q[k] as f32;
-                mb.armature_mut()[self.dofs[k]] = armature as f32;
-            }
+            disp[self.leg_dofs[leg][0]] = q[leg].phi as f32;
+            disp[self.leg_dofs[leg][1]] = q[leg].psi as f32;
             mb.damping_mut().fill(0.0);
             mb.apply_displacements(&disp);
             mb.forward_kinematics(bodies, true);
             mb.update_rigid_bodies(bodies, true);
+        }
+    }
+
+    /// Sets the implicit damping (N·m·s/rad) of the coxa joints' force-based motors,
+    /// touching a joint only when its value changes (a joint edit invalidates rapier's
+    /// solver caches).
+    fn set_coxa_damping(&mut self, damping: &[f64; 6]) {
+        for leg in LegId::ALL {
+            let c = damping[leg.index()];
+            if c.to_bits() == self.coxa_damping[leg].to_bits() {
+                continue;
+            }
+            if let Some(j) = self.physics.impulse_joints.get_mut(self.coxa_joints[leg], false) {
+                j.data
+                    .set_motor_model(JointAxis::AngX, MotorModel::ForceBased)
+                    .set_motor(JointAxis::AngX, 0.0, 0.0, 0.0, c as f32);
+            }
+            self.coxa_damping[leg] = c;
         }
     }
 
@@ -212,11 +256,24 @@ impl SimWorld {
     /// True joint angles (rad), leg-major, in the model's convention (eqs 38-40).
     pub fn joint_positions(&self) -> [f64; 18] {
         let mut q = [0.0; 18];
-        if let Some(mb) = self.physics.multibody_joints.get_multibody(self.multibody) {
-            for (k, qk) in q.iter_mut().enumerate() {
-                *qk = mb
-                    .link(self.link_ids[k])
-                    .map_or(0.0, |l| f64::from(l.joint().coords()[3]));
+        let bodies = &self.physics.bodies;
+        let body = convert::rot_to_na(*bodies[self.body].rotation());
+        for leg in LegId::ALL {
+            let i = 3 * leg.index();
+            // Coxa: Rz(θ) = (R_body · Rz(ε))ᵀ · R_coxa (eq 38).
+            let coxa = convert::rot_to_na(*bodies[self.links[leg][0]].rotation());
+            let mount = hexapod_core::UnitQuaternion::from_axis_angle(
+                &Vector3::z_axis(),
+                self.epsilon[leg],
+            );
+            let rel = ((body * mount).inverse() * coxa) * Vector3::x();
+            q[i] = rel.y.atan2(rel.x);
+            if let Some(mb) = self.physics.multibody_joints.get_multibody(self.leg_multibodies[leg]) {
+                for k in 0..2 {
+                    q[i + 1 + k] = mb
+                        .link(self.leg_links[leg][k])
+                        .map_or(0.0, |l| f64::from(l.joint().coords()[3]));
+                }
             }
         }
         q
@@ -225,10 +282,18 @@ impl SimWorld {
     /// True joint velocities (rad/s), leg-major.
     pub fn joint_velocities(&self) -> [f64; 18] {
         let mut v = [0.0; 18];
-        if let Some(mb) = self.physics.multibody_joints.get_multibody(self.multibody) {
-            let gv = mb.generalized_velocity();
-            for (k, vk) in v.iter_mut().enumerate() {
-                *vk = f64::from(gv[self.dofs[k]]);
+        let bodies = &self.physics.bodies;
+        let w_body = to_na(bodies[self.body].angvel());
+        for leg in LegId::ALL {
+            let i = 3 * leg.index();
+            let coxa = &bodies[self.links[leg][0]];
+            let axis = convert::rot_to_na(*coxa.rotation()) * Vector3::z();
+            v[i] = (to_na(coxa.angvel()) - w_body).dot(&axis);
+            if let Some(mb) = self.physics.multibody_joints.get_multibody(self.leg_multibodies[leg]) {
+                let gv = mb.generalized_velocity();
+                for k in 0..2 {
+                    v[i + 1 + k] = f64::from(gv[self.leg_dofs[leg][k]]);
+                }
             }
         }
         v
@@ -260,17 +325,21 @@ impl SimWorld {
                 parent = child;
             }
         }
-        if let Some(mb) = self
-            .physics
-            .multibody_joints
-            .get_multibody_mut(self.multibody)
-        {
-            let damping = mb.damping_mut();
-            damping.fill(0.0);
-            for (k, d) in drives.iter().enumerate() {
-                damping[self.dofs[k]] = d.damping as f32;
+        for leg in LegId::ALL {
+            let i = 3 * leg.index();
+            if let Some(mb) = self
+                .physics
+                .multibody_joints
+                .get_multibody_mut(self.leg_multibodies[leg])
+            {
+                let damping = mb.damping_mut();
+                damping.fill(0.0);
+                for k in 0..2 {
+                    damping[self.leg_dofs[leg][k]] = drives[i + 1 + k].damping as f32;
+                }
             }
         }
+        self.set_coxa_damping(&core::array::from_fn(|l| drives[3 * l].damping));
         self.physics.step();
         self.steps += 1;
         let p = self.physics.bodies[self.body].translation();
