@@ -12,8 +12,12 @@ use serde::{Deserialize, Serialize};
 pub struct SimConfig {
     /// Physics rate (Hz): 1 kHz by default, the AX-12A's own control rate (§10 [X1]).
     pub physics_rate: f64,
-    /// Rapier solver iterations (substeps) per physics step.
+    /// Rapier solver iterations per physics step: each is a substep, and rebuilds the legs'
+    /// multibody mass matrices (the dominant cost).
     pub solver_iterations: usize,
+    /// Projected Gauss–Seidel sweeps per solver iteration: cheap, they tighten the contact
+    /// and coxa-joint constraints (friction holding on slopes).
+    pub pgs_iterations: usize,
     /// Robot-environment contact model.
     pub contact: ContactParams,
     /// Collision shapes of the robot.
@@ -31,6 +35,7 @@ impl Default for SimConfig {
         SimConfig {
             physics_rate: 1000.0,
             solver_iterations: 1,
+            pgs_iterations: 8,
             contact: ContactParams::default(),
             geometry: CollisionGeometry::default(),
             spawn: Spawn::default(),
@@ -165,6 +170,12 @@ impl SimConfig {
             self.solver_iterations as f64,
             "must be 1..=100",
         )?;
+        check(
+            (1..=100).contains(&self.pgs_iterations),
+            "pgs_iterations",
+            self.pgs_iterations as f64,
+            "must be 1..=100",
+        )?;
         let c = &self.contact;
         check(
             nonneg(c.friction),
@@ -251,6 +262,8 @@ impl SimConfig {
 }
 
 #[cfg(test)]
+// Exact comparisons: the expected values are exact by construction.
+#[allow(clippy::float_cmp)]
 mod tests {
     use super::*;
 

@@ -73,15 +73,17 @@ fn neutral_stance_settles_level_at_the_expected_height() {
         // Sphere centre one radius above the ground, up to 0.5 mm of (soft-contact) penetration.
         let pen = config.geometry.foot_radius - feet[leg].position.z;
         assert!((0.0..5e-4).contains(&pen), "{leg} penetration {pen}");
-        // No slip over the second second.
+        // No slip over the second second (the solver's creep is ~0.01 mm/s with the default
+        // 8 PGS sweeps; ~0.2 mm/s with 1).
         let slip = (feet[leg].position.xy() - feet_at_1s[leg].position.xy()).norm();
-        assert!(slip < 2e-4, "{leg} slipped {slip} m");
+        assert!(slip < 1e-4, "{leg} slipped {slip} m");
     }
     assert!(!w.body_in_contact());
     assert!(w.link_contacts().0.iter().flatten().all(|c| !c));
-    // At rest.
+    // At rest, up to the servos' dither across a tick boundary (a real AX-12A buzzes too):
+    // ~0.01 rad/s of angular jitter means ~1e-4 rad of amplitude at tens of Hz.
     let v = w.body_velocity();
-    assert!(v.linear.norm() < 1e-3 && v.angular.norm() < 1e-2, "{v:?}");
+    assert!(v.linear.norm() < 1e-3 && v.angular.norm() < 5e-2, "{v:?}");
 }
 
 #[test]
@@ -118,12 +120,12 @@ fn feedback_is_what_the_servos_report() {
     let fb = sim.read().unwrap();
     let q = sim.world().joint_positions();
     assert!((fb.time - 0.5).abs() < 1e-12);
-    for k in 0..18 {
+    for (k, &qk) in q.iter().enumerate() {
         assert!(fb.valid[k]);
         // Quantised to whole ticks, within half a tick of the truth.
         let ticks = units::angle_to_ticks_f64(fb.position[k]);
         assert!((ticks - ticks.round()).abs() < 1e-9, "joint {k}");
-        assert!((fb.position[k] - q[k]).abs() <= 0.5 * units::POSITION_UNIT + 1e-9);
+        assert!((fb.position[k] - qk).abs() <= 0.5 * units::POSITION_UNIT + 1e-9);
         // Load: the output torque, within quantisation plus 5σ of the noise.
         let truth = sim.servo(k).unwrap().output_torque();
         let tol = 1.5 * (0.5 + 5.0 * 10.0) / 1023.0;

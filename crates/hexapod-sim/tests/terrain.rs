@@ -164,7 +164,7 @@ fn friction_holds_the_robot_on_a_ramp() {
     run(&mut sim, 1.5);
     let before = sim.world().feet();
     let mut total = nalgebra::Vector3::zeros();
-    let n = 200;
+    let n = 500;
     for _ in 0..n {
         sim.step().unwrap();
         total += sim
@@ -190,8 +190,9 @@ fn friction_holds_the_robot_on_a_ramp() {
     let after = sim.world().feet();
     for ((leg, a), b) in after.iter().zip(before.0.iter()) {
         assert!(a.in_contact, "{leg}");
+        // Over 0.5 s (measured ~0.02 mm with the default 8 PGS sweeps).
         let slip = (a.position - b.position).norm();
-        assert!(slip < 5e-4, "{leg} slipped {slip}");
+        assert!(slip < 2e-4, "{leg} slipped {slip}");
     }
     // The body pitches with the ramp (nose up = negative rot_y).
     let pitch = sim.world().body_pose().pitch();

@@ -48,6 +48,8 @@ pub fn compliance_duty(
 }
 
 #[cfg(test)]
+// Exact comparisons: the expected values are exact by construction.
+#[allow(clippy::float_cmp)]
 mod tests {
     use super::*;
 

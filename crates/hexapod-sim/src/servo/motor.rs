@@ -13,6 +13,8 @@ pub fn motor_torque(duty: f64, omega: f64, stall_torque: f64, no_load_speed: f64
 }
 
 #[cfg(test)]
+// Exact comparisons: the expected values are exact by construction.
+#[allow(clippy::float_cmp)]
 mod tests {
     use super::*;
 

@@ -14,13 +14,6 @@ pub struct ServoParams {
     pub stall_torque: f64,
     /// No-load speed at full duty (rad/s): 59 rpm = 6.178 rad/s at 12 V (§6 [E1]).
     pub no_load_speed: f64,
-    /// Gear ratio N (motor turns per output turn): 254 (§6 [E1]).
-    pub gear_ratio: f64,
-    /// Rotor inertia at the motor shaft J_r (kg·m²); the joint sees the armature J_r·N².
-    /// [assumption] No source gives it: 1e-7 kg·m² is the order of magnitude of the small
-    /// cored DC motors of this size class, giving 6.5e-3 kg·m² at the output and a
-    /// mechanical time constant J_r·N²·ω₀/τ_stall of about 27 ms. 0 disables it.
-    pub rotor_inertia: f64,
     /// CW Compliance Margin (register 26, ticks): dead band for errors towards CW. Default 1.
     pub cw_compliance_margin: u8,
     /// CCW Compliance Margin (register 27, ticks). Default 1.
@@ -58,8 +51,6 @@ impl Default for ServoParams {
         ServoParams {
             stall_torque: 1.5,
             no_load_speed: 59.0 * core::f64::consts::TAU / 60.0,
-            gear_ratio: 254.0,
-            rotor_inertia: 1.0e-7,
             cw_compliance_margin: 1,
             ccw_compliance_margin: 1,
             cw_compliance_slope: 32,
@@ -106,18 +97,6 @@ impl ServoParams {
             "servo.no_load_speed",
             self.no_load_speed,
             "must be > 0",
-        )?;
-        check(
-            pos(self.gear_ratio),
-            "servo.gear_ratio",
-            self.gear_ratio,
-            "must be > 0",
-        )?;
-        check(
-            nonneg(self.rotor_inertia),
-            "servo.rotor_inertia",
-            self.rotor_inertia,
-            "must be >= 0",
         )?;
         check(
             self.cw_compliance_margin <= 254,
@@ -194,14 +173,11 @@ impl ServoParams {
     pub fn back_emf_damping(&self) -> f64 {
         self.stall_torque / self.no_load_speed
     }
-
-    /// Reflected rotor inertia at the joint, J_r·N² (kg·m²).
-    pub fn armature(&self) -> f64 {
-        self.rotor_inertia * self.gear_ratio * self.gear_ratio
-    }
 }
 
 #[cfg(test)]
+// Exact comparisons: the expected values are exact by construction.
+#[allow(clippy::float_cmp)]
 mod tests {
     use super::*;
 

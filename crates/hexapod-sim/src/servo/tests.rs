@@ -1,5 +1,8 @@
 //! Servo model tests against the reference's numbers (dynamixel-ax12a.md §6, §8.3, §9).
 
+// Exact comparisons: zero drive and held values are exact by construction.
+#![allow(clippy::float_cmp)]
+
 use super::*;
 
 /// A joint of inertia `inertia` (kg·m²) driven by the servo and an external torque,
@@ -13,7 +16,8 @@ struct Bench {
 
 impl Bench {
     fn new(params: ServoParams) -> Self {
-        let inertia = params.armature() + 1.5e-4;
+        // About a leg's inertia about its coxa axis (kg·m²).
+        let inertia = 2e-3;
         Bench {
             servo: Ax12::new(params, 0.0).unwrap(),
             inertia,

@@ -108,6 +108,8 @@ pub fn max_moving_speed() -> f64 {
 }
 
 #[cfg(test)]
+// Exact comparisons: the expected values are exact by construction.
+#[allow(clippy::float_cmp)]
 mod tests {
     use super::*;
 

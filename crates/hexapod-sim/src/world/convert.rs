@@ -49,6 +49,8 @@ pub fn pose_to_rapier(iso: &Isometry3<f64>) -> Pose {
 }
 
 #[cfg(test)]
+// Exact comparisons: the expected values are exact by construction.
+#[allow(clippy::float_cmp)]
 mod tests {
     use super::*;
 

@@ -224,7 +224,11 @@ impl SimWorld {
             if c.to_bits() == self.coxa_damping[leg].to_bits() {
                 continue;
             }
-            if let Some(j) = self.physics.impulse_joints.get_mut(self.coxa_joints[leg], false) {
+            if let Some(j) = self
+                .physics
+                .impulse_joints
+                .get_mut(self.coxa_joints[leg], false)
+            {
                 j.data
                     .set_motor_model(JointAxis::AngX, MotorModel::ForceBased)
                     .set_motor(JointAxis::AngX, 0.0, 0.0, 0.0, c as f32);
@@ -268,7 +272,11 @@ impl SimWorld {
             );
             let rel = ((body * mount).inverse() * coxa) * Vector3::x();
             q[i] = rel.y.atan2(rel.x);
-            if let Some(mb) = self.physics.multibody_joints.get_multibody(self.leg_multibodies[leg]) {
+            if let Some(mb) = self
+                .physics
+                .multibody_joints
+                .get_multibody(self.leg_multibodies[leg])
+            {
                 for k in 0..2 {
                     q[i + 1 + k] = mb
                         .link(self.leg_links[leg][k])
@@ -289,7 +297,11 @@ impl SimWorld {
             let coxa = &bodies[self.links[leg][0]];
             let axis = convert::rot_to_na(*coxa.rotation()) * Vector3::z();
             v[i] = (to_na(coxa.angvel()) - w_body).dot(&axis);
-            if let Some(mb) = self.physics.multibody_joints.get_multibody(self.leg_multibodies[leg]) {
+            if let Some(mb) = self
+                .physics
+                .multibody_joints
+                .get_multibody(self.leg_multibodies[leg])
+            {
                 let gv = mb.generalized_velocity();
                 for k in 0..2 {
                     v[i + 1 + k] = f64::from(gv[self.leg_dofs[leg][k]]);
@@ -472,6 +484,7 @@ fn integration_parameters(config: &SimConfig) -> IntegrationParameters {
     let mut p = IntegrationParameters {
         dt: config.physics_dt() as f32,
         num_solver_iterations: config.solver_iterations,
+        num_internal_pgs_iterations: config.pgs_iterations,
         // Recycling keeps stale contacts for up to 5 cm of drift: wrong for small feet.
         contact_recycling: false,
         ..IntegrationParameters::default()

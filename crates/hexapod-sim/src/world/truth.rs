@@ -149,6 +149,8 @@ impl RobotPoses {
 }
 
 #[cfg(test)]
+// Exact comparisons: the expected values are exact by construction.
+#[allow(clippy::float_cmp)]
 mod tests {
     use super::*;
     use hexapod_core::{Rotation3, UnitQuaternion};
