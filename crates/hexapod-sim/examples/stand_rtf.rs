@@ -1,49 +1,66 @@
-//! Steps the standing PhantomX for 2 s at 1 kHz physics and prints the real-time factor.
+//! Steps the standing PhantomX and prints the real-time factor at 1 kHz physics.
 //!
-//! `cargo run --release -p hexapod-sim --example stand_rtf`
+//! `cargo run --release -p hexapod-sim --example stand_rtf [seconds] [pgs_iterations]`
+//!
+//! Prints the wall-clock factor and, on Linux, the factor over the thread's own CPU time
+//! (`/proc/thread-self/schedstat`), which is what one dedicated core would give on a loaded
+//! machine.
 
-use hexapod_core::{HexapodModel, Platform};
+use hexapod_core::{HexapodModel, JointTargets, Platform};
+use hexapod_sim::world::GRAVITY;
 use hexapod_sim::{Scene, SimConfig, SimPlatform};
 use std::time::Instant;
 
+/// CPU time of this thread (s), if the kernel reports it.
+fn thread_cpu_time() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: f64 = s.split_whitespace().next()?.parse().ok()?;
+    Some(ns * 1e-9)
+}
+
 fn main() -> Result<(), hexapod_sim::SimError> {
+    let mut args = std::env::args().skip(1);
+    let seconds: f64 = args.next().and_then(|a| a.parse().ok()).unwrap_or(2.0);
+    let mut config = SimConfig::default();
+    if let Some(p) = args.next().and_then(|a| a.parse().ok()) {
+        config.pgs_iterations = p;
+    }
     let model = HexapodModel::phantomx();
-    let config = SimConfig::default();
     let mut sim = SimPlatform::new(&model, &config, &Scene::flat())?;
-    let seconds = 2.0;
+    sim.write(&JointTargets {
+        position: model.neutral_joints().to_array(),
+        ..JointTargets::default()
+    })?;
     let control_dt = 0.02;
-    let start = Instant::now();
-    for _ in 0..(seconds / control_dt) as usize {
+    let (wall0, cpu0) = (Instant::now(), thread_cpu_time());
+    for _ in 0..(seconds / control_dt).round() as usize {
         let _ = sim.read()?;
         sim.advance(control_dt)?;
     }
-    let wall = start.elapsed().as_secs_f64();
-    let pose = sim.world().body_pose();
+    let wall = wall0.elapsed().as_secs_f64();
     println!(
-        "simulated {seconds} s at {} Hz physics in {wall:.3} s wall: real-time factor {:.1}x",
+        "{seconds} s simulated at {} Hz physics ({} PGS sweeps): wall {wall:.3} s, \
+         real-time factor {:.1}x",
         config.physics_rate,
+        config.pgs_iterations,
         seconds / wall
     );
-    println!(
-        "body height {:.4} m, roll {:.3e} rad, pitch {:.3e} rad",
-        pose.x_b[2],
-        pose.roll(),
-        pose.pitch()
-    );
-    let feet = sim.world().feet();
-    let fz: f64 = feet.0.iter().map(|f| f.force.z).sum();
-    println!(
-        "sum of foot forces z {:.3} N vs weight {:.3} N",
-        fz,
-        sim.world().total_mass() * 9.81
-    );
-    for (leg, f) in feet.iter() {
+    if let (Some(a), Some(b)) = (cpu0, thread_cpu_time()) {
         println!(
-            "{leg}: pos {:?} contact {} force {:?}",
-            f.position.as_slice(),
-            f.in_contact,
-            f.force.as_slice()
+            "thread CPU {:.3} s: one-core real-time factor {:.1}x",
+            b - a,
+            seconds / (b - a)
         );
     }
+    let pose = sim.world().body_pose();
+    let fz: f64 = sim.world().feet().0.iter().map(|f| f.force.z).sum();
+    println!(
+        "body height {:.4} m, roll {:.1e} rad, pitch {:.1e} rad; Σ foot Fz {:.2} N vs weight {:.2} N",
+        pose.x_b[2],
+        pose.roll(),
+        pose.pitch(),
+        fz,
+        sim.world().total_mass() * GRAVITY
+    );
     Ok(())
 }

@@ -51,6 +51,11 @@ fn neutral_stance_settles_level_at_the_expected_height() {
     // penetration.
     let expected = model.stance().body_height + config.geometry.foot_radius;
     let z = pose.x_b[2];
+    eprintln!(
+        "settled: z = {z:.5} m (nominal {expected:.3}), roll {:.2e}, pitch {:.2e} rad",
+        pose.roll(),
+        pose.pitch()
+    );
     assert!(
         z < expected && z > expected - 0.002,
         "body height {z} vs {expected}"
@@ -102,6 +107,7 @@ fn foot_forces_carry_the_weight() {
         }
     }
     let weight = sim.world().total_mass() * GRAVITY;
+    eprintln!("Σ Fz = {fz:.4} N, Σ |N| = {normal:.4} N, weight {weight:.4} N, net xy {fxy:?}");
     assert!(
         (fz - weight).abs() < 0.02 * weight,
         "Σ Fz = {fz} N vs weight {weight} N"
