@@ -1,4 +1,4 @@
-//! Construction of the rapier world: the robot as one multibody, the ground and obstacles.
+//! Construction of the rapier world: links, joints, colliders, the ground and obstacles.
 
 use super::convert::{pose_to_rapier, to_rapier};
 use crate::config::SimConfig;

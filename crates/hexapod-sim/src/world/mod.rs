@@ -1,4 +1,5 @@
-//! The rapier world: the robot as one reduced-coordinate multibody on the ground.
+//! The rapier world: the robot's body, six legs as reduced-coordinate multibodies hung on
+//! impulse coxa joints (see the crate docs for why), the ground and obstacles.
 //!
 //! [`SimWorld`] is pure physics: it takes one [`Drive`] per joint each step (an explicit
 //! joint torque plus an implicit joint damping, which is how the servo model acts) and
@@ -59,8 +60,9 @@ pub struct SimWorld {
 
 impl SimWorld {
     /// Builds the world: `model`'s body and 18 links (masses, CoMs, inertias of the model,
-    /// revolute joints with the model's limits) as one multibody, spawned per
-    /// `config.spawn` with the neutral joint angles, plus `scene`'s ground and obstacles.
+    /// revolute joints with the model's limits; each leg a multibody on an impulse coxa
+    /// joint), spawned per `config.spawn` with the neutral joint angles, plus `scene`'s
+    /// ground and obstacles.
     ///
     /// # Errors
     /// [`SimError::InvalidParameter`] if `config` or an obstacle does not validate.
