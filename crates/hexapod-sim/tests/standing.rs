@@ -150,3 +150,19 @@ fn feedback_is_what_the_servos_report() {
         assert!(femur > 0.03 && femur < 0.5, "{leg} femur torque {femur}");
     }
 }
+
+#[test]
+fn physics_rate_is_configurable() {
+    // The same stance at 2 kHz physics (servo loop still 1 kHz) settles to the same height.
+    let fast = SimConfig {
+        physics_rate: 2000.0,
+        ..SimConfig::default()
+    };
+    let (_, mut a) = standing(&fast, &Scene::flat());
+    let (_, mut b) = standing(&SimConfig::default(), &Scene::flat());
+    run(&mut a, 1.0);
+    run(&mut b, 1.0);
+    assert_eq!(a.world().steps(), 2000);
+    let (za, zb) = (a.world().body_pose().x_b[2], b.world().body_pose().x_b[2]);
+    assert!((za - zb).abs() < 5e-4, "2 kHz {za} vs 1 kHz {zb}");
+}
