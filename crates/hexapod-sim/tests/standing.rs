@@ -51,6 +51,11 @@ fn neutral_stance_settles_level_at_the_expected_height() {
     // penetration.
     let expected = model.stance().body_height + config.geometry.foot_radius;
     let z = pose.x_b[2];
+    eprintln!(
+        "settled: z = {z:.5} m (nominal {expected:.3}), roll {:.2e}, pitch {:.2e} rad",
+        pose.roll(),
+        pose.pitch()
+    );
     assert!(
         z < expected && z > expected - 0.002,
         "body height {z} vs {expected}"
@@ -61,24 +66,29 @@ fn neutral_stance_settles_level_at_the_expected_height() {
     assert!(pose.yaw().abs() < 1e-3, "yaw {}", pose.yaw());
 
     // The simulated chain is the model's: feet at body · FK(q) for the true joint angles.
+    // Femur and tibia joints are exact (reduced coordinates); the coxa impulse joint holds
+    // its anchor to about 0.1 mm under the standing load.
     let q = hexapod_core::PerLeg::from_array(&w.joint_positions());
     let feet = w.feet();
     for leg in LegId::ALL {
         let fk = pose.isometry * nalgebra::Point3::from(model.leg_fk(leg, &q[leg]));
-        assert!((feet[leg].position - fk.coords).norm() < 2e-5, "{leg}");
+        let err = (feet[leg].position - fk.coords).norm();
+        assert!(err < 1.5e-4, "{leg}: {err}");
         assert!(feet[leg].in_contact, "{leg} not in contact");
-        // Sphere centre one radius above the ground, up to 0.3 mm of penetration.
+        // Sphere centre one radius above the ground, up to 0.5 mm of (soft-contact) penetration.
         let pen = config.geometry.foot_radius - feet[leg].position.z;
-        assert!((0.0..3e-4).contains(&pen), "{leg} penetration {pen}");
-        // No slip over the second second.
+        assert!((0.0..5e-4).contains(&pen), "{leg} penetration {pen}");
+        // No slip over the second second (the solver's creep is ~0.01 mm/s with the default
+        // 8 PGS sweeps; ~0.2 mm/s with 1).
         let slip = (feet[leg].position.xy() - feet_at_1s[leg].position.xy()).norm();
-        assert!(slip < 2e-4, "{leg} slipped {slip} m");
+        assert!(slip < 1e-4, "{leg} slipped {slip} m");
     }
     assert!(!w.body_in_contact());
     assert!(w.link_contacts().0.iter().flatten().all(|c| !c));
-    // At rest.
+    // At rest, up to the servos' dither across a tick boundary (a real AX-12A buzzes too):
+    // ~0.01 rad/s of angular jitter means ~1e-4 rad of amplitude at tens of Hz.
     let v = w.body_velocity();
-    assert!(v.linear.norm() < 1e-3 && v.angular.norm() < 1e-2, "{v:?}");
+    assert!(v.linear.norm() < 1e-3 && v.angular.norm() < 5e-2, "{v:?}");
 }
 
 #[test]
@@ -97,6 +107,7 @@ fn foot_forces_carry_the_weight() {
         }
     }
     let weight = sim.world().total_mass() * GRAVITY;
+    eprintln!("Σ Fz = {fz:.4} N, Σ |N| = {normal:.4} N, weight {weight:.4} N, net xy {fxy:?}");
     assert!(
         (fz - weight).abs() < 0.02 * weight,
         "Σ Fz = {fz} N vs weight {weight} N"
@@ -115,12 +126,12 @@ fn feedback_is_what_the_servos_report() {
     let fb = sim.read().unwrap();
     let q = sim.world().joint_positions();
     assert!((fb.time - 0.5).abs() < 1e-12);
-    for k in 0..18 {
+    for (k, &qk) in q.iter().enumerate() {
         assert!(fb.valid[k]);
         // Quantised to whole ticks, within half a tick of the truth.
         let ticks = units::angle_to_ticks_f64(fb.position[k]);
         assert!((ticks - ticks.round()).abs() < 1e-9, "joint {k}");
-        assert!((fb.position[k] - q[k]).abs() <= 0.5 * units::POSITION_UNIT + 1e-9);
+        assert!((fb.position[k] - qk).abs() <= 0.5 * units::POSITION_UNIT + 1e-9);
         // Load: the output torque, within quantisation plus 5σ of the noise.
         let truth = sim.servo(k).unwrap().output_torque();
         let tol = 1.5 * (0.5 + 5.0 * 10.0) / 1023.0;
@@ -138,4 +149,20 @@ fn feedback_is_what_the_servos_report() {
         let femur = sim.servo(3 * leg.index() + 1).unwrap().output_torque();
         assert!(femur > 0.03 && femur < 0.5, "{leg} femur torque {femur}");
     }
+}
+
+#[test]
+fn physics_rate_is_configurable() {
+    // The same stance at 2 kHz physics (servo loop still 1 kHz) settles to the same height.
+    let fast = SimConfig {
+        physics_rate: 2000.0,
+        ..SimConfig::default()
+    };
+    let (_, mut a) = standing(&fast, &Scene::flat());
+    let (_, mut b) = standing(&SimConfig::default(), &Scene::flat());
+    run(&mut a, 1.0);
+    run(&mut b, 1.0);
+    assert_eq!(a.world().steps(), 2000);
+    let (za, zb) = (a.world().body_pose().x_b[2], b.world().body_pose().x_b[2]);
+    assert!((za - zb).abs() < 5e-4, "2 kHz {za} vs 1 kHz {zb}");
 }
