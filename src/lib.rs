@@ -8,5 +8,7 @@
 
 pub mod cli;
 pub mod recorder;
+pub mod runtime;
+pub mod scenario;
 
 pub use hexapod_core as core;

@@ -5,6 +5,8 @@
 pub mod common;
 mod error;
 pub mod kinematics;
+pub mod plot;
+pub mod sim;
 
 pub use error::CliError;
 
@@ -25,6 +27,8 @@ pub enum Command {
     /// Leg forward and inverse kinematics (paper eqs 2-7, 38-40).
     #[command(subcommand)]
     Kinematics(kinematics::KinematicsCommand),
+    /// Run a simulated scenario (TOML) end to end: metrics, MCAP log and plots.
+    Sim(sim::SimArgs),
 }
 
 /// Runs a parsed command line.
@@ -34,5 +38,6 @@ pub enum Command {
 pub fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Command::Kinematics(cmd) => kinematics::run(cmd),
+        Command::Sim(args) => sim::run(args),
     }
 }

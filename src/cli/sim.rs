@@ -1,0 +1,190 @@
+//! `hexapod sim <scenario>`: a simulated run, end to end, with metrics, an MCAP log and plots.
+
+use super::CliError;
+use crate::recorder::{ObstacleMarker, Recorder};
+use crate::runtime::{self, RunParts, TickView};
+use crate::scenario::{BuiltScenario, Scenario};
+use clap::Args;
+use hexapod_core::{Controller, ControllerConfig, Isometry3, Terrain, UnitQuaternion, Vector3};
+use hexapod_sim::SimPlatform;
+use serde_json::json;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// `sim` arguments.
+#[derive(Debug, Args)]
+pub struct SimArgs {
+    /// Scenario file, or the name of one in `scenarios/` (e.g. `flat_walk`).
+    pub scenario: String,
+    /// Print the metrics as JSON instead of a table.
+    #[arg(long)]
+    pub json: bool,
+    /// Directory for the artifacts (MCAP log, metrics.json, plots); default `out/<name>`.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// Resolves a scenario argument: an existing path, or `scenarios/<name>.toml`.
+pub fn scenario_path(arg: &str) -> PathBuf {
+    let p = PathBuf::from(arg);
+    if p.exists() {
+        return p;
+    }
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
+    for candidate in [root.join(arg), root.join(format!("{arg}.toml"))] {
+        if candidate.exists() {
+            return candidate;
+        }
+    }
+    p
+}
+
+fn scenario_error(e: impl std::fmt::Display) -> CliError {
+    CliError::new("scenario", e.to_string())
+}
+
+/// One simulated run of a built scenario, writing the log to `log` and observing each tick.
+///
+/// # Errors
+/// A simulator, controller or log failure.
+pub fn simulate(
+    built: &BuiltScenario,
+    log: &Path,
+    stop: &AtomicBool,
+    observe: impl FnMut(&TickView<'_>),
+) -> Result<runtime::RunOutcome<SimPlatform>, CliError> {
+    let s = &built.scenario;
+    let platform = SimPlatform::new(&built.model, &built.sim, &built.scene)
+        .map_err(|e| CliError::new("sim", e.to_string()))?;
+    let controller = Controller::new(ControllerConfig {
+        start: [built.sim.spawn.x, built.sim.spawn.y],
+        ..ControllerConfig::default()
+    })
+    .map_err(|e| CliError::new("controller", e.to_string()))?;
+    let metadata = BTreeMap::from([
+        ("scenario".to_owned(), s.name.clone()),
+        ("scenario_file".to_owned(), s.source.display().to_string()),
+        (
+            "scenario_toml".to_owned(),
+            std::fs::read_to_string(&s.source).unwrap_or_default(),
+        ),
+        ("seed".to_owned(), s.seed.to_string()),
+        ("gait".to_owned(), s.command.gait.name().to_owned()),
+        (
+            "hexapod_version".to_owned(),
+            env!("CARGO_PKG_VERSION").to_owned(),
+        ),
+    ]);
+    let mut recorder = Recorder::create(log, &built.model, &built.urdf, metadata)
+        .map_err(|e| CliError::new("log", e.to_string()))?;
+    let g = &s.ground;
+    recorder.record_terrain(&built.terrain as &dyn Terrain, g.min, g.max, 0.02);
+    recorder.set_obstacles(
+        built
+            .scene
+            .obstacles
+            .iter()
+            .map(|o| ObstacleMarker {
+                pose: Isometry3::from_parts(
+                    Vector3::from(o.center).into(),
+                    UnitQuaternion::from_axis_angle(&Vector3::z_axis(), o.yaw),
+                ),
+                size: Vector3::from(o.size),
+                hidden: o.hidden_from_controller,
+            })
+            .collect(),
+    );
+    runtime::run(
+        RunParts {
+            model: &built.model,
+            controller,
+            fit: built.fit.clone(),
+            believed: &built.believed,
+            walk: built.walk,
+            start: s.command.start,
+            stop: s.command.stop,
+            duration: s.duration,
+            control_rate: s.controller.control_rate,
+            platform,
+            recorder: Some(recorder),
+        },
+        stop,
+        observe,
+    )
+    .map_err(|e| CliError::new("run", e.to_string()))
+}
+
+/// Runs `hexapod sim`.
+///
+/// # Errors
+/// An unreadable or invalid scenario, or a failing run.
+pub fn run(args: SimArgs) -> Result<(), CliError> {
+    let path = scenario_path(&args.scenario);
+    let scenario = Scenario::load(&path).map_err(scenario_error)?;
+    let built = scenario.build().map_err(scenario_error)?;
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("out").join(&scenario.name));
+    std::fs::create_dir_all(&out)
+        .map_err(|e| CliError::new("io", format!("{}: {e}", out.display())))?;
+    let log = out.join(format!("{}.mcap", scenario.name));
+    let stop = Arc::new(AtomicBool::new(false));
+    {
+        let stop = Arc::clone(&stop);
+        // A second handler cannot be installed in one process; the first one stays in charge.
+        let _ = ctrlc::set_handler(move || stop.store(true, Ordering::Relaxed));
+    }
+    let bar = if args.quiet || args.json {
+        indicatif::ProgressBar::hidden()
+    } else {
+        let b = indicatif::ProgressBar::new((scenario.duration * 1000.0).round() as u64);
+        b.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{spinner} {msg} [{bar:40}] {pos}/{len} ms sim time ({elapsed}, eta {eta})",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        b.set_message(scenario.name.clone());
+        b
+    };
+    let mut series = super::plot::Series::default();
+    let outcome = simulate(&built, &log, &stop, |v| {
+        bar.set_position((v.time * 1000.0).round() as u64);
+        series.push(v);
+    })?;
+    bar.finish_and_clear();
+    let plot = out.join("body.svg");
+    series
+        .plot_body(&plot, &scenario.name)
+        .map_err(|e| CliError::new("plot", format!("{}: {e}", plot.display())))?;
+    let m = &outcome.metrics;
+    let report = json!({
+        "scenario": scenario.name,
+        "seed": scenario.seed,
+        "metrics": m,
+        "log": log.display().to_string(),
+        "plot": plot.display().to_string(),
+        "interrupted": outcome.interrupted,
+    });
+    std::fs::write(out.join("metrics.json"), format!("{report:#}\n"))?;
+    if args.json {
+        println!("{report}");
+    } else {
+        println!(
+            "scenario {} ({}), seed {}",
+            scenario.name, scenario.description, scenario.seed
+        );
+        print!("{}", m.table());
+        println!("log: {}\nplot: {}", log.display(), plot.display());
+        if outcome.interrupted {
+            println!("(interrupted)");
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,15 @@
+//! The run loop: one loop that joins a controller, a platform and a recorder, for every
+//! platform (the simulator, the emulated Dynamixel bus, a real robot).
+//!
+//! Each control tick: [`Platform::read`](hexapod_core::Platform::read) → terrain fit Q_ter
+//! (19)-(34) → [`Controller::tick`](hexapod_core::Controller::tick) → `write` → `advance`
+//! → metrics and log. The control rate is the loop's; the simulator integrates its physics
+//! at its own rate inside `advance`.
+
+mod metrics;
+mod run_loop;
+mod truth;
+
+pub use metrics::{Metrics, MetricsReport};
+pub use run_loop::{RunError, RunOutcome, RunParts, TickView, q_ter_for, run};
+pub use truth::{Observe, Truth};

@@ -1,0 +1,258 @@
+//! The one run loop.
+
+use super::{Metrics, MetricsReport, Observe};
+use crate::recorder::{Recorder, RecorderError, Snapshot};
+use hexapod_core::gait::{LegPhase, SwingPart};
+use hexapod_core::terrain_fit::{FitReport, TerrainFit, TrPose};
+use hexapod_core::{
+    Command, Controller, ControllerData, ControllerError, Feedback, HexapodModel, Isometry3, LegId,
+    Platform, Terrain, TickInput, Twist,
+};
+use std::fmt::Display;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+/// Why a run stopped with an error. The recorder, if any, has still been finished.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    /// The controller refused a tick or could not start.
+    #[error("controller at t = {time:.3} s: {source}")]
+    Controller {
+        /// Run time (s).
+        time: f64,
+        /// The controller's error.
+        #[source]
+        source: ControllerError,
+    },
+    /// The platform failed (simulation error, bus error).
+    #[error("platform at t = {time:.3} s: {message}")]
+    Platform {
+        /// Run time (s).
+        time: f64,
+        /// The platform's error.
+        message: String,
+    },
+    /// The log could not be written.
+    #[error(transparent)]
+    Recorder(#[from] RecorderError),
+}
+
+/// Everything a run joins.
+pub struct RunParts<'a, P> {
+    /// The robot.
+    pub model: &'a HexapodModel,
+    /// The controller.
+    pub controller: Controller,
+    /// The terrain fit providing Q_ter each tick (mode `off` gives the identity).
+    pub fit: TerrainFit,
+    /// What the controller believes the terrain is.
+    pub believed: &'a dyn Terrain,
+    /// The walking command.
+    pub walk: Command,
+    /// Standing time before walking (s).
+    pub start: f64,
+    /// Time at which the robot is told to stop (s), if any.
+    pub stop: Option<f64>,
+    /// Run length (s).
+    pub duration: f64,
+    /// Control rate (Hz).
+    pub control_rate: f64,
+    /// The platform.
+    pub platform: P,
+    /// The log, if one is written.
+    pub recorder: Option<Recorder>,
+}
+
+/// The result of a run.
+pub struct RunOutcome<P> {
+    /// The metrics (all zero but time and counts where the platform knows no truth).
+    pub metrics: MetricsReport,
+    /// The platform, for inspection after the run.
+    pub platform: P,
+    /// The controller's final data.
+    pub data: ControllerData,
+    /// The finished log.
+    pub log: Option<PathBuf>,
+    /// True if the run was stopped early by the stop flag (Ctrl-C).
+    pub interrupted: bool,
+    /// Control ticks run.
+    pub ticks: u64,
+}
+
+/// Q_ter for the gait frame `t_tr` (world): the fit of (19)-(34) with SP_z = `body_height`.
+///
+/// The fit measures δz from a gait frame at height SP_z over the world datum (eq 1); the
+/// controller's T_tr starts at h(SP) + SP_z, so δz is shifted by h(SP) = t_tr.z − SP_z to
+/// give the same body height above the terrain.
+pub fn q_ter_for(
+    fit: &mut TerrainFit,
+    terrain: &dyn Terrain,
+    t_tr: &Isometry3<f64>,
+    body_height: f64,
+) -> (Isometry3<f64>, FitReport) {
+    let (_, _, yaw) = t_tr.rotation.euler_angles();
+    let p = t_tr.translation.vector;
+    let tr = TrPose {
+        x: p.x,
+        y: p.y,
+        yaw,
+        height: body_height,
+    };
+    let report = fit.solve(terrain, &tr);
+    let mut pose = report.pose;
+    pose.dz -= p.z - body_height;
+    (pose.q_ter(), report)
+}
+
+fn leg_telemetry(data: &ControllerData) -> ([f64; 6], [bool; 6], [bool; 6]) {
+    let mut phase = [0.0; 6];
+    let mut swing = [false; 6];
+    let mut lowering = [false; 6];
+    for leg in LegId::ALL {
+        if let LegPhase::Swing(s) = data.leg_phase(leg) {
+            let i = leg.index();
+            phase[i] = s.progress();
+            swing[i] = true;
+            lowering[i] = s.part() == SwingPart::Lowering;
+        }
+    }
+    (phase, swing, lowering)
+}
+
+/// What the observer of a run sees after each tick.
+pub struct TickView<'a> {
+    /// Run time at the end of the tick (s).
+    pub time: f64,
+    /// The platform's truth, if it knows it.
+    pub truth: Option<&'a super::Truth>,
+    /// The feedback the tick consumed.
+    pub feedback: &'a Feedback,
+    /// The controller's data after the tick.
+    pub data: &'a ControllerData,
+}
+
+/// Runs `parts` for its duration (or until `stop` is raised), showing each tick to
+/// `observe` (progress bars, time series). The log is finished on every exit path.
+///
+/// # Errors
+/// [`RunError`] naming the failing part and the time.
+pub fn run<P>(
+    parts: RunParts<'_, P>,
+    stop: &AtomicBool,
+    mut observe: impl FnMut(&TickView<'_>),
+) -> Result<RunOutcome<P>, RunError>
+where
+    P: Platform + Observe,
+    P::Error: Display,
+{
+    let RunParts {
+        model,
+        controller,
+        mut fit,
+        believed,
+        walk,
+        start,
+        stop: stop_time,
+        duration,
+        control_rate,
+        mut platform,
+        mut recorder,
+    } = parts;
+    let dt = 1.0 / control_rate;
+    let stand = Command {
+        twist: Twist::default(),
+        ..walk
+    };
+    let mut data = controller
+        .init(model, &stand, believed)
+        .map_err(|source| RunError::Controller { time: 0.0, source })?;
+    let mut metrics = Metrics::default();
+    let ticks = (duration * control_rate).round() as u64;
+    let wall = Instant::now();
+    let mut interrupted = false;
+    let mut done = 0;
+    let platform_err = |time: f64, e: P::Error| RunError::Platform {
+        time,
+        message: e.to_string(),
+    };
+    let result: Result<(), RunError> = (|| {
+        for k in 0..ticks {
+            if stop.load(Ordering::Relaxed) {
+                interrupted = true;
+                break;
+            }
+            let time = k as f64 * dt;
+            let feedback: Feedback = platform.read().map_err(|e| platform_err(time, e))?;
+            let walking = time >= start && stop_time.is_none_or(|s| time < s);
+            let command = if walking { &walk } else { &stand };
+            let (q_ter, report) = q_ter_for(
+                &mut fit,
+                believed,
+                data.locomotion().t_tr(),
+                model.stance().body_height,
+            );
+            if !report.converged() {
+                metrics.fit_failed();
+            }
+            let targets = controller
+                .tick(
+                    model,
+                    &mut data,
+                    &TickInput {
+                        command,
+                        feedback: &feedback,
+                        q_ter: &q_ter,
+                        terrain: believed,
+                        dt,
+                    },
+                )
+                .map_err(|source| RunError::Controller { time, source })?;
+            platform
+                .write(&targets)
+                .map_err(|e| platform_err(time, e))?;
+            platform.advance(dt).map_err(|e| platform_err(time, e))?;
+            let truth = platform.truth();
+            if let Some(t) = &truth {
+                metrics.update(t, &data, dt);
+            }
+            if let Some(rec) = recorder.as_mut() {
+                let (phase, swing, lowering) = leg_telemetry(&data);
+                rec.record(&Snapshot {
+                    time: time + dt,
+                    body: truth.map_or(*data.locomotion().t_gb(), |t| t.body),
+                    commanded: targets.position,
+                    measured: feedback.position,
+                    velocity: feedback.velocity,
+                    sensed_torque: feedback.load,
+                    model_torque: None,
+                    phase,
+                    swing,
+                    lowering,
+                    contact: truth.map_or([false; 6], |t| t.contact),
+                });
+            }
+            done = k + 1;
+            observe(&TickView {
+                time: time + dt,
+                truth: truth.as_ref(),
+                feedback: &feedback,
+                data: &data,
+            });
+        }
+        Ok(())
+    })();
+    let log = match recorder {
+        Some(rec) => Some(rec.finish()?),
+        None => None,
+    };
+    result?;
+    Ok(RunOutcome {
+        metrics: metrics.report(wall.elapsed().as_secs_f64()),
+        platform,
+        data,
+        log,
+        interrupted,
+        ticks: done,
+    })
+}

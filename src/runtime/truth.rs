@@ -1,0 +1,40 @@
+//! What a platform can tell about the robot beyond the controller's feedback: ground truth
+//! in the simulator, nothing on hardware.
+
+use hexapod_core::{Isometry3, Vector3};
+use hexapod_sim::SimPlatform;
+
+/// The true state of the robot (world frame), for metrics and logs only.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Truth {
+    /// Pose of `base_link`.
+    pub body: Isometry3<f64>,
+    /// Foot positions (m).
+    pub feet: [Vector3<f64>; 6],
+    /// Whether each foot touches the ground or an obstacle.
+    pub contact: [bool; 6],
+    /// Whether the body itself touches the ground or an obstacle.
+    pub body_contact: bool,
+    /// Torque each servo applies (N·m), leg-major.
+    pub motor_torque: [f64; 18],
+}
+
+/// A platform that may know the truth.
+pub trait Observe {
+    /// The true state, if the platform knows it (the simulator does, hardware does not).
+    fn truth(&self) -> Option<Truth>;
+}
+
+impl Observe for SimPlatform {
+    fn truth(&self) -> Option<Truth> {
+        let w = self.world();
+        let feet = w.feet();
+        Some(Truth {
+            body: w.body_pose().isometry,
+            feet: feet.0.map(|f| f.position),
+            contact: feet.0.map(|f| f.in_contact),
+            body_contact: w.body_in_contact(),
+            motor_torque: self.motor_torques(),
+        })
+    }
+}

@@ -1,0 +1,190 @@
+//! Turning a [`Scenario`] into the parts of a run: the model, the physics scene, the
+//! controller's terrain belief, the terrain fit and the command.
+
+use super::{FitSolverSpec, Scenario, ScenarioError};
+use hexapod_core::terrain::{TerrainDesc, TerrainModel};
+use hexapod_core::terrain_fit::{FitMode, PaperParams, Solver, TerrainFit};
+use hexapod_core::{BodyPose, Command, HexapodModel, Terrain, Twist, Vector2};
+use hexapod_sim::{Ground, Obstacle, Rect, Scene, SimConfig};
+use std::path::Path;
+
+/// The built-in robot description, used when a scenario names none.
+pub const PHANTOMX_URDF: &str = include_str!("../../robots/phantomx_mk2.urdf");
+
+/// What the controller believes the ground is: a terrain, shifted by `offset`, with the
+/// obstacles it knows about on top (boxes hidden from the controller are left out).
+#[derive(Debug, Clone)]
+pub struct ControllerTerrain {
+    /// The believed terrain.
+    pub base: TerrainModel,
+    /// Height offset added to it (m).
+    pub offset: f64,
+    /// Obstacles the controller knows (world frame).
+    pub obstacles: Vec<Obstacle>,
+}
+
+impl ControllerTerrain {
+    /// The known obstacle whose top covers (x, y), highest first, if any.
+    fn top(&self, x: f64, y: f64) -> Option<f64> {
+        self.obstacles
+            .iter()
+            .filter(|o| {
+                let (s, c) = o.yaw.sin_cos();
+                let (dx, dy) = (x - o.center[0], y - o.center[1]);
+                let (u, v) = (c * dx + s * dy, -s * dx + c * dy);
+                u.abs() <= 0.5 * o.size[0] && v.abs() <= 0.5 * o.size[1]
+            })
+            .map(|o| o.center[2] + 0.5 * o.size[2])
+            .max_by(f64::total_cmp)
+    }
+}
+
+impl Terrain for ControllerTerrain {
+    fn height(&self, x: f64, y: f64) -> f64 {
+        let h = self.base.height(x, y) + self.offset;
+        match self.top(x, y) {
+            Some(t) if t > h => t,
+            _ => h,
+        }
+    }
+    fn gradient(&self, x: f64, y: f64) -> Vector2<f64> {
+        let h = self.base.height(x, y) + self.offset;
+        match self.top(x, y) {
+            Some(t) if t > h => Vector2::zeros(),
+            _ => self.base.gradient(x, y),
+        }
+    }
+}
+
+/// Everything a simulated run of a scenario needs.
+#[derive(Debug)]
+pub struct BuiltScenario {
+    /// The scenario.
+    pub scenario: Scenario,
+    /// The robot.
+    pub model: HexapodModel,
+    /// The robot description text (attached to the log).
+    pub urdf: String,
+    /// The real terrain.
+    pub terrain: TerrainModel,
+    /// The physics scene (ground and obstacles).
+    pub scene: Scene,
+    /// The simulator settings (the scenario's seed applied).
+    pub sim: SimConfig,
+    /// The controller's terrain belief.
+    pub believed: ControllerTerrain,
+    /// The terrain fit (Q_ter), mode and solver as configured.
+    pub fit: TerrainFit,
+    /// The walking command (active between `command.start` and `command.stop`).
+    pub walk: Command,
+}
+
+fn terrain_error(s: &Scenario, field: &'static str, e: impl std::fmt::Display) -> ScenarioError {
+    ScenarioError::Terrain {
+        path: s.source.clone(),
+        field,
+        message: e.to_string(),
+    }
+}
+
+fn build_terrain(
+    s: &Scenario,
+    field: &'static str,
+    desc: &TerrainDesc,
+    dir: &Path,
+) -> Result<TerrainModel, ScenarioError> {
+    desc.build_in(dir).map_err(|e| terrain_error(s, field, e))
+}
+
+impl Scenario {
+    /// Builds the run's parts: loads the URDF and heightmaps, samples the physics ground.
+    ///
+    /// # Errors
+    /// [`ScenarioError`] naming the field whose content is wrong.
+    pub fn build(&self) -> Result<BuiltScenario, ScenarioError> {
+        let dir = self.source.parent().unwrap_or(Path::new(".")).to_path_buf();
+        let (model, urdf) = match &self.urdf {
+            None => (HexapodModel::phantomx(), PHANTOMX_URDF.to_owned()),
+            Some(p) => {
+                let path = if p.is_absolute() {
+                    p.clone()
+                } else {
+                    dir.join(p)
+                };
+                let text = std::fs::read_to_string(&path).map_err(|e| ScenarioError::Invalid {
+                    path: self.source.clone(),
+                    field: "urdf".to_owned(),
+                    value: path.display().to_string(),
+                    reason: e.to_string(),
+                })?;
+                let model =
+                    HexapodModel::from_urdf_str(&text).map_err(|e| ScenarioError::Invalid {
+                        path: self.source.clone(),
+                        field: "urdf".to_owned(),
+                        value: path.display().to_string(),
+                        reason: e.to_string(),
+                    })?;
+                (model, text)
+            }
+        };
+        let terrain = build_terrain(self, "terrain", &self.terrain, &dir)?;
+        let ground = match &self.terrain {
+            TerrainDesc::Flat(f) => Ground::flat(f.height),
+            _ => {
+                let g = &self.ground;
+                let rect = Rect::new(g.min[0], g.min[1], g.max[0], g.max[1]);
+                Ground::from_terrain(&terrain, rect, g.resolution)
+                    .map_err(|e| terrain_error(self, "ground", e))?
+            }
+        };
+        let believed_base = match &self.controller.terrain {
+            Some(desc) => build_terrain(self, "controller.terrain", desc, &dir)?,
+            None => terrain.clone(),
+        };
+        let believed = ControllerTerrain {
+            base: believed_base,
+            offset: self.controller.terrain_offset,
+            obstacles: self
+                .obstacles
+                .iter()
+                .filter(|o| !o.hidden_from_controller)
+                .copied()
+                .collect(),
+        };
+        let solver = match self.controller.solver {
+            FitSolverSpec::Fast => Solver::default(),
+            FitSolverSpec::Paper => Solver::Paper(PaperParams::default()),
+        };
+        let mode: FitMode = self.controller.terrain_fit;
+        let fit =
+            TerrainFit::for_model(&model, mode, solver).map_err(|e| ScenarioError::Invalid {
+                path: self.source.clone(),
+                field: "controller.solver".to_owned(),
+                value: format!("{:?}", self.controller.solver),
+                reason: e.to_string(),
+            })?;
+        let mut sim = self.sim;
+        sim.seed = self.seed;
+        let c = &self.command;
+        let walk = Command {
+            twist: Twist::new(c.vx, c.vy, c.yaw_rate),
+            pose: BodyPose::default(),
+            gait: c.gait.gait(),
+            lift_height: c.lift_height,
+        };
+        Ok(BuiltScenario {
+            scenario: self.clone(),
+            model,
+            urdf,
+            terrain,
+            scene: Scene {
+                ground,
+                obstacles: self.obstacles.clone(),
+            },
+            sim,
+            believed,
+            fit,
+            walk,
+        })
+    }
+}

@@ -1,0 +1,118 @@
+//! Scenarios: TOML descriptions of a simulated run (robot, terrain, obstacles, command,
+//! controller options, simulator settings, seed), read with serde and `deny_unknown_fields`.
+//!
+//! ```toml
+//! name = "flat_walk"
+//! description = "Tripod walk on flat ground"
+//! duration = 10.0          # s
+//! seed = 1
+//!
+//! [command]
+//! gait = "tripod"          # ripple, ripple-smooth, amble, amble-smooth, tripod, wave
+//! vx = 0.05                # m/s, body frame
+//! vy = 0.0                 # m/s
+//! yaw_rate = 0.0           # rad/s
+//! lift_height = 0.03       # m
+//! start = 1.0              # s standing before walking
+//!
+//! [terrain]                # what the physics has (see hexapod_core::terrain::TerrainDesc)
+//! type = "flat"
+//!
+//! [controller]
+//! control_rate = 50.0      # Hz
+//! terrain_fit = "full"     # full (eq 19), height_only (eq 58) or off
+//! # terrain = { type = "flat" }   # what the controller believes, if not the real terrain
+//! # terrain_offset = 0.0          # m, added to the believed terrain (mismodelling)
+//!
+//! [[obstacles]]            # boxes in the physics; hidden ones are unknown to the controller
+//! center = [0.4, 0.0, 0.015]
+//! size = [0.1, 0.3, 0.03]
+//! hidden_from_controller = true
+//!
+//! [sim]                    # hexapod_sim::SimConfig (physics_rate, contact, servo, ...)
+//! physics_rate = 1000.0
+//! ```
+
+mod build;
+mod spec;
+
+pub use build::{BuiltScenario, ControllerTerrain};
+pub use spec::{CommandSpec, ControllerSpec, FitSolverSpec, GroundSpec, Scenario};
+
+use std::path::{Path, PathBuf};
+
+/// Why a scenario could not be loaded or built.
+#[derive(Debug, thiserror::Error)]
+pub enum ScenarioError {
+    /// The file could not be read.
+    #[error("scenario {path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The I/O error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The TOML is malformed or a field is missing, unknown or of the wrong type; the message
+    /// names the field and the line.
+    #[error("scenario {path}: {message}")]
+    Parse {
+        /// The file.
+        path: PathBuf,
+        /// The parser's message, with the field path and position.
+        message: String,
+    },
+    /// A value is out of its range.
+    #[error("scenario {path}: `{field}` = {value}: {reason}")]
+    Invalid {
+        /// The file.
+        path: PathBuf,
+        /// Dotted field path.
+        field: String,
+        /// The value.
+        value: String,
+        /// What is expected.
+        reason: String,
+    },
+    /// The terrain description could not be built.
+    #[error("scenario {path}: `{field}`: {message}")]
+    Terrain {
+        /// The file.
+        path: PathBuf,
+        /// Which terrain (`terrain` or `controller.terrain`).
+        field: &'static str,
+        /// What is wrong.
+        message: String,
+    },
+}
+
+impl Scenario {
+    /// Reads and validates a scenario file. Relative paths inside it (heightmaps) are
+    /// resolved against its directory.
+    ///
+    /// # Errors
+    /// [`ScenarioError`] naming the file and the field.
+    pub fn load(path: impl AsRef<Path>) -> Result<Scenario, ScenarioError> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Scenario::from_toml(&text, path)
+    }
+
+    /// Parses and validates scenario text; `path` names it in errors and anchors relative
+    /// paths.
+    ///
+    /// # Errors
+    /// [`ScenarioError::Parse`] or [`ScenarioError::Invalid`].
+    pub fn from_toml(text: &str, path: &Path) -> Result<Scenario, ScenarioError> {
+        let mut s: Scenario = toml::from_str(text).map_err(|e| ScenarioError::Parse {
+            path: path.to_path_buf(),
+            message: e.to_string().trim_end().to_owned(),
+        })?;
+        s.source = path.to_path_buf();
+        s.validate()?;
+        Ok(s)
+    }
+}

@@ -1,0 +1,281 @@
+//! The scenario file's fields.
+
+use super::ScenarioError;
+use hexapod_core::gait::GaitKind;
+use hexapod_core::terrain::{FlatDesc, TerrainDesc};
+use hexapod_core::terrain_fit::FitMode;
+use hexapod_sim::{Obstacle, SimConfig};
+use serde::Deserialize;
+use std::path::PathBuf;
+
+/// A simulated run.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Short name (used for artifact file names).
+    pub name: String,
+    /// One line on what it shows.
+    #[serde(default)]
+    pub description: String,
+    /// Simulated time (s).
+    pub duration: f64,
+    /// Seed of every random process (servo load noise, ...).
+    #[serde(default)]
+    pub seed: u64,
+    /// Robot description (path relative to the scenario, or absolute); built-in PhantomX
+    /// Mark II if absent.
+    #[serde(default)]
+    pub urdf: Option<PathBuf>,
+    /// The operator command.
+    pub command: CommandSpec,
+    /// The real terrain (physics).
+    #[serde(default = "flat")]
+    pub terrain: TerrainDesc,
+    /// Where the physics samples non-flat terrain into a heightfield.
+    #[serde(default)]
+    pub ground: GroundSpec,
+    /// Boxes in the physics.
+    #[serde(default)]
+    pub obstacles: Vec<Obstacle>,
+    /// Controller options.
+    #[serde(default)]
+    pub controller: ControllerSpec,
+    /// Simulator settings (physics rate, contacts, servo parameters, spawn).
+    #[serde(default)]
+    pub sim: SimConfig,
+    /// The file this was read from.
+    #[serde(skip)]
+    pub source: PathBuf,
+}
+
+fn flat() -> TerrainDesc {
+    TerrainDesc::Flat(FlatDesc::default())
+}
+
+/// The command of the run: walking after `start` seconds of standing.
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CommandSpec {
+    /// Gait.
+    #[serde(default = "tripod")]
+    pub gait: GaitKind,
+    /// Forward speed, body frame (m/s).
+    #[serde(default)]
+    pub vx: f64,
+    /// Leftward speed, body frame (m/s).
+    #[serde(default)]
+    pub vy: f64,
+    /// Yaw rate (rad/s).
+    #[serde(default)]
+    pub yaw_rate: f64,
+    /// Swing lift height (m).
+    #[serde(default = "lift")]
+    pub lift_height: f64,
+    /// Standing time before the walk command (s).
+    #[serde(default = "start")]
+    pub start: f64,
+    /// Time after which the robot is told to stop (s); walks to the end if absent.
+    #[serde(default)]
+    pub stop: Option<f64>,
+}
+
+fn tripod() -> GaitKind {
+    GaitKind::Tripod
+}
+fn lift() -> f64 {
+    0.03
+}
+fn start() -> f64 {
+    1.0
+}
+
+/// The rectangle (world x, y in m) and resolution (m) of the physics heightfield for
+/// non-flat terrain.
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GroundSpec {
+    /// Lower corner (m).
+    pub min: [f64; 2],
+    /// Upper corner (m).
+    pub max: [f64; 2],
+    /// Cell size (m).
+    pub resolution: f64,
+}
+
+impl Default for GroundSpec {
+    fn default() -> Self {
+        GroundSpec {
+            min: [-1.0, -1.0],
+            max: [3.0, 1.0],
+            resolution: 0.01,
+        }
+    }
+}
+
+/// Which terrain-fit solver the controller uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum FitSolverSpec {
+    /// Levenberg-Marquardt with the terrain gradient (the fast solver).
+    #[default]
+    Fast,
+    /// The paper's steepest descent (26)-(34).
+    Paper,
+}
+
+/// Controller options.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ControllerSpec {
+    /// Control rate (Hz).
+    #[serde(default = "rate")]
+    pub control_rate: f64,
+    /// Terrain compensation mode: `full` (19), `height_only` (58) or `off`.
+    #[serde(default = "full")]
+    pub terrain_fit: FitMode,
+    /// Terrain-fit solver.
+    #[serde(default)]
+    pub solver: FitSolverSpec,
+    /// What the controller believes the terrain is; the real terrain (plus the visible
+    /// obstacles) if absent.
+    #[serde(default)]
+    pub terrain: Option<TerrainDesc>,
+    /// Offset added to the believed terrain height (m): terrain mismodelling.
+    #[serde(default)]
+    pub terrain_offset: f64,
+}
+
+fn rate() -> f64 {
+    50.0
+}
+fn full() -> FitMode {
+    FitMode::Full
+}
+
+impl Default for ControllerSpec {
+    fn default() -> Self {
+        ControllerSpec {
+            control_rate: rate(),
+            terrain_fit: full(),
+            solver: FitSolverSpec::default(),
+            terrain: None,
+            terrain_offset: 0.0,
+        }
+    }
+}
+
+impl Scenario {
+    fn invalid(&self, field: &str, value: f64, reason: &str) -> ScenarioError {
+        ScenarioError::Invalid {
+            path: self.source.clone(),
+            field: field.to_owned(),
+            value: value.to_string(),
+            reason: reason.to_owned(),
+        }
+    }
+
+    /// Checks ranges the types cannot express.
+    pub(super) fn validate(&self) -> Result<(), ScenarioError> {
+        let positive = |v: f64| v.is_finite() && v > 0.0;
+        let finite = |v: f64| v.is_finite();
+        let checks: [(&str, f64, bool, &str); 10] = [
+            (
+                "duration",
+                self.duration,
+                positive(self.duration),
+                "must be positive (s)",
+            ),
+            (
+                "command.vx",
+                self.command.vx,
+                finite(self.command.vx),
+                "must be finite (m/s)",
+            ),
+            (
+                "command.vy",
+                self.command.vy,
+                finite(self.command.vy),
+                "must be finite (m/s)",
+            ),
+            (
+                "command.yaw_rate",
+                self.command.yaw_rate,
+                finite(self.command.yaw_rate),
+                "must be finite (rad/s)",
+            ),
+            (
+                "command.lift_height",
+                self.command.lift_height,
+                positive(self.command.lift_height),
+                "must be positive (m)",
+            ),
+            (
+                "command.start",
+                self.command.start,
+                finite(self.command.start) && self.command.start >= 0.0,
+                "must be non-negative (s)",
+            ),
+            (
+                "controller.control_rate",
+                self.controller.control_rate,
+                (1.0..=1000.0).contains(&self.controller.control_rate),
+                "must be 1..=1000 Hz",
+            ),
+            (
+                "controller.terrain_offset",
+                self.controller.terrain_offset,
+                finite(self.controller.terrain_offset),
+                "must be finite (m)",
+            ),
+            (
+                "ground.resolution",
+                self.ground.resolution,
+                positive(self.ground.resolution),
+                "must be positive (m)",
+            ),
+            (
+                "ground.max",
+                self.ground.max[0].min(self.ground.max[1]),
+                self.ground.max[0] > self.ground.min[0] && self.ground.max[1] > self.ground.min[1],
+                "must exceed ground.min on both axes",
+            ),
+        ];
+        for (field, value, ok, reason) in checks {
+            if !ok {
+                return Err(self.invalid(field, value, reason));
+            }
+        }
+        if let Some(stop) = self.command.stop
+            && !(stop.is_finite() && stop >= self.command.start)
+        {
+            return Err(self.invalid(
+                "command.stop",
+                stop,
+                "must be at or after command.start (s)",
+            ));
+        }
+        let rate_ratio = self.sim.physics_rate / self.controller.control_rate;
+        if (rate_ratio - rate_ratio.round()).abs() > 1e-9 || rate_ratio < 1.0 {
+            return Err(self.invalid(
+                "controller.control_rate",
+                self.controller.control_rate,
+                "must divide sim.physics_rate",
+            ));
+        }
+        for (k, o) in self.obstacles.iter().enumerate() {
+            o.validate().map_err(|e| ScenarioError::Invalid {
+                path: self.source.clone(),
+                field: format!("obstacles[{k}]"),
+                value: format!("{o:?}"),
+                reason: e.to_string(),
+            })?;
+        }
+        self.sim.validate().map_err(|e| ScenarioError::Invalid {
+            path: self.source.clone(),
+            field: "sim".to_owned(),
+            value: String::new(),
+            reason: e.to_string(),
+        })?;
+        Ok(())
+    }
+}
