@@ -1,0 +1,334 @@
+//! A virtual AX-12A bus: emulated servos answering real Protocol 1.0 packets on a
+//! pseudo-terminal (`serialport::TTYPort::pair()`), with modelled bus time.
+//!
+//! The servos answer as AX-12A servos do (dynamixel-ax12a.md §3-§5): PING always (also the
+//! PING + READ(0, 2) of the model number that DynamixelSDK sends), READ, WRITE, REG_WRITE,
+//! ACTION, RESET (ID back to 1) and SYNC_WRITE; no reply to broadcast; replies limited by each
+//! servo's Status Return Level; refusals (range, instruction, checksum) and alarms in the
+//! error byte; a servo whose Baud Rate register does not match the line within 3 % ignores
+//! the line. Two servos answering at once collide: the emulator sends the bitwise AND of
+//! their packets [assumption: a wired-AND of the bus line], which the host sees as a corrupted
+//! reply.
+//!
+//! A pty has no wire timing, so the emulator models it (§10, §15.4): a request occupies the
+//! bus for its wire time (10 bits per byte at the line baud), the servo answers after
+//! [`EmulatorOptions::firmware_latency`] plus its Return Delay Time, and the reply is released
+//! only once its own wire time has passed.
+
+mod servo;
+
+pub use servo::{EmulatedServo, Reply, SUPPLY_VOLTAGE_RAW, TEMPERATURE, TIME_CONSTANT};
+
+use crate::ax12;
+use crate::bus::wire_time;
+use crate::protocol1::{self, BROADCAST_ID, ChecksumError, Decoder, Frame};
+use serialport::TTYPort;
+use std::io::{self, Read, Write};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex, MutexGuard};
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
+
+pub use crate::config::PHANTOMX_IDS;
+
+/// Emulator settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EmulatorOptions {
+    /// The line rate (bps) whose wire time is modelled.
+    pub baud: u32,
+    /// Firmware reply latency before the Return Delay Time: 22 µs for READ [X1, §5.4].
+    pub firmware_latency: Duration,
+    /// Whether replies are held back for the modelled bus time (off: answer at once).
+    pub model_bus_time: bool,
+}
+
+impl Default for EmulatorOptions {
+    fn default() -> Self {
+        EmulatorOptions {
+            baud: 1_000_000,
+            firmware_latency: Duration::from_micros(22),
+            model_bus_time: true,
+        }
+    }
+}
+
+/// Counters of the emulated bus.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct EmulatorStats {
+    /// Instruction bytes received.
+    pub rx_bytes: u64,
+    /// Status bytes sent.
+    pub tx_bytes: u64,
+    /// Instruction packets decoded.
+    pub instructions: u64,
+    /// Replies that collided.
+    pub collisions: u64,
+    /// Modelled wire time of all bytes in both directions.
+    pub wire_time: Duration,
+    /// Modelled servo reply latency (firmware + Return Delay Time) of all replies.
+    pub reply_latency: Duration,
+}
+
+/// The emulated servos and the bus model, without I/O (drive it with [`Emulator::handle`]
+/// or run it on a pty with [`EmulatorHandle::spawn`]).
+#[derive(Debug)]
+pub struct Emulator {
+    servos: Vec<EmulatedServo>,
+    options: EmulatorOptions,
+    stats: EmulatorStats,
+    last_step: Instant,
+}
+
+impl Emulator {
+    /// A bus with `servos`.
+    pub fn new(servos: Vec<EmulatedServo>, options: EmulatorOptions) -> Self {
+        Emulator {
+            servos,
+            options,
+            stats: EmulatorStats::default(),
+            last_step: Instant::now(),
+        }
+    }
+
+    /// The 18 servos of a stock PhantomX ([`PHANTOMX_IDS`]), each at tick 512, torque off.
+    pub fn phantomx(options: EmulatorOptions) -> Self {
+        Emulator::new(
+            PHANTOMX_IDS
+                .iter()
+                .map(|&id| EmulatedServo::new(id, ax12::CENTRE_TICKS))
+                .collect(),
+            options,
+        )
+    }
+
+    /// The options.
+    pub fn options(&self) -> &EmulatorOptions {
+        &self.options
+    }
+
+    /// The counters.
+    pub fn stats(&self) -> EmulatorStats {
+        self.stats
+    }
+
+    /// The first servo with ID `id`.
+    pub fn servo(&self, id: u8) -> Option<&EmulatedServo> {
+        self.servos.iter().find(|s| s.id() == id)
+    }
+
+    /// The first servo with ID `id`, mutably.
+    pub fn servo_mut(&mut self, id: u8) -> Option<&mut EmulatedServo> {
+        self.servos.iter_mut().find(|s| s.id() == id)
+    }
+
+    /// All servos.
+    pub fn servos(&self) -> &[EmulatedServo] {
+        &self.servos
+    }
+
+    /// Unplugs the first servo with ID `id` (a lost servo).
+    pub fn remove_servo(&mut self, id: u8) -> Option<EmulatedServo> {
+        let k = self.servos.iter().position(|s| s.id() == id)?;
+        Some(self.servos.remove(k))
+    }
+
+    /// Plugs in a servo.
+    pub fn add_servo(&mut self, servo: EmulatedServo) {
+        self.servos.push(servo);
+    }
+
+    /// Advances every servo's dynamics to `now`.
+    pub fn advance_to(&mut self, now: Instant) {
+        let dt = now.saturating_duration_since(self.last_step).as_secs_f64();
+        self.last_step = self.last_step.max(now);
+        for s in &mut self.servos {
+            s.step(dt);
+        }
+    }
+
+    fn on_line(&self, servo: &EmulatedServo) -> bool {
+        let rate = ax12::baud_of_register(servo.get(&ax12::BAUD_RATE) as u8);
+        let line = f64::from(self.options.baud);
+        (rate - line).abs() / line <= 0.03
+    }
+
+    /// Executes one decoded instruction frame (or a corrupted one) on every addressed
+    /// servo. Returns the bytes to send back (colliding replies already combined) and the
+    /// replying servo's Return Delay Time (raw).
+    pub fn handle(&mut self, frame: Result<&Frame, &ChecksumError>) -> Option<(Vec<u8>, u8)> {
+        let on_line: Vec<bool> = self.servos.iter().map(|s| self.on_line(s)).collect();
+        let mut replies: Vec<(Vec<u8>, u8)> = Vec::new();
+        for (servo, on) in self.servos.iter_mut().zip(on_line) {
+            if !on {
+                continue;
+            }
+            let reply = match frame {
+                Ok(f) if f.id() == servo.id() || f.id() == BROADCAST_ID => servo.execute(f),
+                Err(c) if c.id == servo.id() => servo.checksum_refusal(),
+                _ => None,
+            };
+            if let Some(r) = reply {
+                let p = protocol1::encode_status(r.id, r.error, &r.data)
+                    .expect("a servo's status packet is at most 56 bytes");
+                replies.push((
+                    p.as_bytes().to_vec(),
+                    servo.get(&ax12::RETURN_DELAY_TIME) as u8,
+                ));
+            }
+        }
+        if let Ok(f) = frame {
+            self.stats.instructions += 1;
+            self.stats.rx_bytes += f.wire_len() as u64;
+        }
+        let mut it = replies.into_iter();
+        let mut out = it.next()?;
+        for (bytes, _) in it {
+            self.stats.collisions += 1;
+            if bytes.len() > out.0.len() {
+                out.0.resize(bytes.len(), 0xFF);
+            }
+            for (o, b) in out.0.iter_mut().zip(bytes) {
+                *o &= b;
+            }
+        }
+        self.stats.tx_bytes += out.0.len() as u64;
+        Some(out)
+    }
+}
+
+/// A running emulator on a pseudo-terminal. Clients open [`EmulatorHandle::port_name`] as an
+/// ordinary serial port. Dropping the handle stops the emulator thread.
+pub struct EmulatorHandle {
+    shared: Arc<Mutex<Emulator>>,
+    stop: Arc<AtomicBool>,
+    thread: Option<JoinHandle<()>>,
+    port_name: String,
+    // Kept open so the master side never sees a hang-up between clients.
+    _slave: TTYPort,
+}
+
+impl EmulatorHandle {
+    /// Starts `emulator` on a new pty pair.
+    ///
+    /// # Errors
+    /// The pty cannot be created.
+    pub fn spawn(emulator: Emulator) -> io::Result<Self> {
+        let (mut master, slave) = TTYPort::pair().map_err(io::Error::from)?;
+        let port_name = serialport::SerialPort::name(&slave)
+            .ok_or_else(|| io::Error::other("pty slave has no path"))?;
+        serialport::SerialPort::set_timeout(&mut master, Duration::from_millis(2))
+            .map_err(io::Error::from)?;
+        let shared = Arc::new(Mutex::new(emulator));
+        let stop = Arc::new(AtomicBool::new(false));
+        let thread = {
+            let (shared, stop) = (Arc::clone(&shared), Arc::clone(&stop));
+            std::thread::Builder::new()
+                .name("ax12-emulator".into())
+                .spawn(move || serve(master, &shared, &stop))?
+        };
+        Ok(EmulatorHandle {
+            shared,
+            stop,
+            thread: Some(thread),
+            port_name,
+            _slave: slave,
+        })
+    }
+
+    /// The pty path a client opens (e.g. `/dev/pts/7`).
+    pub fn port_name(&self) -> &str {
+        &self.port_name
+    }
+
+    /// Locks the emulator (to inspect or change servos). Keep the lock short: the bus
+    /// thread waits for it.
+    pub fn lock(&self) -> MutexGuard<'_, Emulator> {
+        self.shared.lock().unwrap_or_else(|p| p.into_inner())
+    }
+
+    /// The counters.
+    pub fn stats(&self) -> EmulatorStats {
+        self.lock().stats()
+    }
+}
+
+impl Drop for EmulatorHandle {
+    fn drop(&mut self) {
+        self.stop.store(true, Ordering::Relaxed);
+        if let Some(t) = self.thread.take() {
+            let _ = t.join();
+        }
+    }
+}
+
+fn serve(mut master: TTYPort, shared: &Mutex<Emulator>, stop: &AtomicBool) {
+    let mut decoder = Decoder::instruction();
+    let mut bus_free = Instant::now();
+    let mut buf = [0u8; 256];
+    while !stop.load(Ordering::Relaxed) {
+        let n = match master.read(&mut buf) {
+            Ok(n) => n,
+            Err(e) if e.kind() == io::ErrorKind::TimedOut => 0,
+            Err(_) => {
+                // No client has the slave open (EIO); wait for one.
+                std::thread::sleep(Duration::from_millis(2));
+                0
+            }
+        };
+        let arrival = Instant::now();
+        if n == 0 {
+            lock(shared).advance_to(arrival);
+            continue;
+        }
+        for &b in &buf[..n] {
+            decoder.push(b);
+            while let Some(r) = decoder.poll() {
+                let start = arrival.max(bus_free);
+                let (reply, options, request_len) = {
+                    let mut emu = lock(shared);
+                    emu.advance_to(Instant::now());
+                    let len = match &r {
+                        Ok(f) => f.wire_len(),
+                        Err(_) => protocol1::PACKET_OVERHEAD,
+                    };
+                    let reply = emu.handle(r.as_ref());
+                    let opt = emu.options;
+                    let wire = wire_time(len, opt.baud)
+                        + reply
+                            .as_ref()
+                            .map_or(Duration::ZERO, |(b, _)| wire_time(b.len(), opt.baud));
+                    emu.stats.wire_time += wire;
+                    if let Some((_, rdt)) = &reply {
+                        emu.stats.reply_latency += opt.firmware_latency
+                            + Duration::from_secs_f64(ax12::return_delay(*rdt));
+                    }
+                    (reply, opt, len)
+                };
+                let request_end = start + wire_time(request_len, options.baud);
+                bus_free = request_end;
+                if let Some((bytes, rdt)) = reply {
+                    let release = request_end
+                        + options.firmware_latency
+                        + Duration::from_secs_f64(ax12::return_delay(rdt))
+                        + wire_time(bytes.len(), options.baud);
+                    if options.model_bus_time {
+                        sleep_until(release);
+                    }
+                    bus_free = release;
+                    let _ = master.write_all(&bytes);
+                }
+            }
+        }
+    }
+}
+
+fn lock(shared: &Mutex<Emulator>) -> MutexGuard<'_, Emulator> {
+    shared.lock().unwrap_or_else(|p| p.into_inner())
+}
+
+fn sleep_until(t: Instant) {
+    let now = Instant::now();
+    if t > now {
+        std::thread::sleep(t - now);
+    }
+}

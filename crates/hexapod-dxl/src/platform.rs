@@ -1,0 +1,453 @@
+//! [`DxlPlatform`]: the `hexapod_core::Platform` of a PhantomX on an AX-12A bus (or its
+//! emulator).
+//!
+//! One control tick on the wire (dynamixel-ax12a.md §10): [`Platform::write`] sends one
+//! SYNC_WRITE of goal position + moving speed (address 30, 4 bytes per servo: 8 + 18·5 = 98
+//! bytes) and [`Platform::read`] one READ of addresses 36-41 per servo (8 + 12 bytes each):
+//! 458 bytes, 4.58 ms of wire time at 1 Mbps. Torque Enable is written only when a joint's
+//! `enabled` flag changes.
+//!
+//! Model joint angles map to servo angles through the configuration's offsets and directions
+//! ([`crate::config::JointConfig`]); every tick-to-radian conversion is in [`crate::ax12`].
+
+use crate::ax12::{self, RawFeedback, UnitError};
+use crate::bus::{Bus, BusError};
+use crate::config::{RobotConfig, joint_name};
+use crate::protocol1::ErrorBits;
+use hexapod_core::{Feedback, JointTargets, Platform};
+use std::time::{Duration, Instant};
+
+/// A platform failure.
+#[derive(Debug, thiserror::Error)]
+pub enum PlatformError {
+    /// The bus failed in a way that is not a single lost servo (port error, refusal of a
+    /// broadcast, ...).
+    #[error(transparent)]
+    Bus(#[from] BusError),
+    /// A joint target has no servo representation.
+    #[error("joint {joint}: {source}")]
+    Target {
+        /// The joint (`lf.coxa`, ...).
+        joint: String,
+        /// Why.
+        source: UnitError,
+    },
+    /// Servos that must answer did not.
+    #[error("servos not answering: {}", joints.join(", "))]
+    MissingServos {
+        /// The joints whose servos did not answer.
+        joints: Vec<String>,
+    },
+    /// An invalid argument (duration, rate, time step).
+    #[error("{name} = {value} is invalid: {expected}")]
+    Argument {
+        /// The argument.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// What is allowed.
+        expected: &'static str,
+    },
+}
+
+/// Why a joint's reading is missing from a tick.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum JointFault {
+    /// No reply.
+    Timeout,
+    /// Only corrupted replies (e.g. two servos with the same ID).
+    Checksum,
+    /// A reply from another ID.
+    WrongId {
+        /// The ID that answered.
+        received: u8,
+    },
+    /// A reply of the wrong length.
+    ReplyLength,
+    /// The servo refused the READ.
+    Refused(ErrorBits),
+}
+
+/// A target moved into the joint limits.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Clamp {
+    /// 18-vector index of the joint.
+    pub joint: usize,
+    /// Requested angle (rad).
+    pub requested: f64,
+    /// Angle sent (rad).
+    pub applied: f64,
+}
+
+/// A servo that came back with the factory ID 1 (phantomx.md §6; Phoenix
+/// `OPT_CHECK_SERVO_RESET`).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ResetServo {
+    /// Joints whose configured servo no longer answers (one of them was reset).
+    pub lost: Vec<String>,
+    /// True if ID 1 is also a configured servo and the two now collide.
+    pub collision: bool,
+}
+
+/// The outcome of [`DxlPlatform::safe_stop`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct StopReport {
+    /// Joints whose Torque Enable read back 0.
+    pub torque_off: usize,
+    /// Joints whose torque state could not be confirmed.
+    pub unconfirmed: Vec<String>,
+}
+
+/// The PhantomX on a Dynamixel bus.
+pub struct DxlPlatform {
+    bus: Bus,
+    config: RobotConfig,
+    start: Instant,
+    deadline: Option<Instant>,
+    torque: [Option<bool>; 18],
+    last_goal: Option<[f64; 18]>,
+    alarms: [ErrorBits; 18],
+    faults: [Option<JointFault>; 18],
+    clamps: Vec<Clamp>,
+    goals: [(u8, [u8; 4]); 18],
+    flags: [(u8, [u8; 1]); 18],
+    overruns: u64,
+}
+
+impl DxlPlatform {
+    /// A platform on `bus` with `config`. Nothing is sent until the first read or write.
+    pub fn new(bus: Bus, config: RobotConfig) -> Self {
+        DxlPlatform {
+            bus,
+            config,
+            start: Instant::now(),
+            deadline: None,
+            torque: [None; 18],
+            last_goal: None,
+            alarms: [ErrorBits(0); 18],
+            faults: [None; 18],
+            clamps: Vec::with_capacity(18),
+            goals: [(0, [0; 4]); 18],
+            flags: [(0, [0]); 18],
+            overruns: 0,
+        }
+    }
+
+    /// Opens the configured port.
+    ///
+    /// # Errors
+    /// The port cannot be opened.
+    pub fn open(config: RobotConfig) -> Result<Self, PlatformError> {
+        let bus = Bus::open(&config.port, config.bus_options())?;
+        Ok(DxlPlatform::new(bus, config))
+    }
+
+    /// The bus (for counters or direct access).
+    pub fn bus(&mut self) -> &mut Bus {
+        &mut self.bus
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &RobotConfig {
+        &self.config
+    }
+
+    /// Alarm bits (overload, overheating, voltage, angle limit) of each joint's last reply.
+    pub fn alarms(&self) -> &[ErrorBits; 18] {
+        &self.alarms
+    }
+
+    /// Why each joint's last reading failed, if it did.
+    pub fn faults(&self) -> &[Option<JointFault>; 18] {
+        &self.faults
+    }
+
+    /// Targets clamped into the joint limits by the last [`Platform::write`].
+    pub fn clamps(&self) -> &[Clamp] {
+        &self.clamps
+    }
+
+    /// How many [`Platform::advance`] calls found their deadline already passed.
+    pub fn overruns(&self) -> u64 {
+        self.overruns
+    }
+
+    /// Checks for a servo that reset to the factory ID 1. If ID 1 is not configured (the
+    /// common LF coxa 1 → 19 change), an answer from ID 1 is the evidence; if it is, a
+    /// corrupted READ from ID 1 while another servo is lost is (two servos answering).
+    ///
+    /// # Errors
+    /// A port failure.
+    pub fn detect_reset_servo(&mut self) -> Result<Option<ResetServo>, PlatformError> {
+        let ids = self.config.ids();
+        let mut lost = Vec::new();
+        for (k, &id) in ids.iter().enumerate() {
+            match self.bus.ping(id) {
+                Ok(_) => {}
+                Err(e) if e.is_communication() => lost.push(joint_name(k)),
+                Err(e) => return Err(e.into()),
+            }
+        }
+        if !ids.contains(&1) {
+            return match self.bus.ping(1) {
+                Ok(_) => Ok(Some(ResetServo {
+                    lost,
+                    collision: false,
+                })),
+                Err(e) if e.is_communication() => Ok(None),
+                Err(e) => Err(e.into()),
+            };
+        }
+        if lost.is_empty() {
+            return Ok(None);
+        }
+        let mut b = [0u8; 2];
+        match self.bus.read(1, ax12::PRESENT_POSITION.address, &mut b) {
+            Err(
+                BusError::Checksum { .. } | BusError::WrongId { .. } | BusError::ReplyLength { .. },
+            ) => Ok(Some(ResetServo {
+                lost,
+                collision: true,
+            })),
+            Ok(_) | Err(BusError::Timeout { .. }) => Ok(None),
+            Err(e) => Err(e.into()),
+        }
+    }
+
+    /// Sets Torque Enable of the joints in `which` to `on` with one SYNC_WRITE.
+    fn write_torque(&mut self, which: &[bool; 18], on: bool) -> Result<(), PlatformError> {
+        let mut n = 0;
+        for (k, jc) in self.config.joints.iter().enumerate() {
+            if which[k] {
+                self.flags[n] = (jc.id, [u8::from(on)]);
+                n += 1;
+            }
+        }
+        if n > 0 {
+            self.bus
+                .sync_write(ax12::TORQUE_ENABLE.address, &self.flags[..n])?;
+            for (t, _) in self.torque.iter_mut().zip(which).filter(|(_, w)| **w) {
+                *t = Some(on);
+            }
+        }
+        Ok(())
+    }
+
+    /// Safe start: reads the present pose (every servo must answer), holds it with torque on,
+    /// then moves to `standing` (model joint angles, rad) along a smoothstep in `duration`
+    /// seconds at `rate` Hz. Returns the feedback at the end.
+    ///
+    /// # Errors
+    /// Missing servos, invalid duration or rate, or a bus failure.
+    pub fn safe_start(
+        &mut self,
+        standing: &[f64; 18],
+        duration: f64,
+        rate: f64,
+    ) -> Result<Feedback, PlatformError> {
+        let present = self.read()?;
+        let missing: Vec<String> = (0..18)
+            .filter(|&k| !present.valid[k])
+            .map(joint_name)
+            .collect();
+        if !missing.is_empty() {
+            return Err(PlatformError::MissingServos { joints: missing });
+        }
+        let from: [f64; 18] = core::array::from_fn(|k| {
+            let j = &self.config.joints[k];
+            present.position[k].clamp(j.min, j.max)
+        });
+        self.interpolate(&from, standing, duration, rate)?;
+        self.read()
+    }
+
+    /// Safe stop: moves from the last commanded pose (or the present one) to `sit` (model
+    /// joint angles, rad) in `duration` seconds at `rate` Hz, then switches every servo's
+    /// torque off and reads Torque Enable back.
+    ///
+    /// # Errors
+    /// Invalid duration or rate, or a bus failure other than a lost servo.
+    pub fn safe_stop(
+        &mut self,
+        sit: &[f64; 18],
+        duration: f64,
+        rate: f64,
+    ) -> Result<StopReport, PlatformError> {
+        let from = match self.last_goal {
+            Some(g) => g,
+            None => self.read()?.position,
+        };
+        self.interpolate(&from, sit, duration, rate)?;
+        self.write_torque(&[true; 18], false)?;
+        let mut report = StopReport {
+            torque_off: 0,
+            unconfirmed: Vec::new(),
+        };
+        for (k, jc) in self.config.joints.iter().enumerate() {
+            match self.bus.read_u8(jc.id, ax12::TORQUE_ENABLE.address) {
+                Ok(0) => report.torque_off += 1,
+                Ok(_) => report.unconfirmed.push(joint_name(k)),
+                Err(e) if e.is_communication() => report.unconfirmed.push(joint_name(k)),
+                Err(e) => return Err(e.into()),
+            }
+        }
+        Ok(report)
+    }
+
+    /// Commands `from` → `to` along the smoothstep s ↦ 3s² − 2s³ in ⌈duration·rate⌉ ticks,
+    /// each waypoint with the speed that reaches it in one tick.
+    fn interpolate(
+        &mut self,
+        from: &[f64; 18],
+        to: &[f64; 18],
+        duration: f64,
+        rate: f64,
+    ) -> Result<(), PlatformError> {
+        check_positive("duration", duration)?;
+        check_positive("rate", rate)?;
+        let steps = (duration * rate).ceil().max(1.0) as usize;
+        let dt = 1.0 / rate;
+        let mut targets = JointTargets {
+            position: *from,
+            ..JointTargets::default()
+        };
+        self.write(&targets)?;
+        let mut prev = *from;
+        let max_speed = 1023.0 * ax12::RAD_S_PER_SPEED_UNIT;
+        for i in 1..=steps {
+            let s = i as f64 / steps as f64;
+            let w = s * s * (3.0 - 2.0 * s);
+            for k in 0..18 {
+                let q = from[k] + (to[k] - from[k]) * w;
+                targets.position[k] = q;
+                // Never 0 (which means "maximum speed" on the AX).
+                targets.speed[k] = ((q - prev[k]).abs() / dt).clamp(0.02, max_speed);
+                prev[k] = q;
+            }
+            self.write(&targets)?;
+            self.advance(dt)?;
+        }
+        Ok(())
+    }
+}
+
+fn check_positive(name: &'static str, value: f64) -> Result<(), PlatformError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(PlatformError::Argument {
+            name,
+            value,
+            expected: "a finite number > 0",
+        })
+    }
+}
+
+impl Platform for DxlPlatform {
+    type Error = PlatformError;
+
+    /// One READ of addresses 36-41 per servo. A servo that does not answer (or answers
+    /// corrupted, or refuses) is reported in `valid` and [`DxlPlatform::faults`]; only a port
+    /// failure is an error.
+    fn read(&mut self) -> Result<Feedback, PlatformError> {
+        let mut fb = Feedback::default();
+        let mut buf = [0u8; ax12::FEEDBACK_LEN as usize];
+        for (k, jc) in self.config.joints.iter().enumerate() {
+            match self.bus.read(jc.id, ax12::FEEDBACK_ADDRESS, &mut buf) {
+                Ok(alarms) => {
+                    let raw = RawFeedback::from_bytes(buf);
+                    fb.position[k] = jc.joint_angle(ax12::ticks_to_rad(raw.position));
+                    fb.velocity[k] = jc.direction * ax12::present_speed_to_rad_s(raw.speed);
+                    fb.load[k] = jc.direction * ax12::load_to_torque(raw.load);
+                    fb.valid[k] = true;
+                    self.alarms[k] = alarms;
+                    self.faults[k] = None;
+                }
+                Err(e) => {
+                    self.faults[k] = Some(match e {
+                        BusError::Timeout { .. } => JointFault::Timeout,
+                        BusError::Checksum { .. } => JointFault::Checksum,
+                        BusError::WrongId { received, .. } => JointFault::WrongId { received },
+                        BusError::ReplyLength { .. } => JointFault::ReplyLength,
+                        BusError::Status {
+                            refusals, alarms, ..
+                        } => {
+                            self.alarms[k] = alarms;
+                            JointFault::Refused(refusals)
+                        }
+                        other => return Err(other.into()),
+                    });
+                }
+            }
+        }
+        fb.time = self.start.elapsed().as_secs_f64();
+        Ok(fb)
+    }
+
+    /// Clamps each target into the joint limits (reported by [`DxlPlatform::clamps`]),
+    /// switches torque where `enabled` changed, and sends one SYNC_WRITE of goal position
+    /// and moving speed for the enabled joints. Nothing is sent if any target is invalid.
+    fn write(&mut self, targets: &JointTargets) -> Result<(), PlatformError> {
+        self.clamps.clear();
+        let mut n = 0;
+        let mut goal = [0.0; 18];
+        for (k, jc) in self.config.joints.iter().enumerate() {
+            let target = |source| PlatformError::Target {
+                joint: joint_name(k),
+                source,
+            };
+            let q = targets.position[k];
+            if !q.is_finite() {
+                return Err(target(UnitError::NotFinite {
+                    quantity: "joint angle (rad)",
+                    value: q,
+                }));
+            }
+            let applied = q.clamp(jc.min, jc.max);
+            if applied.to_bits() != q.to_bits() {
+                self.clamps.push(Clamp {
+                    joint: k,
+                    requested: q,
+                    applied,
+                });
+            }
+            goal[k] = applied;
+            let ticks = ax12::rad_to_ticks(jc.servo_angle(applied)).map_err(target)?;
+            let speed = ax12::rad_s_to_moving_speed(targets.speed[k]).map_err(target)?;
+            if targets.enabled[k] {
+                let (t, s) = (ticks.to_le_bytes(), speed.to_le_bytes());
+                self.goals[n] = (jc.id, [t[0], t[1], s[0], s[1]]);
+                n += 1;
+            }
+        }
+        let turn_off: [bool; 18] =
+            core::array::from_fn(|k| !targets.enabled[k] && self.torque[k] != Some(false));
+        let turn_on: [bool; 18] =
+            core::array::from_fn(|k| targets.enabled[k] && self.torque[k] != Some(true));
+        self.write_torque(&turn_off, false)?;
+        if n > 0 {
+            self.bus
+                .sync_write(ax12::GOAL_POSITION.address, &self.goals[..n])?;
+        }
+        self.write_torque(&turn_on, true)?;
+        self.last_goal = Some(goal);
+        Ok(())
+    }
+
+    /// Sleeps until the next tick deadline (`dt` after the previous one); a missed deadline
+    /// is counted ([`DxlPlatform::overruns`]) and the schedule restarts from now.
+    fn advance(&mut self, dt: f64) -> Result<(), PlatformError> {
+        check_positive("dt", dt)?;
+        let step = Duration::from_secs_f64(dt);
+        let now = Instant::now();
+        let deadline = self.deadline.map_or(now + step, |d| d + step);
+        if deadline > now {
+            std::thread::sleep(deadline - now);
+            self.deadline = Some(deadline);
+        } else {
+            self.overruns += 1;
+            self.deadline = Some(now);
+        }
+        Ok(())
+    }
+}
