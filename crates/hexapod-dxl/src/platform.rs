@@ -278,6 +278,8 @@ impl DxlPlatform {
             None => self.read()?.position,
         };
         self.interpolate(&from, sit, duration, rate)?;
+        // Let the servos catch up with the last waypoint before they go limp.
+        self.advance(SETTLE_TIME)?;
         self.write_torque(&[true; 18], false)?;
         let mut report = StopReport {
             torque_off: 0,
@@ -294,8 +296,9 @@ impl DxlPlatform {
         Ok(report)
     }
 
-    /// Commands `from` → `to` along the smoothstep s ↦ 3s² − 2s³ in ⌈duration·rate⌉ ticks,
-    /// each waypoint with the speed that reaches it in one tick.
+    /// Commands `from` → `to` along the smoothstep s ↦ 3s² − 2s³ in ⌈duration·rate⌉ ticks.
+    /// Each waypoint's moving speed is twice the speed that reaches it in one tick (so a
+    /// lagging servo catches up), at least [`MIN_WAYPOINT_SPEED`].
     fn interpolate(
         &mut self,
         from: &[f64; 18],
@@ -320,8 +323,9 @@ impl DxlPlatform {
             for k in 0..18 {
                 let q = from[k] + (to[k] - from[k]) * w;
                 targets.position[k] = q;
-                // Never 0 (which means "maximum speed" on the AX).
-                targets.speed[k] = ((q - prev[k]).abs() / dt).clamp(0.02, max_speed);
+                // Never 0, which means "maximum speed" on the AX.
+                targets.speed[k] =
+                    (2.0 * (q - prev[k]).abs() / dt).clamp(MIN_WAYPOINT_SPEED, max_speed);
                 prev[k] = q;
             }
             self.write(&targets)?;
@@ -330,6 +334,11 @@ impl DxlPlatform {
         Ok(())
     }
 }
+
+/// Lowest moving speed of an interpolation waypoint (rad/s).
+pub const MIN_WAYPOINT_SPEED: f64 = 0.3;
+/// Time the servos get to reach the sitting pose before torque goes off (s).
+pub const SETTLE_TIME: f64 = 0.25;
 
 fn check_positive(name: &'static str, value: f64) -> Result<(), PlatformError> {
     if value.is_finite() && value > 0.0 {
