@@ -2,7 +2,9 @@
 //! a `run` function. Output is JSON (one object, or one line per input line in batch mode);
 //! failures print a JSON error object on stdout, a plain message on stderr, and exit non-zero.
 
+pub mod calibrate;
 pub mod common;
+pub mod dxl;
 mod error;
 pub mod kinematics;
 
@@ -25,6 +27,11 @@ pub enum Command {
     /// Leg forward and inverse kinematics (paper eqs 2-7, 38-40).
     #[command(subcommand)]
     Kinematics(kinematics::KinematicsCommand),
+    /// Dynamixel AX-12A bus tools and the servo emulator.
+    #[command(subcommand)]
+    Dxl(dxl::DxlCommand),
+    /// NUKE-style calibration (limits, neutral pose, directions) writing a robot config.
+    Calibrate(calibrate::CalibrateArgs),
 }
 
 /// Runs a parsed command line.
@@ -34,5 +41,7 @@ pub enum Command {
 pub fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Command::Kinematics(cmd) => kinematics::run(cmd),
+        Command::Dxl(cmd) => dxl::run(cmd),
+        Command::Calibrate(args) => calibrate::run(args),
     }
 }

@@ -90,6 +90,13 @@ impl EmulatedServo {
         }
     }
 
+    /// Sets `reg` to `value` directly, as if programmed earlier (e.g. an EEPROM baud or
+    /// Return Delay Time); no range check.
+    pub fn configure(&mut self, reg: Register, value: u16) {
+        self.put(&reg, value);
+        self.refresh_present();
+    }
+
     fn put(&mut self, reg: &Register, value: u16) {
         let a = usize::from(reg.address);
         let b = value.to_le_bytes();
