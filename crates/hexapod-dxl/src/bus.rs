@@ -506,24 +506,30 @@ impl Bus {
         }
     }
 
+    /// Updates the per-servo Return Delay Time and Status Return Level after a write that
+    /// covered address 5 or 16 (no allocation: this runs on every control tick).
     fn track_write(&mut self, id: u8, address: u8, data: &[u8]) {
-        let ids: Vec<u8> = if id == BROADCAST_ID {
-            (0..=MAX_ID).collect()
-        } else {
-            vec![id]
-        };
         let at = |reg: &ax12::Register| {
             usize::from(reg.address)
                 .checked_sub(usize::from(address))
                 .and_then(|k| data.get(k).copied())
         };
-        if let Some(raw) = at(&ax12::RETURN_DELAY_TIME) {
-            ids.iter().for_each(|&i| self.set_return_delay(i, raw));
+        let (rdt, srl) = (at(&ax12::RETURN_DELAY_TIME), at(&ax12::STATUS_RETURN_LEVEL));
+        if rdt.is_none() && srl.is_none() {
+            return;
         }
-        if let Some(raw) = at(&ax12::STATUS_RETURN_LEVEL) {
-            let level = StatusReturnLevel::from_raw(raw);
-            ids.iter()
-                .for_each(|&i| self.set_status_return_level(i, level));
+        let ids = if id == BROADCAST_ID {
+            0..=MAX_ID
+        } else {
+            id..=id
+        };
+        for i in ids {
+            if let Some(raw) = rdt {
+                self.set_return_delay(i, raw);
+            }
+            if let Some(raw) = srl {
+                self.set_status_return_level(i, StatusReturnLevel::from_raw(raw));
+            }
         }
     }
 

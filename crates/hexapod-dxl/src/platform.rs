@@ -355,11 +355,14 @@ fn check_positive(name: &'static str, value: f64) -> Result<(), PlatformError> {
 impl Platform for DxlPlatform {
     type Error = PlatformError;
 
-    /// One READ of addresses 36-41 per servo. A servo that does not answer (or answers
-    /// corrupted, or refuses) is reported in `valid` and [`DxlPlatform::faults`]; only a port
-    /// failure is an error.
+    /// One READ of addresses 36-41 per servo; `time` is when the reads began. A servo that
+    /// does not answer (or answers corrupted, or refuses) is reported in `valid` and
+    /// [`DxlPlatform::faults`]; only a port failure is an error.
     fn read(&mut self) -> Result<Feedback, PlatformError> {
-        let mut fb = Feedback::default();
+        let mut fb = Feedback {
+            time: self.start.elapsed().as_secs_f64(),
+            ..Feedback::default()
+        };
         let mut buf = [0u8; ax12::FEEDBACK_LEN as usize];
         for (k, jc) in self.config.joints.iter().enumerate() {
             match self.bus.read(jc.id, ax12::FEEDBACK_ADDRESS, &mut buf) {
@@ -389,7 +392,6 @@ impl Platform for DxlPlatform {
                 }
             }
         }
-        fb.time = self.start.elapsed().as_secs_f64();
         Ok(fb)
     }
 
