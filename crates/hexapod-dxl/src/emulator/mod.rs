@@ -69,14 +69,35 @@ pub struct EmulatorStats {
     pub reply_latency: Duration,
 }
 
+/// What moves the servos between packets: the built-in [`FirstOrder`] lag, or a simulator
+/// that integrates the robot and writes each servo's motion back
+/// ([`EmulatedServo::set_motion`], [`EmulatedServo::set_external_load`]).
+pub trait Plant: Send {
+    /// Advances `servos` by `dt` seconds (their goals, speeds and torque flags are in their
+    /// control tables).
+    fn step(&mut self, servos: &mut [EmulatedServo], dt: f64);
+}
+
+/// The built-in servo dynamics ([`EmulatedServo::step`]).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct FirstOrder;
+
+impl Plant for FirstOrder {
+    fn step(&mut self, servos: &mut [EmulatedServo], dt: f64) {
+        for s in servos {
+            s.step(dt);
+        }
+    }
+}
+
 /// The emulated servos and the bus model, without I/O (drive it with [`Emulator::handle`]
 /// or run it on a pty with [`EmulatorHandle::spawn`]).
-#[derive(Debug)]
 pub struct Emulator {
     servos: Vec<EmulatedServo>,
     options: EmulatorOptions,
     stats: EmulatorStats,
     last_step: Instant,
+    plant: Box<dyn Plant>,
 }
 
 impl Emulator {
@@ -87,7 +108,14 @@ impl Emulator {
             options,
             stats: EmulatorStats::default(),
             last_step: Instant::now(),
+            plant: Box::new(FirstOrder),
         }
+    }
+
+    /// Replaces the servo dynamics (e.g. by a simulator of the whole robot).
+    pub fn with_plant(mut self, plant: Box<dyn Plant>) -> Self {
+        self.plant = plant;
+        self
     }
 
     /// The 18 servos of a stock PhantomX ([`PHANTOMX_IDS`]), each at tick 512, torque off.
@@ -141,9 +169,7 @@ impl Emulator {
     pub fn advance_to(&mut self, now: Instant) {
         let dt = now.saturating_duration_since(self.last_step).as_secs_f64();
         self.last_step = self.last_step.max(now);
-        for s in &mut self.servos {
-            s.step(dt);
-        }
+        self.plant.step(&mut self.servos, dt);
     }
 
     fn on_line(&self, servo: &EmulatedServo) -> bool {
@@ -330,5 +356,59 @@ fn sleep_until(t: Instant) {
     let now = Instant::now();
     if t > now {
         std::thread::sleep(t - now);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::protocol1::{Decoder, Frame};
+
+    fn frame(p: protocol1::Packet) -> Frame {
+        let mut d = Decoder::instruction();
+        p.as_bytes().iter().for_each(|&b| d.push(b));
+        d.poll().unwrap().unwrap()
+    }
+
+    /// A plant that holds every servo at its goal and reports a fixed CW load.
+    struct AtGoal;
+    impl Plant for AtGoal {
+        fn step(&mut self, servos: &mut [EmulatedServo], _dt: f64) {
+            for s in servos {
+                s.set_motion(f64::from(s.goal()), 0.0);
+                s.set_external_load(Some(-0.5));
+            }
+        }
+    }
+
+    #[test]
+    fn an_external_plant_drives_the_servos() {
+        let mut emu = Emulator::new(vec![EmulatedServo::new(4, 512)], EmulatorOptions::default())
+            .with_plant(Box::new(AtGoal));
+        let goal = frame(protocol1::write(4, 30, &700u16.to_le_bytes()).unwrap());
+        assert!(emu.handle(Ok(&goal)).is_some());
+        emu.advance_to(Instant::now() + Duration::from_millis(1));
+        let read = frame(protocol1::read(4, 36, 6).unwrap());
+        let (bytes, _) = emu.handle(Ok(&read)).unwrap();
+        let raw = ax12::RawFeedback::from_bytes(bytes[5..11].try_into().unwrap());
+        assert_eq!(raw.position, 700);
+        assert_eq!(raw.load, 0x400 | 512, "-0.5 of 1023, CW");
+    }
+
+    #[test]
+    fn colliding_replies_are_combined_and_counted() {
+        let mut emu = Emulator::new(
+            vec![EmulatedServo::new(1, 512), EmulatedServo::new(1, 300)],
+            EmulatorOptions::default(),
+        );
+        let read = frame(protocol1::read(1, 36, 2).unwrap());
+        let (bytes, _) = emu.handle(Ok(&read)).unwrap();
+        let mut d = Decoder::status();
+        bytes.iter().for_each(|&b| d.push(b));
+        assert!(
+            d.poll().unwrap().is_err(),
+            "the combined packet fails its checksum"
+        );
+        assert_eq!(emu.stats().collisions, 1);
     }
 }

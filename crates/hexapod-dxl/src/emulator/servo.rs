@@ -42,6 +42,7 @@ pub struct EmulatedServo {
     registered: Option<(u8, Vec<u8>)>,
     injected: ErrorBits,
     locked: bool,
+    external_load: Option<f64>,
 }
 
 impl EmulatedServo {
@@ -54,6 +55,7 @@ impl EmulatedServo {
             registered: None,
             injected: ErrorBits(0),
             locked: false,
+            external_load: None,
         };
         s.factory_reset();
         s.table[usize::from(ax12::ID.address)] = id;
@@ -132,7 +134,27 @@ impl EmulatedServo {
         self.get(&ax12::TORQUE_ENABLE) != 0 && self.get(&ax12::TORQUE_LIMIT) != 0
     }
 
-    /// Advances the dynamics by `dt` seconds.
+    /// Goal Position (ticks) in force.
+    pub fn goal(&self) -> u16 {
+        self.get(&ax12::GOAL_POSITION)
+    }
+
+    /// Sets the motion computed by an external [`super::Plant`]: position (fractional ticks)
+    /// and velocity (ticks/s).
+    pub fn set_motion(&mut self, position: f64, velocity: f64) {
+        self.position = position.clamp(0.0, f64::from(ax12::MAX_TICKS));
+        self.velocity = velocity;
+        self.refresh_present();
+    }
+
+    /// Makes Present Load report `fraction` (−1..1 of the maximum torque, CCW positive)
+    /// instead of the compliance-slope estimate; `None` restores the estimate.
+    pub fn set_external_load(&mut self, fraction: Option<f64>) {
+        self.external_load = fraction.map(|f| f.clamp(-1.0, 1.0));
+        self.refresh_present();
+    }
+
+    /// Advances the built-in first-order dynamics by `dt` seconds.
     pub fn step(&mut self, dt: f64) {
         if dt <= 0.0 {
             return;
@@ -160,7 +182,9 @@ impl EmulatedServo {
             &ax12::PRESENT_SPEED,
             ax12::direction_from_signed(speed as i16),
         );
-        let load = if self.torque_on() {
+        let load = if let Some(f) = self.external_load {
+            f * 1023.0
+        } else if self.torque_on() {
             let e = f64::from(self.get(&ax12::GOAL_POSITION)) - self.position;
             let margin = f64::from(self.get(if e >= 0.0 {
                 &ax12::CCW_COMPLIANCE_MARGIN
