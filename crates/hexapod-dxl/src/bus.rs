@@ -269,6 +269,11 @@ impl Bus {
         &self.options
     }
 
+    /// Sets how many times a failed transaction is repeated.
+    pub fn set_retries(&mut self, retries: u8) {
+        self.options.retries = retries;
+    }
+
     /// The counters.
     pub fn stats(&self) -> BusStats {
         self.stats

@@ -357,15 +357,22 @@ impl Platform for DxlPlatform {
 
     /// One READ of addresses 36-41 per servo; `time` is when the reads began. A servo that
     /// does not answer (or answers corrupted, or refuses) is reported in `valid` and
-    /// [`DxlPlatform::faults`]; only a port failure is an error.
+    /// [`DxlPlatform::faults`]; only a port failure is an error. A servo that failed in the
+    /// previous tick is tried once, without retries, so a lost servo costs one timeout per
+    /// tick instead of `retries + 1`.
     fn read(&mut self) -> Result<Feedback, PlatformError> {
         let mut fb = Feedback {
             time: self.start.elapsed().as_secs_f64(),
             ..Feedback::default()
         };
         let mut buf = [0u8; ax12::FEEDBACK_LEN as usize];
+        let retries = self.bus.options().retries;
         for (k, jc) in self.config.joints.iter().enumerate() {
-            match self.bus.read(jc.id, ax12::FEEDBACK_ADDRESS, &mut buf) {
+            self.bus
+                .set_retries(if self.faults[k].is_some() { 0 } else { retries });
+            let reply = self.bus.read(jc.id, ax12::FEEDBACK_ADDRESS, &mut buf);
+            self.bus.set_retries(retries);
+            match reply {
                 Ok(alarms) => {
                     let raw = RawFeedback::from_bytes(buf);
                     fb.position[k] = jc.joint_angle(ax12::ticks_to_rad(raw.position));

@@ -449,7 +449,13 @@ fn lost_servos_alarms_and_reset_servo_detection() {
         .unwrap()
         .inject_alarm(ErrorBits(ErrorBits::OVERLOAD));
     let unplugged = h.lock().remove_servo(9).unwrap();
+    let s0 = p.bus().stats();
     let fb = p.read().unwrap();
+    // 17 READs + 3 attempts for the lost servo; in the next tick it is tried once.
+    assert_eq!(p.bus().stats().since(&s0).packets, 20);
+    let s1 = p.bus().stats();
+    assert!(!p.read().unwrap().valid[lr_femur]);
+    assert_eq!(p.bus().stats().since(&s1).packets, 18);
     assert_eq!(fb.valid.iter().filter(|v| !**v).count(), 1);
     assert!(!fb.valid[lr_femur]);
     assert_eq!(p.faults()[lr_femur], Some(JointFault::Timeout));
