@@ -243,6 +243,7 @@ fn options(p: &PortArgs) -> Result<BusOptions, CliError> {
         baud: p.baud,
         margin: Duration::from_secs_f64(p.margin_ms * 1e-3),
         retries: p.retries,
+        ..BusOptions::default()
     })
 }
 

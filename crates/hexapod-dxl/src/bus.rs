@@ -49,16 +49,21 @@ pub struct BusOptions {
     pub margin: Duration,
     /// How many times a failed transaction is repeated (0 = try once).
     pub retries: u8,
+    /// Silence after a write to the EEPROM area (addresses 0-23), per EEPROM byte written:
+    /// the servo does not answer for ~6 ± 1 ms per byte (§5.5).
+    pub eeprom_quiet_per_byte: Duration,
 }
 
 impl Default for BusOptions {
-    /// 1 Mbps (the AX-12A factory rate), 10 ms margin, 2 retries. With an FTDI adapter at
-    /// its default 16 ms latency timer the margin must be raised (or the timer lowered, §10.1).
+    /// 1 Mbps (the AX-12A factory rate), 10 ms margin, 2 retries, 7 ms of EEPROM silence
+    /// per byte. With an FTDI adapter at its default 16 ms latency timer the margin must be
+    /// raised (or the timer lowered, §10.1).
     fn default() -> Self {
         BusOptions {
             baud: 1_000_000,
             margin: Duration::from_millis(10),
             retries: 2,
+            eeprom_quiet_per_byte: Duration::from_millis(7),
         }
     }
 }
@@ -404,7 +409,17 @@ impl Bus {
             .map_err(|source| BusError::Encode { id, source })?;
         let alarms = self.transact(&p, self.write_expect(id), &mut [])?;
         self.track_write(id, address, data);
+        self.eeprom_quiet(address, data.len());
         Ok(alarms)
+    }
+
+    /// Waits out the servo's silence after a write that reached the EEPROM area.
+    fn eeprom_quiet(&self, address: u8, len: usize) {
+        let end = (usize::from(address) + len).min(usize::from(ax12::TORQUE_ENABLE.address));
+        let eeprom_bytes = end.saturating_sub(usize::from(address));
+        if eeprom_bytes > 0 {
+            std::thread::sleep(self.options.eeprom_quiet_per_byte * eeprom_bytes as u32);
+        }
     }
 
     /// WRITE a register of the control table, checking its write range first.
@@ -462,6 +477,9 @@ impl Bus {
         let alarms = self.transact(&p, self.write_expect(id), &mut [])?;
         self.set_status_return_level(1, StatusReturnLevel::All);
         self.set_return_delay(1, 250);
+        // The factory reset rewrites the EEPROM area [assumption: the same per-byte silence
+        // as a WRITE of it, §5.5].
+        self.eeprom_quiet(0, usize::from(ax12::TORQUE_ENABLE.address));
         Ok(alarms)
     }
 
@@ -482,6 +500,7 @@ impl Bus {
         for (id, data) in entries {
             self.track_write(*id, address, data);
         }
+        self.eeprom_quiet(address, L);
         Ok(())
     }
 

@@ -373,6 +373,7 @@ impl RobotConfig {
             baud: self.baud,
             margin: self.bus.timeout_margin,
             retries: self.bus.retries,
+            ..crate::BusOptions::default()
         }
     }
 }

@@ -34,6 +34,7 @@ fn options(baud: u32) -> BusOptions {
         baud,
         margin: MARGIN,
         retries: 2,
+        ..BusOptions::default()
     }
 }
 
