@@ -2,7 +2,9 @@
 //! a `run` function. Output is JSON (one object, or one line per input line in batch mode);
 //! failures print a JSON error object on stdout, a plain message on stderr, and exit non-zero.
 
+pub mod calibrate;
 pub mod common;
+pub mod dxl;
 mod error;
 pub mod kinematics;
 pub mod plot;
@@ -29,6 +31,11 @@ pub enum Command {
     Kinematics(kinematics::KinematicsCommand),
     /// Run a simulated scenario (TOML) end to end: metrics, MCAP log and plots.
     Sim(sim::SimArgs),
+    /// Dynamixel AX-12A bus tools and the servo emulator.
+    #[command(subcommand)]
+    Dxl(dxl::DxlCommand),
+    /// NUKE-style calibration (limits, neutral pose, directions) writing a robot config.
+    Calibrate(calibrate::CalibrateArgs),
 }
 
 /// Runs a parsed command line.
@@ -39,5 +46,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Command::Kinematics(cmd) => kinematics::run(cmd),
         Command::Sim(args) => sim::run(args),
+        Command::Dxl(cmd) => dxl::run(cmd),
+        Command::Calibrate(args) => calibrate::run(args),
     }
 }
