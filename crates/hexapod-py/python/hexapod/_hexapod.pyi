@@ -1,0 +1,134 @@
+# Stubs of the native module hexapod._hexapod (crates/hexapod-py/src/). Checked against the
+# built module by `python -m mypy.stubtest hexapod._hexapod` (scripts/py-test.sh).
+# One section per area, in the order of src/lib.rs; keep each in step with its Rust file.
+
+from os import PathLike
+from typing import Final, Literal, final
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: Final[str]
+
+_Array = npt.NDArray[np.float64]
+_Leg = str | int
+_OnError = Literal["raise", "nan"]
+
+# --- errors (src/errors.rs) -------------------------------------------------------------
+
+class HexapodError(Exception):
+    """Base class of the errors raised when the robot cannot do what was asked."""
+
+class IkError(HexapodError, ValueError):
+    """A foot target has no joint solution (eqs (2)-(7))."""
+
+    leg: str
+    """The leg, "lf" .. "rr"."""
+    target: tuple[float, float, float]
+    """The foot target (body frame, m)."""
+    index: int | None
+    """The row of a batched call, else None."""
+
+class OutOfReachError(IkError):
+    """The target is outside the reachable shell of femur and tibia."""
+
+    distance: float
+    """Femur joint to target, im of eq (4) (m)."""
+    min: float
+    """Smallest reachable distance |l_f - l_t| (m)."""
+    max: float
+    """Largest reachable distance l_f + l_t (m)."""
+
+class JointLimitError(IkError):
+    """The solution exists but a joint would leave its limits."""
+
+    joint: str
+    """"coxa", "femur" or "tibia"."""
+    value: float
+    """The angle the solution needs (rad)."""
+    lower: float
+    """Lower limit (rad)."""
+    upper: float
+    """Upper limit (rad)."""
+
+class SingularError(IkError):
+    """The target lies on the coxa axis, where the coxa angle is undefined."""
+
+    radius: float
+    """Horizontal distance of the target from the coxa axis (m)."""
+
+class NonFiniteError(IkError):
+    """The target has a NaN or infinite coordinate."""
+
+class ModelError(HexapodError, ValueError):
+    """A robot description (URDF, stance) was rejected."""
+
+class InternalError(RuntimeError):
+    """A bug in hexapod: the native code panicked."""
+
+def _debug_panic(message: str, *, detached: bool = False) -> None: ...
+
+# --- robot (src/robot.rs) ---------------------------------------------------------------
+
+LEGS: Final[tuple[str, str, str, str, str, str]]
+JOINTS: Final[tuple[str, str, str]]
+
+@final
+class Robot:
+    """The robot: six legs, the body inertia and the neutral stance (SI units)."""
+
+    def __init__(self) -> None: ...
+    @staticmethod
+    def from_urdf(path: str | PathLike[str]) -> Robot: ...
+    @staticmethod
+    def from_urdf_string(text: str) -> Robot: ...
+    def with_stance(
+        self, *, foot_radius: float | None = None, body_height: float | None = None
+    ) -> Robot: ...
+    @property
+    def legs(self) -> tuple[str, ...]: ...
+    @property
+    def shoulders(self) -> _Array: ...
+    @property
+    def mount_angles(self) -> _Array: ...
+    @property
+    def link_lengths(self) -> _Array: ...
+    @property
+    def reach(self) -> _Array: ...
+    @property
+    def lower_limits(self) -> _Array: ...
+    @property
+    def upper_limits(self) -> _Array: ...
+    @property
+    def velocity_limits(self) -> _Array: ...
+    @property
+    def effort_limits(self) -> _Array: ...
+    @property
+    def body_mass(self) -> float: ...
+    @property
+    def body_com(self) -> _Array: ...
+    @property
+    def body_inertia(self) -> _Array: ...
+    @property
+    def link_masses(self) -> _Array: ...
+    @property
+    def link_coms(self) -> _Array: ...
+    @property
+    def link_inertias(self) -> _Array: ...
+    @property
+    def total_mass(self) -> float: ...
+    @property
+    def foot_radius(self) -> float: ...
+    @property
+    def body_height(self) -> float: ...
+    def neutral_feet(self) -> _Array: ...
+    def neutral_joints(self) -> _Array: ...
+
+    # --- kinematics (src/kinematics.rs) ---------------------------------------------------
+
+    def leg_fk(self, leg: _Leg, joints: npt.ArrayLike) -> _Array: ...
+    def leg_ik(self, leg: _Leg, foot: npt.ArrayLike, *, errors: _OnError = "raise") -> _Array: ...
+    def leg_jacobian(self, leg: _Leg, joints: npt.ArrayLike) -> _Array: ...
+    def leg_frames(self, leg: _Leg, joints: npt.ArrayLike) -> _Array: ...
+    def fk(self, joints: npt.ArrayLike) -> _Array: ...
+    def ik(self, feet: npt.ArrayLike, *, errors: _OnError = "raise") -> _Array: ...

@@ -1,0 +1,221 @@
+//! Conversions between Python arguments (numpy arrays, array-likes, leg names) and the core's
+//! types. Every array argument goes through [`read_batch`], every array result through
+//! [`to_numpy`], so shapes, dtypes and messages are the same everywhere.
+
+use crate::errors::value_error;
+use hexapod_core::{LegId, PerLeg, Vector3};
+use numpy::ndarray::{ArrayD, IxDyn};
+use numpy::{
+    AllowTypeChange, IntoPyArray, PyArrayDescrMethods, PyArrayDyn, PyArrayLikeDyn,
+    PyUntypedArray, PyUntypedArrayMethods,
+};
+use pyo3::exceptions::PyTypeError;
+use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyInt, PyString};
+
+/// One 3-vector per item: `(3,)` or `(N, 3)`.
+pub const VEC3: &[&[usize]] = &[&[3]];
+/// Six 3-vectors (or 18 numbers, leg-major) per item: `(6, 3)`, `(18,)`, `(N, 6, 3)` or
+/// `(N, 18)`.
+pub const PER_LEG_VEC3: &[&[usize]] = &[&[6, 3], &[18]];
+
+/// The numbers of an array argument: one item, or a batch of N items along a leading axis.
+#[derive(Debug)]
+pub struct Batch {
+    /// The values in C order, `item_len` per item.
+    data: Vec<f64>,
+    /// Numbers per item.
+    item_len: usize,
+    /// `None` for a single item, `Some(n)` for a batch of n items.
+    pub count: Option<usize>,
+}
+
+impl Batch {
+    /// The items as fixed-size arrays (one for a single item).
+    pub fn items<const K: usize>(&self) -> impl Iterator<Item = [f64; K]> + '_ {
+        debug_assert_eq!(K, self.item_len);
+        self.data.chunks_exact(K).map(|c| {
+            let mut a = [0.0; K];
+            a.copy_from_slice(c);
+            a
+        })
+    }
+
+    /// The items as slices of `item_len` numbers.
+    pub fn rows(&self) -> impl Iterator<Item = &[f64]> + '_ {
+        self.data.chunks_exact(self.item_len)
+    }
+
+    /// Item `index` as an array.
+    pub fn item<const K: usize>(&self, index: usize) -> [f64; K] {
+        let mut a = [0.0; K];
+        a.copy_from_slice(&self.data[index * K..(index + 1) * K]);
+        a
+    }
+
+    /// The index of an item as the user sees it: `Some(row)` in a batch, `None` otherwise.
+    pub fn user_index(&self, index: usize) -> Option<usize> {
+        self.count.map(|_| index)
+    }
+
+    /// A `ValueError` naming the first item with a NaN or infinite value, if any.
+    pub fn require_finite(&self, name: &str) -> PyResult<()> {
+        match self.data.iter().position(|v| !v.is_finite()) {
+            None => Ok(()),
+            Some(k) => {
+                let i = k / self.item_len;
+                let item = &self.data[i * self.item_len..(i + 1) * self.item_len];
+                let at = self.count.map(|_| format!("[{i}]")).unwrap_or_default();
+                Err(value_error(format!(
+                    "{name}{at} = {item:?} is not finite"
+                )))
+            }
+        }
+    }
+}
+
+fn shape_text(shape: &[usize], batched: bool) -> String {
+    let mut parts: Vec<String> = shape.iter().map(usize::to_string).collect();
+    if batched {
+        parts.insert(0, "N".to_owned());
+    }
+    match parts.len() {
+        1 => format!("({},)", parts[0]),
+        _ => format!("({})", parts.join(", ")),
+    }
+}
+
+/// Reads array argument `name` (a numpy array or anything `numpy.asarray` turns into real
+/// numbers) whose shape must be one of `forms`, or one of them with a leading batch axis.
+///
+/// # Errors
+/// `TypeError` for non-real data (complex, bool, strings, objects); `ValueError` for any
+/// other shape, naming the accepted ones.
+pub fn read_batch(obj: &Bound<'_, PyAny>, name: &str, forms: &[&[usize]]) -> PyResult<Batch> {
+    if let Ok(array) = obj.cast::<PyUntypedArray>() {
+        let kind = array.dtype().kind();
+        if !matches!(kind, b'f' | b'i' | b'u') {
+            return Err(PyTypeError::new_err(format!(
+                "{name}: expected real numbers, got an array of dtype {}",
+                array.dtype()
+            )));
+        }
+    }
+    let array = obj
+        .extract::<PyArrayLikeDyn<'_, f64, AllowTypeChange>>()
+        .map_err(|e| {
+            PyTypeError::new_err(format!(
+                "{name}: expected an array of real numbers ({})",
+                e.value(obj.py())
+            ))
+        })?;
+    let shape = array.shape();
+    let count = forms.iter().find_map(|form| {
+        if shape == *form {
+            Some((None, form))
+        } else if shape.len() == form.len() + 1 && shape[1..] == **form {
+            Some((Some(shape[0]), form))
+        } else {
+            None
+        }
+    });
+    let Some((count, form)) = count else {
+        let accepted: Vec<String> = forms
+            .iter()
+            .map(|f| shape_text(f, false))
+            .chain(forms.iter().map(|f| shape_text(f, true)))
+            .collect();
+        let (last, first) = accepted.split_last().expect("forms is never empty");
+        return Err(value_error(format!(
+            "{name}: expected shape {} or {last}, got {}",
+            first.join(", "),
+            shape_text(shape, false)
+        )));
+    };
+    Ok(Batch {
+        data: array.as_array().iter().copied().collect(),
+        item_len: form.iter().product(),
+        count,
+    })
+}
+
+/// A float64 array of shape `item_shape`, or `(n, *item_shape)` for a batch of `n`, from
+/// `data` in C order.
+pub fn to_numpy<'py>(
+    py: Python<'py>,
+    data: Vec<f64>,
+    count: Option<usize>,
+    item_shape: &[usize],
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let shape: Vec<usize> = count.into_iter().chain(item_shape.iter().copied()).collect();
+    let array = ArrayD::from_shape_vec(IxDyn(&shape), data)
+        .map_err(|e| value_error(format!("internal shape error: {e}")))?;
+    Ok(array.into_pyarray(py))
+}
+
+/// A `(6, K)` array with row `leg` equal to `f(leg)`.
+pub fn per_leg<'py, const K: usize>(
+    py: Python<'py>,
+    f: impl Fn(LegId) -> [f64; K],
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let data = LegId::ALL.into_iter().flat_map(f).collect();
+    to_numpy(py, data, Some(6), &[K])
+}
+
+/// The six body-frame vectors of an 18-number item (leg-major).
+pub fn per_leg_vectors(item: &[f64; 18]) -> PerLeg<Vector3<f64>> {
+    PerLeg::from_fn(|leg| {
+        let i = 3 * leg.index();
+        Vector3::new(item[i], item[i + 1], item[i + 2])
+    })
+}
+
+/// The leg named by `obj`: a name (`"lf"`, ..., `"rr"`, any case) or an index 0..5.
+/// Used as `#[pyo3(from_py_with = convert::leg)]`.
+///
+/// # Errors
+/// `ValueError` for an unknown name or index, `TypeError` for anything else.
+pub fn leg(obj: &Bound<'_, PyAny>) -> PyResult<LegId> {
+    if let Ok(name) = obj.cast::<PyString>() {
+        let name = name.to_cow()?;
+        return name
+            .parse::<LegId>()
+            .map_err(|e| value_error(format!("leg {name:?}: {e}")));
+    }
+    if obj.is_instance_of::<PyInt>() && !obj.is_instance_of::<PyBool>() {
+        let index: i64 = obj.extract()?;
+        return usize::try_from(index)
+            .ok()
+            .and_then(LegId::from_index)
+            .ok_or_else(|| value_error(format!("leg index {index}: expected 0..5")));
+    }
+    Err(PyTypeError::new_err(format!(
+        "leg: expected a name (lf, lm, lr, rf, rm, rr) or an index 0..5, got {}",
+        obj.get_type().name()?
+    )))
+}
+
+/// The error policy of batched inverse kinematics (`errors=` argument).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum OnError {
+    /// Raise the first failure (in item order, then leg order).
+    Raise,
+    /// Fill the joints of each failing foot with NaN and go on.
+    Nan,
+}
+
+impl OnError {
+    /// Parses `"raise"` or `"nan"`.
+    ///
+    /// # Errors
+    /// `ValueError` for anything else.
+    pub fn parse(s: &str) -> PyResult<OnError> {
+        match s {
+            "raise" => Ok(OnError::Raise),
+            "nan" => Ok(OnError::Nan),
+            other => Err(value_error(format!(
+                "errors={other:?}: expected \"raise\" or \"nan\""
+            ))),
+        }
+    }
+}

@@ -1,0 +1,299 @@
+//! The Python exceptions of `hexapod`, the mapping of core errors onto them, and the panic
+//! guard that keeps Rust panics from crossing into Python.
+//!
+//! Hierarchy (every class has `__module__ == "hexapod"`):
+//!
+//! ```text
+//! Exception
+//! ├── HexapodError                      domain failures: the robot cannot do what was asked
+//! │   ├── IkError (+ ValueError)        no joint solution for a foot target
+//! │   │   ├── OutOfReachError
+//! │   │   ├── JointLimitError
+//! │   │   ├── SingularError
+//! │   │   └── NonFiniteError
+//! │   └── ModelError (+ ValueError)     a robot description was rejected
+//! └── RuntimeError
+//!     └── InternalError                 a bug in hexapod (a caught Rust panic)
+//! ```
+//!
+//! Bad arguments (wrong shape, unknown leg name, a NaN joint angle) are plain `ValueError` or
+//! `TypeError`, as in numpy. Errors of the areas still to come (servo bus, scenarios) derive
+//! from `HexapodError` the same way: one [`ExceptionClass`] static each, listed in
+//! [`CLASSES`], plus a mapping function like [`ik_error`].
+
+use hexapod_core::{IkError, ModelError, Vector3};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::sync::PyOnceLock;
+use pyo3::types::{PyDict, PyTuple, PyType};
+use std::panic::{AssertUnwindSafe, catch_unwind};
+
+/// A base class of an [`ExceptionClass`].
+pub enum Base {
+    /// Another class of the hierarchy.
+    Class(&'static ExceptionClass),
+    /// The built-in `Exception`.
+    Exception,
+    /// The built-in `ValueError`.
+    ValueError,
+    /// The built-in `RuntimeError`.
+    RuntimeError,
+}
+
+/// A Python exception class, created on first use (per interpreter) from its name, bases and
+/// docstring.
+pub struct ExceptionClass {
+    name: &'static str,
+    doc: &'static str,
+    bases: &'static [Base],
+    class: PyOnceLock<Py<PyType>>,
+}
+
+impl ExceptionClass {
+    const fn new(name: &'static str, doc: &'static str, bases: &'static [Base]) -> Self {
+        ExceptionClass {
+            name,
+            doc,
+            bases,
+            class: PyOnceLock::new(),
+        }
+    }
+
+    /// The class object, created with `type(name, bases, namespace)` the first time.
+    pub fn get<'py>(&'static self, py: Python<'py>) -> PyResult<&'py Bound<'py, PyType>> {
+        self.class
+            .get_or_try_init(py, || {
+                let bases = self
+                    .bases
+                    .iter()
+                    .map(|b| match b {
+                        Base::Class(c) => c.get(py).cloned(),
+                        Base::Exception => Ok(py.get_type::<pyo3::exceptions::PyException>()),
+                        Base::ValueError => Ok(py.get_type::<PyValueError>()),
+                        Base::RuntimeError => {
+                            Ok(py.get_type::<pyo3::exceptions::PyRuntimeError>())
+                        }
+                    })
+                    .collect::<PyResult<Vec<_>>>()?;
+                let namespace = PyDict::new(py);
+                namespace.set_item("__module__", "hexapod")?;
+                namespace.set_item("__doc__", self.doc)?;
+                let class = py.get_type::<PyType>().call1((
+                    self.name,
+                    PyTuple::new(py, bases)?,
+                    namespace,
+                ))?;
+                Ok(class.cast_into::<PyType>()?.unbind())
+            })
+            .map(|c| c.bind(py))
+    }
+
+    /// A new instance with message `message` and the attributes `attrs`.
+    fn error<'py>(
+        &'static self,
+        py: Python<'py>,
+        message: String,
+        attrs: &[(&str, Bound<'py, PyAny>)],
+    ) -> PyErr {
+        let build = || -> PyResult<PyErr> {
+            let value = self.get(py)?.call1((message,))?;
+            for (name, v) in attrs {
+                value.setattr(*name, v)?;
+            }
+            Ok(PyErr::from_value(value))
+        };
+        build().unwrap_or_else(|e| e)
+    }
+}
+
+/// `hexapod.HexapodError`.
+pub static HEXAPOD_ERROR: ExceptionClass = ExceptionClass::new(
+    "HexapodError",
+    "Base class of the errors hexapod raises when the robot cannot do what was asked: \
+     inverse kinematics (IkError) and robot descriptions (ModelError) today; the servo bus \
+     and scenarios derive their errors from it as they land. Bad arguments are plain \
+     ValueError/TypeError; bugs are InternalError, which is deliberately not a HexapodError.",
+    &[Base::Exception],
+);
+
+/// `hexapod.IkError`.
+pub static IK_ERROR: ExceptionClass = ExceptionClass::new(
+    "IkError",
+    "A foot target has no joint solution (paper eqs (2)-(7)). Also a ValueError.\n\n\
+     Attributes: leg (str, 'lf'..'rr'), target (tuple of 3 floats, body frame, m), index \
+     (int: the row of a batched call, else None). Subclasses add the numbers of the failure.",
+    &[Base::Class(&HEXAPOD_ERROR), Base::ValueError],
+);
+
+/// `hexapod.OutOfReachError`.
+pub static OUT_OF_REACH_ERROR: ExceptionClass = ExceptionClass::new(
+    "OutOfReachError",
+    "The target is outside the reachable shell of femur and tibia.\n\n\
+     Attributes (m): distance (femur joint to target, im of eq (4)), min (|l_f - l_t|), \
+     max (l_f + l_t).",
+    &[Base::Class(&IK_ERROR)],
+);
+
+/// `hexapod.JointLimitError`.
+pub static JOINT_LIMIT_ERROR: ExceptionClass = ExceptionClass::new(
+    "JointLimitError",
+    "The solution exists but a joint would leave its limits.\n\n\
+     Attributes: joint ('coxa', 'femur' or 'tibia'), value (the angle the solution needs, \
+     rad), lower, upper (its limits, rad).",
+    &[Base::Class(&IK_ERROR)],
+);
+
+/// `hexapod.SingularError`.
+pub static SINGULAR_ERROR: ExceptionClass = ExceptionClass::new(
+    "SingularError",
+    "The target lies on the coxa axis, where the coxa angle is undefined.\n\n\
+     Attributes: radius (horizontal distance of the target from the coxa axis, m).",
+    &[Base::Class(&IK_ERROR)],
+);
+
+/// `hexapod.NonFiniteError`.
+pub static NON_FINITE_ERROR: ExceptionClass = ExceptionClass::new(
+    "NonFiniteError",
+    "The target has a NaN or infinite coordinate.",
+    &[Base::Class(&IK_ERROR)],
+);
+
+/// `hexapod.ModelError`.
+pub static MODEL_ERROR: ExceptionClass = ExceptionClass::new(
+    "ModelError",
+    "A robot description (URDF, stance) was rejected; the message names the offending \
+     element. Also a ValueError. An unreadable file is an OSError instead.",
+    &[Base::Class(&HEXAPOD_ERROR), Base::ValueError],
+);
+
+/// `hexapod.InternalError`.
+pub static INTERNAL_ERROR: ExceptionClass = ExceptionClass::new(
+    "InternalError",
+    "A bug in hexapod: the native code panicked. The state of the objects involved is \
+     unchanged (they are immutable). Please report it with the message.",
+    &[Base::RuntimeError],
+);
+
+/// Every class, in the order they are added to the module.
+pub const CLASSES: &[&ExceptionClass] = &[
+    &HEXAPOD_ERROR,
+    &IK_ERROR,
+    &OUT_OF_REACH_ERROR,
+    &JOINT_LIMIT_ERROR,
+    &SINGULAR_ERROR,
+    &NON_FINITE_ERROR,
+    &MODEL_ERROR,
+    &INTERNAL_ERROR,
+];
+
+/// The Python exception of an inverse-kinematics failure for foot target `target` (body
+/// frame, m); `index` is the row of a batched call.
+pub fn ik_error(py: Python<'_>, e: &IkError, target: &Vector3<f64>, index: Option<usize>) -> PyErr {
+    let f = |v: f64| v.into_pyobject(py).map(Bound::into_any);
+    let attrs = || -> PyResult<_> {
+        let (class, leg, extra) = match *e {
+            IkError::OutOfReach {
+                leg,
+                distance,
+                min,
+                max,
+            } => (
+                &OUT_OF_REACH_ERROR,
+                leg,
+                vec![("distance", f(distance)?), ("min", f(min)?), ("max", f(max)?)],
+            ),
+            IkError::JointLimit {
+                leg,
+                joint,
+                value,
+                lower,
+                upper,
+            } => (
+                &JOINT_LIMIT_ERROR,
+                leg,
+                vec![
+                    ("joint", joint.name().into_pyobject(py)?.into_any()),
+                    ("value", f(value)?),
+                    ("lower", f(lower)?),
+                    ("upper", f(upper)?),
+                ],
+            ),
+            IkError::Singular { leg, radius } => {
+                (&SINGULAR_ERROR, leg, vec![("radius", f(radius)?)])
+            }
+            IkError::NonFinite { leg } => (&NON_FINITE_ERROR, leg, vec![]),
+        };
+        let mut attrs = vec![
+            ("leg", leg.name().into_pyobject(py)?.into_any()),
+            ("target", (target.x, target.y, target.z).into_pyobject(py)?.into_any()),
+            ("index", index.into_pyobject(py)?),
+        ];
+        attrs.extend(extra);
+        Ok((class, attrs))
+    };
+    let message = match index {
+        Some(i) => format!("{e} (target {i}: [{}, {}, {}])", target.x, target.y, target.z),
+        None => e.to_string(),
+    };
+    match attrs() {
+        Ok((class, attrs)) => class.error(py, message, &attrs),
+        Err(err) => err,
+    }
+}
+
+/// The Python exception of a rejected robot description; `source` (a file name) prefixes
+/// the message when given.
+pub fn model_error(py: Python<'_>, e: &ModelError, source: Option<&str>) -> PyErr {
+    let message = match source {
+        Some(s) => format!("{s}: {e}"),
+        None => e.to_string(),
+    };
+    MODEL_ERROR.error(py, message, &[])
+}
+
+/// A `ValueError` for a bad argument.
+pub fn value_error(message: impl Into<String>) -> PyErr {
+    PyValueError::new_err(message.into())
+}
+
+/// Runs `f`, turning a Rust panic into `hexapod.InternalError` (pyo3's own fallback, a
+/// `PanicException` that derives from `BaseException`, would escape `except Exception`).
+/// Every entry point of the module runs inside it.
+pub fn guard<T>(py: Python<'_>, f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
+    catch_unwind(AssertUnwindSafe(f)).unwrap_or_else(|payload| {
+        let what = payload
+            .downcast_ref::<&str>()
+            .map(|s| (*s).to_owned())
+            .or_else(|| payload.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "(no message)".to_owned());
+        Err(INTERNAL_ERROR.error(
+            py,
+            format!("hexapod internal error (a bug, please report it): {what}"),
+            &[],
+        ))
+    })
+}
+
+/// Panics with `message` inside the guard, optionally with the GIL released: the test of
+/// [`guard`]. Hidden (leading underscore) and not part of the API.
+#[pyfunction]
+#[pyo3(signature = (message, *, detached = false))]
+fn _debug_panic(py: Python<'_>, message: &str, detached: bool) -> PyResult<()> {
+    guard(py, || {
+        if detached {
+            let message = message.to_owned();
+            py.detach(move || panic!("{message}"))
+        } else {
+            panic!("{message}")
+        }
+    })
+}
+
+/// Adds the exception classes and `_debug_panic` to the module.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    for class in CLASSES {
+        m.add(class.name, class.get(m.py())?)?;
+    }
+    m.add_function(wrap_pyfunction!(_debug_panic, m)?)?;
+    Ok(())
+}
