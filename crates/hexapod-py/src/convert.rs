@@ -6,12 +6,13 @@ use crate::errors::value_error;
 use hexapod_core::{LegId, PerLeg, Vector3};
 use numpy::ndarray::{ArrayD, IxDyn};
 use numpy::{
-    AllowTypeChange, IntoPyArray, PyArrayDescrMethods, PyArrayDyn, PyArrayLikeDyn,
-    PyUntypedArray, PyUntypedArrayMethods,
+    AllowTypeChange, IntoPyArray, PyArrayDescrMethods, PyArrayDyn, PyArrayLikeDyn, PyUntypedArray,
+    PyUntypedArrayMethods,
 };
 use pyo3::exceptions::PyTypeError;
+use pyo3::intern;
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyInt, PyString};
+use pyo3::types::{PyBool, PyString};
 
 /// One 3-vector per item: `(3,)` or `(N, 3)`.
 pub const VEC3: &[&[usize]] = &[&[3]];
@@ -66,9 +67,7 @@ impl Batch {
                 let i = k / self.item_len;
                 let item = &self.data[i * self.item_len..(i + 1) * self.item_len];
                 let at = self.count.map(|_| format!("[{i}]")).unwrap_or_default();
-                Err(value_error(format!(
-                    "{name}{at} = {item:?} is not finite"
-                )))
+                Err(value_error(format!("{name}{at} = {item:?} is not finite")))
             }
         }
     }
@@ -147,7 +146,10 @@ pub fn to_numpy<'py>(
     count: Option<usize>,
     item_shape: &[usize],
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let shape: Vec<usize> = count.into_iter().chain(item_shape.iter().copied()).collect();
+    let shape: Vec<usize> = count
+        .into_iter()
+        .chain(item_shape.iter().copied())
+        .collect();
     let array = ArrayD::from_shape_vec(IxDyn(&shape), data)
         .map_err(|e| value_error(format!("internal shape error: {e}")))?;
     Ok(array.into_pyarray(py))
@@ -170,7 +172,8 @@ pub fn per_leg_vectors(item: &[f64; 18]) -> PerLeg<Vector3<f64>> {
     })
 }
 
-/// The leg named by `obj`: a name (`"lf"`, ..., `"rr"`, any case) or an index 0..5.
+/// The leg named by `obj`: a name (`"lf"`, ..., `"rr"`, any case) or an integer index
+/// 0..5.
 /// Used as `#[pyo3(from_py_with = convert::leg)]`.
 ///
 /// # Errors
@@ -182,7 +185,8 @@ pub fn leg(obj: &Bound<'_, PyAny>) -> PyResult<LegId> {
             .parse::<LegId>()
             .map_err(|e| value_error(format!("leg {name:?}: {e}")));
     }
-    if obj.is_instance_of::<PyInt>() && !obj.is_instance_of::<PyBool>() {
+    // Integers: Python's and numpy's (anything with `__index__`), but not bools.
+    if obj.hasattr(intern!(obj.py(), "__index__"))? && !obj.is_instance_of::<PyBool>() {
         let index: i64 = obj.extract()?;
         return usize::try_from(index)
             .ok()

@@ -70,9 +70,7 @@ impl ExceptionClass {
                         Base::Class(c) => c.get(py).cloned(),
                         Base::Exception => Ok(py.get_type::<pyo3::exceptions::PyException>()),
                         Base::ValueError => Ok(py.get_type::<PyValueError>()),
-                        Base::RuntimeError => {
-                            Ok(py.get_type::<pyo3::exceptions::PyRuntimeError>())
-                        }
+                        Base::RuntimeError => Ok(py.get_type::<pyo3::exceptions::PyRuntimeError>()),
                     })
                     .collect::<PyResult<Vec<_>>>()?;
                 let namespace = PyDict::new(py);
@@ -200,7 +198,11 @@ pub fn ik_error(py: Python<'_>, e: &IkError, target: &Vector3<f64>, index: Optio
             } => (
                 &OUT_OF_REACH_ERROR,
                 leg,
-                vec![("distance", f(distance)?), ("min", f(min)?), ("max", f(max)?)],
+                vec![
+                    ("distance", f(distance)?),
+                    ("min", f(min)?),
+                    ("max", f(max)?),
+                ],
             ),
             IkError::JointLimit {
                 leg,
@@ -225,14 +227,20 @@ pub fn ik_error(py: Python<'_>, e: &IkError, target: &Vector3<f64>, index: Optio
         };
         let mut attrs = vec![
             ("leg", leg.name().into_pyobject(py)?.into_any()),
-            ("target", (target.x, target.y, target.z).into_pyobject(py)?.into_any()),
+            (
+                "target",
+                (target.x, target.y, target.z).into_pyobject(py)?.into_any(),
+            ),
             ("index", index.into_pyobject(py)?),
         ];
         attrs.extend(extra);
         Ok((class, attrs))
     };
     let message = match index {
-        Some(i) => format!("{e} (target {i}: [{}, {}, {}])", target.x, target.y, target.z),
+        Some(i) => format!(
+            "{e} (target {i}: [{}, {}, {}])",
+            target.x, target.y, target.z
+        ),
         None => e.to_string(),
     };
     match attrs() {

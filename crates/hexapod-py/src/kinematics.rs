@@ -53,7 +53,9 @@ impl Robot {
             q.require_finite("joints")?;
             let out: Vec<f64> = py.detach(|| {
                 q.items::<3>()
-                    .flat_map(|j| <[f64; 3]>::from(self.model.leg_fk(leg, &JointAngles::from_array(j))))
+                    .flat_map(|j| {
+                        <[f64; 3]>::from(self.model.leg_fk(leg, &JointAngles::from_array(j)))
+                    })
                     .collect()
             });
             to_numpy(py, out, q.count, &[3])
@@ -125,7 +127,10 @@ impl Robot {
                 q.items::<3>()
                     .flat_map(|j| {
                         let f = self.model.leg_frames(leg, &JointAngles::from_array(j));
-                        [f.coxa, f.femur, f.tibia].iter().flat_map(homogeneous).collect::<Vec<_>>()
+                        [f.coxa, f.femur, f.tibia]
+                            .iter()
+                            .flat_map(homogeneous)
+                            .collect::<Vec<_>>()
                     })
                     .collect()
             });

@@ -175,7 +175,12 @@ impl Robot {
     /// Inertia tensor of the body about its centre of mass, body axes, shape (3, 3), kg·m².
     #[getter]
     fn body_inertia<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        to_numpy(py, matrix(&self.model.body().inertia).to_vec(), None, &[3, 3])
+        to_numpy(
+            py,
+            matrix(&self.model.body().inertia).to_vec(),
+            None,
+            &[3, 3],
+        )
     }
 
     /// Masses of the coxa, femur and tibia links, shape (6, 3), kg.

@@ -8,6 +8,22 @@ from typing import Final, Literal, final
 import numpy as np
 import numpy.typing as npt
 
+__all__ = [
+    "__version__",
+    "HexapodError",
+    "IkError",
+    "OutOfReachError",
+    "JointLimitError",
+    "SingularError",
+    "NonFiniteError",
+    "ModelError",
+    "InternalError",
+    "_debug_panic",
+    "Robot",
+    "LEGS",
+    "JOINTS",
+]
+
 __version__: Final[str]
 
 _Array = npt.NDArray[np.float64]

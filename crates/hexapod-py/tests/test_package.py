@@ -1,0 +1,51 @@
+"""The package as installed: where it comes from, what it exports, its typing files."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import hexapod
+import hexapod._hexapod as native
+
+from support import REPO
+
+
+def test_imported_from_the_installed_wheel_not_the_source_tree() -> None:
+    source = REPO / "crates" / "hexapod-py" / "python"
+    package = Path(hexapod.__file__).resolve()
+    assert not package.is_relative_to(source), package
+    assert "site-packages" in package.parts, package
+    assert Path(native.__file__).parent == package.parent
+
+
+def test_version_is_the_workspace_version() -> None:
+    cargo = (REPO / "Cargo.toml").read_text()
+    m = re.search(r'\[workspace\.package\][^\[]*?version = "([^"]+)"', cargo)
+    assert m is not None
+    assert hexapod.__version__ == m.group(1)
+
+
+def test_typing_files_are_installed() -> None:
+    here = Path(hexapod.__file__).parent
+    assert (here / "py.typed").is_file()
+    stub = (here / "_hexapod.pyi").read_text()
+    for name in native.__all__:
+        assert re.search(rf"^\s*(class |def )?{re.escape(name)}\b", stub, re.M), name
+
+
+def test_public_names_are_exported_and_documented() -> None:
+    assert sorted(hexapod.__all__) == sorted(set(hexapod.__all__))
+    for name in hexapod.__all__:
+        obj = getattr(hexapod, name)
+        if name.startswith("__") or isinstance(obj, tuple):
+            continue
+        assert obj.__doc__ and len(obj.__doc__) > 20, name
+    public_native = {n for n in native.__all__ if not n.startswith("_")}
+    assert public_native <= set(hexapod.__all__)
+
+
+def test_leg_and_joint_order_follow_the_conventions() -> None:
+    assert hexapod.LEGS == ("lf", "lm", "lr", "rf", "rm", "rr")
+    assert hexapod.JOINTS == ("coxa", "femur", "tibia")
+    assert hexapod.Robot().legs == hexapod.LEGS
