@@ -3,7 +3,7 @@
 //! [`to_numpy`], so shapes, dtypes and messages are the same everywhere.
 
 use crate::errors::value_error;
-use hexapod_core::{LegId, PerLeg, Vector3};
+use hexapod_core::{LegId, Matrix3, PerLeg, Vector3};
 use numpy::ndarray::{ArrayD, IxDyn};
 use numpy::{
     AllowTypeChange, IntoPyArray, PyArrayDescrMethods, PyArrayDyn, PyArrayLikeDyn, PyUntypedArray,
@@ -162,6 +162,11 @@ pub fn per_leg<'py, const K: usize>(
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     let data = LegId::ALL.into_iter().flat_map(f).collect();
     to_numpy(py, data, Some(6), &[K])
+}
+
+/// The entries of a 3×3 matrix in row-major (C) order, as numpy lays them out.
+pub fn matrix_rows(m: &Matrix3<f64>) -> [f64; 9] {
+    std::array::from_fn(|k| m[(k / 3, k % 3)])
 }
 
 /// The six body-frame vectors of an 18-number item (leg-major).

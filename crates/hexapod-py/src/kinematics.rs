@@ -14,9 +14,27 @@ fn homogeneous(t: &Isometry3<f64>) -> [f64; 16] {
     std::array::from_fn(|k| m[(k / 4, k % 4)])
 }
 
-/// Solves every foot of `feet` (`LEGS` feet per item, `legs[k]` for the k-th), writing three
-/// angles per foot; on failure raises or writes NaN per `policy`. Returns the item and the
-/// foot index of the first failure that is raised.
+/// `f` of every joint triple of `joints` ((3,) or (N, 3), finite), computed with the GIL
+/// released; the result has the item shape `shape` (O numbers), with the batch axis if any.
+fn map_joints<'py, const O: usize>(
+    py: Python<'py>,
+    joints: &Bound<'py, PyAny>,
+    shape: &[usize],
+    f: impl Fn(&JointAngles) -> [f64; O] + Sync,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let q = read_batch(joints, "joints", VEC3)?;
+    q.require_finite("joints")?;
+    let out: Vec<f64> = py.detach(|| {
+        q.items::<3>()
+            .flat_map(|j| f(&JointAngles::from_array(j)))
+            .collect()
+    });
+    to_numpy(py, out, q.count, shape)
+}
+
+/// Solves the feet of every item of `feet` (`legs.len()` feet per item, the k-th for leg
+/// `legs[k]`), three angles per foot. A failure is returned as (item, foot, error) under
+/// [`OnError::Raise`], and fills that foot's angles with NaN under [`OnError::Nan`].
 fn solve_all(
     robot: &Robot,
     feet: &Batch,
@@ -49,16 +67,7 @@ impl Robot {
         joints: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         guard(py, || {
-            let q = read_batch(joints, "joints", VEC3)?;
-            q.require_finite("joints")?;
-            let out: Vec<f64> = py.detach(|| {
-                q.items::<3>()
-                    .flat_map(|j| {
-                        <[f64; 3]>::from(self.model.leg_fk(leg, &JointAngles::from_array(j)))
-                    })
-                    .collect()
-            });
-            to_numpy(py, out, q.count, &[3])
+            map_joints(py, joints, &[3], |q| self.model.leg_fk(leg, q).into())
         })
     }
 
@@ -97,17 +106,9 @@ impl Robot {
         joints: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         guard(py, || {
-            let q = read_batch(joints, "joints", VEC3)?;
-            q.require_finite("joints")?;
-            let out: Vec<f64> = py.detach(|| {
-                q.items::<3>()
-                    .flat_map(|j| {
-                        let m = self.model.leg_jacobian(leg, &JointAngles::from_array(j));
-                        std::array::from_fn::<f64, 9, _>(|k| m[(k / 3, k % 3)])
-                    })
-                    .collect()
-            });
-            to_numpy(py, out, q.count, &[3, 3])
+            map_joints(py, joints, &[3, 3], |q| {
+                convert::matrix_rows(&self.model.leg_jacobian(leg, q))
+            })
         })
     }
 
@@ -121,20 +122,11 @@ impl Robot {
         joints: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         guard(py, || {
-            let q = read_batch(joints, "joints", VEC3)?;
-            q.require_finite("joints")?;
-            let out: Vec<f64> = py.detach(|| {
-                q.items::<3>()
-                    .flat_map(|j| {
-                        let f = self.model.leg_frames(leg, &JointAngles::from_array(j));
-                        [f.coxa, f.femur, f.tibia]
-                            .iter()
-                            .flat_map(homogeneous)
-                            .collect::<Vec<_>>()
-                    })
-                    .collect()
-            });
-            to_numpy(py, out, q.count, &[3, 4, 4])
+            map_joints(py, joints, &[3, 4, 4], |q| {
+                let f = self.model.leg_frames(leg, q);
+                let m = [f.coxa, f.femur, f.tibia].map(|t| homogeneous(&t));
+                std::array::from_fn::<f64, 48, _>(|k| m[k / 16][k % 16])
+            })
         })
     }
 

@@ -28,11 +28,6 @@ fn per_joint<'py>(
     convert::per_leg(py, |leg| Joint::ALL.map(|j| f(leg, j)))
 }
 
-/// A 3×3 matrix as 9 numbers, row-major.
-fn matrix(m: &hexapod_core::Matrix3<f64>) -> [f64; 9] {
-    std::array::from_fn(|k| m[(k / 3, k % 3)])
-}
-
 #[pymethods]
 impl Robot {
     /// The PhantomX AX Metal Hexapod Mark II (the model of `robots/phantomx_mk2.urdf`).
@@ -177,7 +172,7 @@ impl Robot {
     fn body_inertia<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         to_numpy(
             py,
-            matrix(&self.model.body().inertia).to_vec(),
+            convert::matrix_rows(&self.model.body().inertia).to_vec(),
             None,
             &[3, 3],
         )
@@ -208,7 +203,7 @@ impl Robot {
         let data = LegId::ALL
             .into_iter()
             .flat_map(|l| self.model.leg(l).links)
-            .flat_map(|i| matrix(&i.inertia))
+            .flat_map(|i| convert::matrix_rows(&i.inertia))
             .collect();
         to_numpy(py, data, Some(6), &[3, 3, 3])
     }

@@ -5,6 +5,9 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
+import numpy as np
+import pytest
+
 import hexapod
 import hexapod._hexapod as native
 
@@ -49,3 +52,16 @@ def test_leg_and_joint_order_follow_the_conventions() -> None:
     assert hexapod.LEGS == ("lf", "lm", "lr", "rf", "rm", "rr")
     assert hexapod.JOINTS == ("coxa", "femur", "tibia")
     assert hexapod.Robot().legs == hexapod.LEGS
+
+
+def test_readme_examples_run(monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]) -> None:
+    readme = (REPO / "crates" / "hexapod-py" / "README.md").read_text()
+    blocks = re.findall(r"```python\n(.*?)```", readme, re.S)
+    assert len(blocks) >= 2
+    monkeypatch.chdir(REPO)  # the examples name robots/phantomx_mk2.urdf relative to the root
+    namespace: dict[str, object] = {}
+    for block in blocks:
+        exec(compile(block, "README.md", "exec"), namespace)
+    printed = capsys.readouterr().out.split()
+    assert printed[0] == "lf" and [float(v) for v in printed[2:]] == [0.067, 0.199]
+    assert float(printed[1]) == pytest.approx(np.hypot(0.5 - 0.12, 0.4 - 0.06) - 0.052)
