@@ -9,7 +9,7 @@ use numpy::{
     AllowTypeChange, IntoPyArray, PyArrayDescrMethods, PyArrayDyn, PyArrayLikeDyn, PyUntypedArray,
     PyUntypedArrayMethods,
 };
-use pyo3::exceptions::PyTypeError;
+use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::intern;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyString};
@@ -88,8 +88,9 @@ fn shape_text(shape: &[usize], batched: bool) -> String {
 /// numbers) whose shape must be one of `forms`, or one of them with a leading batch axis.
 ///
 /// # Errors
-/// `TypeError` for non-real data (complex, bool, strings, objects); `ValueError` for any
-/// other shape, naming the accepted ones.
+/// `TypeError` for non-real data (complex or bool arrays, objects numpy cannot convert);
+/// `ValueError` for data numpy rejects as values (ragged lists, unparsable strings) and for
+/// any other shape, naming the accepted ones.
 pub fn read_batch(obj: &Bound<'_, PyAny>, name: &str, forms: &[&[usize]]) -> PyResult<Batch> {
     if let Ok(array) = obj.cast::<PyUntypedArray>() {
         let kind = array.dtype().kind();
@@ -103,10 +104,16 @@ pub fn read_batch(obj: &Bound<'_, PyAny>, name: &str, forms: &[&[usize]]) -> PyR
     let array = obj
         .extract::<PyArrayLikeDyn<'_, f64, AllowTypeChange>>()
         .map_err(|e| {
-            PyTypeError::new_err(format!(
+            // numpy's ValueErrors (ragged nesting, unparsable strings) stay ValueErrors.
+            let message = format!(
                 "{name}: expected an array of real numbers ({})",
                 e.value(obj.py())
-            ))
+            );
+            if e.is_instance_of::<PyValueError>(obj.py()) {
+                value_error(message)
+            } else {
+                PyTypeError::new_err(message)
+            }
         })?;
     let shape = array.shape();
     let count = forms.iter().find_map(|form| {

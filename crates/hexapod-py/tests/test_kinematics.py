@@ -181,6 +181,8 @@ def test_joint_frames_compose_to_the_foot(robot: hexapod.Robot, rng: np.random.G
         (lambda r: r.leg_fk(6, [0, 0, 0]), r"leg index 6: expected 0..5"),
         (lambda r: r.leg_fk(-1, [0, 0, 0]), r"leg index -1: expected 0..5"),
         (lambda r: r.leg_ik("lf", [0.2, 0.1, -0.1], errors="ignore"), r"errors=\"ignore\": expected \"raise\" or \"nan\""),
+        (lambda r: r.leg_fk("lf", [[1, 2, 3], [1, 2]]), r"joints: expected an array of real numbers \(.*inhomogeneous"),
+        (lambda r: r.leg_fk("lf", ["a", "b", "c"]), r"joints: expected an array of real numbers \(could not convert string"),
     ],
 )
 def test_bad_arguments_are_value_errors(robot: hexapod.Robot, call: Any, message: str) -> None:
@@ -194,7 +196,6 @@ def test_bad_arguments_are_value_errors(robot: hexapod.Robot, call: Any, message
     [
         (lambda r: r.leg_fk("lf", np.zeros(3, dtype=complex)), "expected real numbers, got an array of dtype complex128"),
         (lambda r: r.leg_fk("lf", np.zeros(3, dtype=bool)), "dtype bool"),
-        (lambda r: r.leg_fk("lf", ["a", "b", "c"]), "joints: expected an array of real numbers"),
         (lambda r: r.leg_fk(1.0, [0, 0, 0]), "leg: expected a name .* got float"),
         (lambda r: r.leg_fk(True, [0, 0, 0]), "got bool"),
     ],

@@ -157,5 +157,7 @@ def test_robot_is_immutable_and_comparable(robot: hexapod.Robot) -> None:
     with pytest.raises(AttributeError):
         robot.total_mass = 3.0  # type: ignore[misc]
     assert hexapod.Robot() == robot
+    with pytest.raises(TypeError, match="unhashable"):
+        hash(robot)
     assert robot != "robot"  # type: ignore[comparison-overlap]
     assert repr(robot) == "Robot(total_mass=1.9352 kg, foot_radius=0.14 m, body_height=0.1 m)"

@@ -3,7 +3,7 @@
 # One section per area, in the order of src/lib.rs; keep each in step with its Rust file.
 
 from os import PathLike
-from typing import Final, Literal, final
+from typing import ClassVar, Final, Literal, final
 
 import numpy as np
 import numpy.typing as npt
@@ -93,6 +93,7 @@ JOINTS: Final[tuple[str, str, str]]
 class Robot:
     """The robot: six legs, the body inertia and the neutral stance (SI units)."""
 
+    __hash__: ClassVar[None]  # type: ignore[assignment]  # compared by value, immutable, unhashable
     def __init__(self) -> None: ...
     @staticmethod
     def from_urdf(path: str | PathLike[str]) -> Robot: ...
