@@ -266,7 +266,8 @@ pub fn value_error(message: impl Into<String>) -> PyErr {
 
 /// Runs `f`, turning a Rust panic into `hexapod.InternalError` (pyo3's own fallback, a
 /// `PanicException` that derives from `BaseException`, would escape `except Exception`).
-/// Every entry point of the module runs inside it.
+/// Every entry point that computes or builds arrays runs inside it (getters of a single
+/// number, which only read a field, do not need to).
 pub fn guard<T>(py: Python<'_>, f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
     catch_unwind(AssertUnwindSafe(f)).unwrap_or_else(|payload| {
         let what = payload

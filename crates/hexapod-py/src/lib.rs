@@ -7,7 +7,7 @@
 //! - [`robot`]: `Robot`, the immutable model;
 //! - [`kinematics`]: leg FK/IK, Jacobians and frames as `Robot` methods.
 //!
-//! Every entry point runs inside [`errors::guard`], so a Rust panic reaches Python as
+//! Entry points run inside [`errors::guard`], so a Rust panic reaches Python as
 //! `hexapod.InternalError`; batched computations release the GIL.
 
 mod convert;

@@ -101,22 +101,28 @@ impl Robot {
     /// Coxa joint positions (the shoulders of §II-B) in the body frame, shape (6, 3), m.
     #[getter]
     fn shoulders<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        convert::per_leg(py, |leg| self.model.shoulders()[leg].into())
+        guard(py, || {
+            convert::per_leg(py, |leg| self.model.shoulders()[leg].into())
+        })
     }
 
     /// Mount angles ε of the coxas about body z from the forward axis, shape (6,), rad.
     #[getter]
     fn mount_angles<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        let data = LegId::ALL.map(|l| self.model.leg(l).epsilon).to_vec();
-        to_numpy(py, data, Some(6), &[])
+        guard(py, || {
+            let data = LegId::ALL.map(|l| self.model.leg(l).epsilon).to_vec();
+            to_numpy(py, data, Some(6), &[])
+        })
     }
 
     /// Link lengths (l_c, l_f, l_t) of each leg: coxa, femur, tibia, shape (6, 3), m.
     #[getter]
     fn link_lengths<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        convert::per_leg(py, |leg| {
-            let l = self.model.leg(leg);
-            [l.coxa_length, l.femur_length, l.tibia_length]
+        guard(py, || {
+            convert::per_leg(py, |leg| {
+                let l = self.model.leg(leg);
+                [l.coxa_length, l.femur_length, l.tibia_length]
+            })
         })
     }
 
@@ -124,34 +130,44 @@ impl Robot {
     /// (6, 2), m.
     #[getter]
     fn reach<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        convert::per_leg(py, |leg| {
-            let l = self.model.leg(leg);
-            [l.min_reach(), l.max_reach()]
+        guard(py, || {
+            convert::per_leg(py, |leg| {
+                let l = self.model.leg(leg);
+                [l.min_reach(), l.max_reach()]
+            })
         })
     }
 
     /// Lower joint limits, shape (6, 3) (legs × coxa, femur, tibia), rad.
     #[getter]
     fn lower_limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        per_joint(py, |l, j| self.model.leg(l).limit(j).lower)
+        guard(py, || {
+            per_joint(py, |l, j| self.model.leg(l).limit(j).lower)
+        })
     }
 
     /// Upper joint limits, shape (6, 3), rad.
     #[getter]
     fn upper_limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        per_joint(py, |l, j| self.model.leg(l).limit(j).upper)
+        guard(py, || {
+            per_joint(py, |l, j| self.model.leg(l).limit(j).upper)
+        })
     }
 
     /// Joint speed limits, shape (6, 3), rad/s.
     #[getter]
     fn velocity_limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        per_joint(py, |l, j| self.model.leg(l).limit(j).velocity)
+        guard(py, || {
+            per_joint(py, |l, j| self.model.leg(l).limit(j).velocity)
+        })
     }
 
     /// Joint torque limits, shape (6, 3), N·m.
     #[getter]
     fn effort_limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        per_joint(py, |l, j| self.model.leg(l).limit(j).effort)
+        guard(py, || {
+            per_joint(py, |l, j| self.model.leg(l).limit(j).effort)
+        })
     }
 
     /// Mass of the body (`base_link`), kg.
@@ -163,49 +179,59 @@ impl Robot {
     /// Centre of mass of the body in the body frame, shape (3,), m.
     #[getter]
     fn body_com<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        let c = self.model.body().com;
-        to_numpy(py, vec![c.x, c.y, c.z], None, &[3])
+        guard(py, || {
+            let c = self.model.body().com;
+            to_numpy(py, vec![c.x, c.y, c.z], None, &[3])
+        })
     }
 
     /// Inertia tensor of the body about its centre of mass, body axes, shape (3, 3), kg·m².
     #[getter]
     fn body_inertia<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        to_numpy(
-            py,
-            convert::matrix_rows(&self.model.body().inertia).to_vec(),
-            None,
-            &[3, 3],
-        )
+        guard(py, || {
+            to_numpy(
+                py,
+                convert::matrix_rows(&self.model.body().inertia).to_vec(),
+                None,
+                &[3, 3],
+            )
+        })
     }
 
     /// Masses of the coxa, femur and tibia links, shape (6, 3), kg.
     #[getter]
     fn link_masses<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        per_joint(py, |l, j| self.model.leg(l).links[j.index()].mass)
+        guard(py, || {
+            per_joint(py, |l, j| self.model.leg(l).links[j.index()].mass)
+        })
     }
 
     /// Centres of mass of the links, each in its own joint frame (38)-(40), shape (6, 3, 3)
     /// (leg, link, xyz), m.
     #[getter]
     fn link_coms<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        let data = LegId::ALL
-            .into_iter()
-            .flat_map(|l| self.model.leg(l).links)
-            .flat_map(|i| [i.com.x, i.com.y, i.com.z])
-            .collect();
-        to_numpy(py, data, Some(6), &[3, 3])
+        guard(py, || {
+            let data = LegId::ALL
+                .into_iter()
+                .flat_map(|l| self.model.leg(l).links)
+                .flat_map(|i| [i.com.x, i.com.y, i.com.z])
+                .collect();
+            to_numpy(py, data, Some(6), &[3, 3])
+        })
     }
 
     /// Inertia tensors of the links about their centres of mass, joint-frame axes, shape
     /// (6, 3, 3, 3) (leg, link, row, column), kg·m².
     #[getter]
     fn link_inertias<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        let data = LegId::ALL
-            .into_iter()
-            .flat_map(|l| self.model.leg(l).links)
-            .flat_map(|i| convert::matrix_rows(&i.inertia))
-            .collect();
-        to_numpy(py, data, Some(6), &[3, 3, 3])
+        guard(py, || {
+            let data = LegId::ALL
+                .into_iter()
+                .flat_map(|l| self.model.leg(l).links)
+                .flat_map(|i| convert::matrix_rows(&i.inertia))
+                .collect();
+            to_numpy(py, data, Some(6), &[3, 3, 3])
+        })
     }
 
     /// Total mass: body and all 18 links, kg.
@@ -229,13 +255,17 @@ impl Robot {
     /// Neutral foot positions (x_neu, y_neu, z_neu of eq (16)) in the body frame, shape
     /// (6, 3), m.
     fn neutral_feet<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        convert::per_leg(py, |leg| self.model.neutral_foot(leg).into())
+        guard(py, || {
+            convert::per_leg(py, |leg| self.model.neutral_foot(leg).into())
+        })
     }
 
     /// Joint angles of the neutral stance, shape (6, 3) (legs × coxa, femur, tibia), rad.
     fn neutral_joints<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        let q = self.model.neutral_joints();
-        convert::per_leg(py, |leg| q[leg].to_array())
+        guard(py, || {
+            let q = self.model.neutral_joints();
+            convert::per_leg(py, |leg| q[leg].to_array())
+        })
     }
 
     fn __repr__(&self) -> String {
