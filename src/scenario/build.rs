@@ -11,8 +11,9 @@ use std::path::Path;
 /// The built-in robot description, used when a scenario names none.
 pub const PHANTOMX_URDF: &str = include_str!("../../robots/phantomx_mk2.urdf");
 
-/// What the controller believes the ground is: a terrain, shifted by `offset`, with the
-/// obstacles it knows about on top (boxes hidden from the controller are left out).
+/// What the controller believes the ground is, as seen by the foot frame: a terrain, shifted
+/// by `offset` (the scenario's mismodelling plus the foot-sphere radius), with the obstacles it
+/// knows about on top (boxes hidden from the controller are left out).
 #[derive(Debug, Clone)]
 pub struct ControllerTerrain {
     /// The believed terrain.
@@ -34,7 +35,7 @@ impl ControllerTerrain {
                 let (u, v) = (c * dx + s * dy, -s * dx + c * dy);
                 u.abs() <= 0.5 * o.size[0] && v.abs() <= 0.5 * o.size[1]
             })
-            .map(|o| o.center[2] + 0.5 * o.size[2])
+            .map(|o| o.center[2] + 0.5 * o.size[2] + self.offset)
             .max_by(f64::total_cmp)
     }
 }
@@ -141,9 +142,11 @@ impl Scenario {
             Some(desc) => build_terrain(self, "controller.terrain", desc, &dir)?,
             None => terrain.clone(),
         };
+        // The controller plans the foot frame, the centre of the simulated foot sphere, which
+        // rests one radius above the ground it touches.
         let believed = ControllerTerrain {
             base: believed_base,
-            offset: self.controller.terrain_offset,
+            offset: self.controller.terrain_offset + self.sim.geometry.foot_radius,
             obstacles: self
                 .obstacles
                 .iter()
