@@ -3,6 +3,7 @@
 //! failures print a JSON error object on stdout, a plain message on stderr, and exit non-zero.
 
 pub mod common;
+pub mod dynamics;
 mod error;
 pub mod kinematics;
 
@@ -25,6 +26,9 @@ pub enum Command {
     /// Leg forward and inverse kinematics (paper eqs 2-7, 38-40).
     #[command(subcommand)]
     Kinematics(kinematics::KinematicsCommand),
+    /// Constrained dynamic model and torque estimation (paper eqs 35-57).
+    #[command(subcommand)]
+    Dynamics(dynamics::DynamicsCommand),
 }
 
 /// Runs a parsed command line.
@@ -34,5 +38,6 @@ pub enum Command {
 pub fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Command::Kinematics(cmd) => kinematics::run(cmd),
+        Command::Dynamics(cmd) => dynamics::run(cmd),
     }
 }

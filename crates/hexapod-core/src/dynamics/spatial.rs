@@ -124,7 +124,7 @@ impl JointTransform {
 
     /// Parent coordinates of a vector into child coordinates: Rᵀ u.
     #[inline]
-    fn to_child(&self, u: &Vector3<f64>) -> Vector3<f64> {
+    fn rotate_to_child(&self, u: &Vector3<f64>) -> Vector3<f64> {
         let (c, s) = (self.cos, self.sin);
         match self.axis {
             Axis::Y => Vector3::new(c * u.x - s * u.z, u.y, s * u.x + c * u.z),
@@ -134,7 +134,7 @@ impl JointTransform {
 
     /// Child coordinates of a vector into parent coordinates: R u.
     #[inline]
-    fn to_parent(&self, u: &Vector3<f64>) -> Vector3<f64> {
+    fn rotate_to_parent(&self, u: &Vector3<f64>) -> Vector3<f64> {
         let (c, s) = (self.cos, self.sin);
         match self.axis {
             Axis::Y => Vector3::new(c * u.x + s * u.z, u.y, -s * u.x + c * u.z),
@@ -146,17 +146,17 @@ impl JointTransform {
     #[inline]
     pub fn motion_to_child(&self, m: &Twist) -> Twist {
         Twist {
-            ang: self.to_child(&m.ang),
-            lin: self.to_child(&(m.lin + m.ang.cross(&self.offset))),
+            ang: self.rotate_to_child(&m.ang),
+            lin: self.rotate_to_child(&(m.lin + m.ang.cross(&self.offset))),
         }
     }
 
     /// A child force vector in parent coordinates (f' = R f, n' = R n + offset × f').
     #[inline]
     pub fn force_to_parent(&self, f: &Wrench) -> Wrench {
-        let lin = self.to_parent(&f.lin);
+        let lin = self.rotate_to_parent(&f.lin);
         Wrench {
-            ang: self.to_parent(&f.ang) + self.offset.cross(&lin),
+            ang: self.rotate_to_parent(&f.ang) + self.offset.cross(&lin),
             lin,
         }
     }
@@ -172,8 +172,8 @@ mod tests {
         for axis in [Axis::Y, Axis::Z] {
             let t = JointTransform::new(axis, 0.83, Vector3::new(0.1, 0.2, -0.3));
             let r = t.rotation();
-            assert!((t.to_parent(&u) - r * u).norm() < 1e-15);
-            assert!((t.to_child(&u) - r.transpose() * u).norm() < 1e-15);
+            assert!((t.rotate_to_parent(&u) - r * u).norm() < 1e-15);
+            assert!((t.rotate_to_child(&u) - r.transpose() * u).norm() < 1e-15);
             assert!(
                 (r * t.axis()
                     - r.column(match axis {

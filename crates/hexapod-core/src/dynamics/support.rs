@@ -47,7 +47,8 @@ pub fn solve_gram(g: &Matrix6<f64>, w: &Vector6<f64>) -> Result<Vector6<f64>, Dy
             d -= l[(j, k)] * l[(j, k)];
         }
         let ratio = d / g[(j, j)];
-        if !(ratio > PIVOT_TOLERANCE) {
+        // NaN ratios (from a NaN wrench never reach here) count as degenerate too.
+        if ratio.is_nan() || ratio <= PIVOT_TOLERANCE {
             return Err(DynamicsError::DegenerateSupport {
                 pivot: ratio,
                 tolerance: PIVOT_TOLERANCE,
