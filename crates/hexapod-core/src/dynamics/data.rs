@@ -4,10 +4,9 @@
 use super::DynamicsError;
 use super::euler::EulerMap;
 use super::model::DynamicsModel;
-use super::rnea::{body_generalized_force, inverse_dynamics};
+use super::rnea::{body_generalized_force, chain_transforms, foot_and_jacobian, inverse_dynamics};
 use super::state::State;
 use super::support::{contact_force, gram_term, loaded_leg_torques, solve_gram};
-use crate::kinematics;
 use crate::leg::{LegId, PerLeg};
 use nalgebra::{Matrix3, Matrix6, SVector, Vector3, Vector6};
 
@@ -73,7 +72,8 @@ impl DynamicsData {
     fn evaluate(&mut self, model: &DynamicsModel, state: &State) -> Result<(), DynamicsError> {
         let eta = state.body.q.fixed_rows::<3>(3).into_owned();
         let euler = EulerMap::new(&eta);
-        let (tau_a, w) = inverse_dynamics(model, state, &euler);
+        let chains = chain_transforms(model, state);
+        let (tau_a, w) = inverse_dynamics(model, state, &euler, &chains);
         let tau_b = body_generalized_force(&euler, &w);
         if !tau_a.iter().all(|v| v.is_finite()) {
             return Err(DynamicsError::Overflow { field: "tau_a" });
@@ -86,10 +86,10 @@ impl DynamicsData {
         self.wrench = Vector6::new(w.lin.x, w.lin.y, w.lin.z, w.ang.x, w.ang.y, w.ang.z);
         self.rotation = euler.rotation;
         for leg in LegId::ALL {
-            let (l, q) = (model.leg(leg), state.leg_angles(leg));
-            self.feet[leg] = kinematics::leg_fk(l, &q);
-            self.jacobians[leg] = kinematics::leg_jacobian(l, &q);
-            self.gram[leg] = gram_term(&self.feet[leg]);
+            let (foot, jacobian) = foot_and_jacobian(&chains[leg], model.leg(leg).tibia_length);
+            self.feet[leg] = foot;
+            self.jacobians[leg] = jacobian;
+            self.gram[leg] = gram_term(&foot);
         }
         Ok(())
     }

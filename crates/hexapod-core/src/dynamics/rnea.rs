@@ -13,8 +13,8 @@ use super::euler::EulerMap;
 use super::model::DynamicsModel;
 use super::spatial::{Axis, JointTransform, Twist, Wrench};
 use super::state::State;
-use crate::leg::LegId;
-use nalgebra::{SVector, Vector3, Vector6};
+use crate::leg::{LegId, PerLeg};
+use nalgebra::{Matrix3, SVector, Vector3, Vector6};
 
 /// The parent-to-child transforms of the coxa, femur and tibia of `leg` at joint angles
 /// `q` = [θ, φ, ψ]: T_bodycoxa (38), T_coxafemur (39), T_femurtibia (40).
@@ -53,22 +53,34 @@ fn body_motion(model: &DynamicsModel, state: &State, euler: &EulerMap) -> (Twist
     (v, a)
 }
 
-/// Runs the recursion: returns τ_a (18, N·m, leg-major) and the wrench W the body needs
-/// (body coordinates, about the body origin), from which τ_b = Ψᵀ W (eq 57).
+/// The joint transforms of all legs at the joint angles of `state`.
+pub(crate) fn chain_transforms(
+    model: &DynamicsModel,
+    state: &State,
+) -> PerLeg<[JointTransform; 3]> {
+    PerLeg::from_fn(|leg| {
+        let q = state.joints.q.fixed_rows::<3>(3 * leg.index()).into_owned();
+        leg_transforms(model, leg, &q)
+    })
+}
+
+/// Runs the recursion over the legs' joint transforms `chains` (from [`chain_transforms`]):
+/// returns τ_a (18, N·m, leg-major) and the wrench W the body needs (body coordinates, about
+/// the body origin), from which τ_b = Ψᵀ W (eq 57).
 pub(crate) fn inverse_dynamics(
     model: &DynamicsModel,
     state: &State,
     euler: &EulerMap,
+    chains: &PerLeg<[JointTransform; 3]>,
 ) -> (SVector<f64, 18>, Wrench) {
     let (v0, a0) = body_motion(model, state, euler);
     let mut body = model.body_inertia().wrench(&v0, &a0);
     let mut tau = SVector::<f64, 18>::zeros();
     for leg in LegId::ALL {
         let i = 3 * leg.index();
-        let q = state.joints.q.fixed_rows::<3>(i).into_owned();
         let qd = state.joints.qd.fixed_rows::<3>(i);
         let qdd = state.joints.qdd.fixed_rows::<3>(i);
-        let joints = leg_transforms(model, leg, &q);
+        let joints = &chains[leg];
         let links = model.link_inertias(leg);
         let (mut v, mut a) = (v0, a0);
         let mut f = [Wrench::default(); 3];
@@ -106,4 +118,38 @@ pub(crate) fn body_generalized_force(euler: &EulerMap, w: &Wrench) -> Vector6<f6
     let lin = euler.rotation * w.lin;
     let ang = euler.rate_body.transpose() * w.ang;
     Vector6::new(lin.x, lin.y, lin.z, ang.x, ang.y, ang.z)
+}
+
+/// Body-frame foot position (m) and foot Jacobian ∂p_foot/∂[θ, φ, ψ] (m/rad) of a leg from its
+/// joint transforms: the columns are those of (47), a_j × (p_foot − o_j), in body
+/// coordinates (Rᵀ B_{c,l}). Equal to [`crate::kinematics::leg_fk`] and
+/// [`crate::kinematics::leg_jacobian`], without evaluating the trigonometry again.
+pub(crate) fn foot_and_jacobian(
+    joints: &[JointTransform; 3],
+    tibia_length: f64,
+) -> (Vector3<f64>, Matrix3<f64>) {
+    // Joint origins o_j and axes a_j in body coordinates, from the base outwards.
+    let mut origin = [Vector3::zeros(); 3];
+    let mut axis = [Vector3::zeros(); 3];
+    let to_body = |v: &Vector3<f64>, upto: usize| {
+        let mut u = *v;
+        for t in joints[..upto].iter().rev() {
+            u = t.rotate_to_parent(&u);
+        }
+        u
+    };
+    origin[0] = joints[0].offset();
+    for k in 0..3 {
+        axis[k] = to_body(&joints[k].axis(), k + 1);
+        if k > 0 {
+            origin[k] = origin[k - 1] + to_body(&joints[k].offset(), k);
+        }
+    }
+    let foot = origin[2] + to_body(&Vector3::new(tibia_length, 0.0, 0.0), 3);
+    let jacobian = Matrix3::from_columns(&[
+        axis[0].cross(&(foot - origin[0])),
+        axis[1].cross(&(foot - origin[1])),
+        axis[2].cross(&(foot - origin[2])),
+    ]);
+    (foot, jacobian)
 }

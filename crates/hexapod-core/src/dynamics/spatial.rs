@@ -117,7 +117,7 @@ impl JointTransform {
     }
 
     /// The child frame origin in parent coordinates (m).
-    #[cfg(test)]
+    #[inline]
     pub fn offset(&self) -> Vector3<f64> {
         self.offset
     }
@@ -134,7 +134,7 @@ impl JointTransform {
 
     /// Child coordinates of a vector into parent coordinates: R u.
     #[inline]
-    fn rotate_to_parent(&self, u: &Vector3<f64>) -> Vector3<f64> {
+    pub fn rotate_to_parent(&self, u: &Vector3<f64>) -> Vector3<f64> {
         let (c, s) = (self.cos, self.sin);
         match self.axis {
             Axis::Y => Vector3::new(c * u.x + s * u.z, u.y, -s * u.x + c * u.z),

@@ -1,7 +1,7 @@
 //! The constraint matrices (45)-(51) and the rate map (46).
 
 use super::*;
-use crate::dynamics::rnea::leg_transforms;
+use crate::dynamics::rnea::{foot_and_jacobian, leg_transforms};
 use crate::dynamics::{
     DynamicsError, EulerMap, constrained_joint_rates, constraint_a, constraint_b,
     constraint_matrices,
@@ -115,6 +115,24 @@ fn recursion_transforms_compose_to_the_leg_frames() {
             );
             pose *= step;
             assert!((pose.to_homogeneous() - expect.to_homogeneous()).amax() < 1e-15);
+        }
+    }
+}
+
+/// The recursion's foot and Jacobian equal the closed forms of the kinematics module.
+#[test]
+fn chain_foot_and_jacobian_equal_the_kinematics() {
+    let model = robot();
+    let dm = DynamicsModel::new(&model);
+    let mut rng = Rng::new(39);
+    for _ in 0..4 {
+        let s = random_state(&model, &mut rng);
+        for leg in LegId::ALL {
+            let q = s.leg_angles(leg);
+            let t = leg_transforms(&dm, leg, &Vector3::new(q.theta, q.phi, q.psi));
+            let (foot, jac) = foot_and_jacobian(&t, model.leg(leg).tibia_length);
+            assert!((foot - crate::kinematics::leg_fk(model.leg(leg), &q)).amax() < 1e-15);
+            assert!((jac - leg_jacobian(model.leg(leg), &q)).amax() < 1e-15);
         }
     }
 }
