@@ -3,7 +3,7 @@
 
 use super::*;
 use crate::dynamics::reference;
-use crate::dynamics::{EulerMap, STANDARD_GRAVITY, constrained_joint_rates};
+use crate::dynamics::{EulerMap, STANDARD_GRAVITY, constrained_joint_rates, constraint_matrices};
 use crate::kinematics::leg_frames;
 use crate::leg::LegId;
 use nalgebra::Vector3;
@@ -70,6 +70,18 @@ fn contact_forces_balance_weight_and_moment_at_rest() {
                 "case {case} {s:?}: Σf = {force}"
             );
             assert!(moment.norm() < tol, "case {case} {s:?}: moment {moment}");
+            // They are literally (A_c⁺)ᵀ τ_b of (53), with A_c of (49): the robot pushes on
+            // the ground with −(A_c⁺)ᵀ τ_b, its weight.
+            let e = EulerMap::new(&state.body.q.fixed_rows::<3>(3).into_owned());
+            let frames = PerLeg::from_fn(|l| leg_frames(model.leg(l), &state.leg_angles(l)));
+            let (a_c, _) = constraint_matrices(&e, &frames, &ip);
+            let a_pinv =
+                (a_c.transpose() * a_c).try_inverse().expect("full rank") * a_c.transpose();
+            let lambda = a_pinv.transpose() * data.tau_b();
+            for (leg, f) in out.contact_forces.iter() {
+                let l = lambda.fixed_rows::<3>(3 * leg.index()).into_owned();
+                assert!((l - f).norm() < tol, "case {case} {leg}: {l} vs {f}");
+            }
         }
     }
 }
