@@ -53,7 +53,7 @@ impl DynamicsData {
             jacobians: PerLeg([Matrix3::zeros(); 6]),
             gram: PerLeg([Matrix6::zeros(); 6]),
         };
-        // Only a non-finite gravity can fail here; the zero results are then kept.
+        // The zero state of a validated model with finite gravity cannot overflow.
         let _ = data.evaluate(model, &State::default());
         data
     }

@@ -9,8 +9,8 @@ pub enum DynamicsError {
     /// An input coordinate is NaN or infinite.
     #[error("{field}[{index}] = {value} is not finite")]
     NonFinite {
-        /// Which input: `body.q`, `body.qd`, `body.qdd`, `joints.q`, `joints.qd` or
-        /// `joints.qdd`.
+        /// Which input: `body.q`, `body.qd`, `body.qdd`, `joints.q`, `joints.qd`,
+        /// `joints.qdd`, or `gravity`.
         field: &'static str,
         /// Index within that vector.
         index: usize,

@@ -1,5 +1,6 @@
 //! The immutable inputs of the dynamic model, derived once from a [`HexapodModel`].
 
+use super::DynamicsError;
 use super::spatial::RigidInertia;
 use crate::leg::{LegId, PerLeg};
 use crate::model::{HexapodModel, LegModel};
@@ -36,9 +37,19 @@ impl DynamicsModel {
 
     /// The same robot under gravity of magnitude `gravity` (m/s², along world −z); 0 turns
     /// the potential (55) off.
-    pub fn with_gravity(mut self, gravity: f64) -> Self {
+    ///
+    /// # Errors
+    /// [`DynamicsError::NonFinite`] (field `gravity`) for a NaN or infinite value.
+    pub fn with_gravity(mut self, gravity: f64) -> Result<Self, DynamicsError> {
+        if !gravity.is_finite() {
+            return Err(DynamicsError::NonFinite {
+                field: "gravity",
+                index: 0,
+                value: gravity,
+            });
+        }
         self.gravity = gravity;
-        self
+        Ok(self)
     }
 
     /// Gravity magnitude (m/s²), acting along world −z.

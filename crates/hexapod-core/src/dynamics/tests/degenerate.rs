@@ -111,3 +111,16 @@ fn singular_stance_leg_is_well_defined() {
         .expect("full rank");
     assert!(max_abs(&(tau - dense)) < 1e-12);
 }
+
+#[test]
+fn non_finite_gravity_is_refused() {
+    let dm = DynamicsModel::new(&robot());
+    assert!(matches!(
+        dm.with_gravity(f64::NAN),
+        Err(DynamicsError::NonFinite {
+            field: "gravity",
+            ..
+        })
+    ));
+    assert!(dm.with_gravity(1.62).is_ok());
+}

@@ -44,7 +44,7 @@ fn inverse_dynamics(
 /// M(X) from the recursion alone: column k is the inverse dynamics of Ẍ = e_k at rest
 /// without gravity.
 fn rnea_mass_matrix(model: &HexapodModel, x: &Coordinates) -> MassMatrix {
-    let dm = DynamicsModel::new(model).with_gravity(0.0);
+    let dm = DynamicsModel::new(model).with_gravity(0.0).expect("finite");
     let zero = Coordinates::zeros();
     let mut m = MassMatrix::zeros();
     for k in 0..24 {
@@ -74,7 +74,9 @@ fn power_equals_rate_of_energy() {
         let t_dot = (kinetic(h) - kinetic(-h)) / (2.0 * h);
         let u_dot = (potential(h) - potential(-h)) / (2.0 * h);
 
-        let free = DynamicsModel::new(&model).with_gravity(0.0);
+        let free = DynamicsModel::new(&model)
+            .with_gravity(0.0)
+            .expect("finite");
         let power = xd.dot(&inverse_dynamics(&free, &x, &xd, &xdd));
         assert!(
             (t_dot - power).abs() < 1e-7 * (1.0 + power.abs()),

@@ -49,7 +49,9 @@ fn rnea_matches_the_lagrangian_on_random_states() {
 #[test]
 fn mass_matrix_by_jacobians_equals_rnea_columns_and_is_spd() {
     let model = robot();
-    let dm = DynamicsModel::new(&model).with_gravity(0.0);
+    let dm = DynamicsModel::new(&model)
+        .with_gravity(0.0)
+        .expect("finite");
     let mut data = DynamicsData::new(&dm);
     let mut rng = Rng::new(54);
     for _ in 0..3 {
