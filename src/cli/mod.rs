@@ -5,6 +5,7 @@
 pub mod calibrate;
 pub mod common;
 pub mod dxl;
+pub mod dynamics;
 mod error;
 pub mod kinematics;
 pub mod plot;
@@ -36,6 +37,9 @@ pub enum Command {
     Dxl(dxl::DxlCommand),
     /// NUKE-style calibration (limits, neutral pose, directions) writing a robot config.
     Calibrate(calibrate::CalibrateArgs),
+    /// Constrained dynamic model and torque estimation (paper eqs 35-57).
+    #[command(subcommand)]
+    Dynamics(dynamics::DynamicsCommand),
 }
 
 /// Runs a parsed command line.
@@ -48,5 +52,6 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Sim(args) => sim::run(args),
         Command::Dxl(cmd) => dxl::run(cmd),
         Command::Calibrate(args) => calibrate::run(args),
+        Command::Dynamics(cmd) => dynamics::run(cmd),
     }
 }
