@@ -5,6 +5,7 @@
 pub mod common;
 mod error;
 pub mod kinematics;
+pub mod terrain_fit;
 
 pub use error::CliError;
 
@@ -25,6 +26,9 @@ pub enum Command {
     /// Leg forward and inverse kinematics (paper eqs 2-7, 38-40).
     #[command(subcommand)]
     Kinematics(kinematics::KinematicsCommand),
+    /// Terrain compensation (paper §II-B, eqs 19-34): figure reproduction.
+    #[command(subcommand)]
+    TerrainFit(terrain_fit::TerrainFitCommand),
 }
 
 /// Runs a parsed command line.
@@ -34,5 +38,6 @@ pub enum Command {
 pub fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Command::Kinematics(cmd) => kinematics::run(cmd),
+        Command::TerrainFit(cmd) => terrain_fit::run(cmd),
     }
 }

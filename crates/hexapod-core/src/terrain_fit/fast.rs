@@ -4,7 +4,8 @@
 //! directly (no trigonometric constraints). Their Jacobian includes how h changes as the
 //! rotated shoulder points move over the ground:
 //! ∂ε_j/∂θ = ∂z_j/∂θ − ∇h(x_j, y_j) · ∂(x_j, y_j)/∂θ. Warm-started from the previous
-//! tick's pose, a Gauss-Newton step is accepted when it lowers the cost; otherwise the
+//! tick's pose (linearly extrapolated from the last two, [`FastParams::extrapolate`]), a
+//! Gauss-Newton step is accepted when it lowers the cost; otherwise the
 //! Marquardt damping μ·diag(JᵀJ) grows until one does, so the cost never increases. The
 //! solve converges when the next step is below the tolerances; that step is not taken, so
 //! the reported pose and cost are the last evaluated ones. On piecewise terrain (steps,
@@ -32,16 +33,21 @@ pub struct FastParams {
     pub tol_edge: f64,
     /// Linearisations before the solve is reported as not converged.
     pub max_iterations: u32,
+    /// Start from the linear extrapolation 2·q_k − q_k−1 of the last two converged poses
+    /// instead of q_k (a predictor for a steadily moving T_tr; off = plain warm start).
+    pub extrapolate: bool,
 }
 
 impl Default for FastParams {
-    /// 1e-7 m and 1e-7 rad, edges within 0.1 mm / 0.1 mrad, at most 30 iterations.
+    /// 1e-7 m and 1e-7 rad, edges within 0.1 mm / 0.1 mrad, at most 30 iterations,
+    /// extrapolated warm start.
     fn default() -> Self {
         FastParams {
             tol_height: 1e-7,
             tol_angle: 1e-7,
             tol_edge: 1e-4,
             max_iterations: 30,
+            extrapolate: true,
         }
     }
 }
@@ -232,5 +238,94 @@ pub(crate) fn solve<T: Terrain + ?Sized>(
         cost: lin.cost,
         iterations,
         converged,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::terrain::Sine;
+    use crate::terrain_fit::TrPose;
+
+    /// The Jacobian, terrain-gradient term included, is the derivative of the residuals.
+    #[test]
+    fn jacobian_matches_finite_differences() {
+        let terrain = Sine::new(0.04, 0.08).unwrap();
+        let frame = TrFrame::from(&TrPose {
+            x: 0.17,
+            y: -0.31,
+            yaw: 2.1,
+            height: 0.1,
+        });
+        let shoulders = [
+            Vector3::new(0.12, 0.06, 0.01),
+            Vector3::new(0.0, 0.1, -0.02),
+            Vector3::new(-0.12, 0.06, 0.0),
+            Vector3::new(0.12, -0.06, 0.03),
+            Vector3::new(0.0, -0.1, 0.0),
+            Vector3::new(-0.12, -0.06, 0.01),
+        ];
+        let pose = TerrainPose {
+            dz: 0.01,
+            alpha: 0.3,
+            beta: -0.2,
+        };
+        let lin = linearize(&terrain, &frame, &shoulders, &pose);
+        let h = 1e-7;
+        for k in 0..3 {
+            let at = |d: f64| {
+                let mut p = pose;
+                match k {
+                    0 => p.dz += d,
+                    1 => p.alpha += d,
+                    _ => p.beta += d,
+                }
+                linearize(&terrain, &frame, &shoulders, &p).r
+            };
+            let (plus, minus) = (at(h), at(-h));
+            for j in 0..6 {
+                let fd = (plus[j] - minus[j]) / (2.0 * h);
+                assert!(
+                    (lin.j[j][k] - fd).abs() < 1e-7,
+                    "row {j} col {k}: {} vs {fd}",
+                    lin.j[j][k]
+                );
+            }
+        }
+        let c: f64 = lin.r.iter().map(|r| r * r).sum();
+        assert!((c - lin.cost).abs() < 1e-18);
+    }
+
+    /// The damped normal equations are solved exactly.
+    #[test]
+    fn damped_step_solves_the_normal_equations() {
+        let mut lin = Linearization {
+            r: [0.01, -0.02, 0.005, 0.0, 0.03, -0.01],
+            j: [[0.0; 3]; 6],
+            cost: 0.0,
+        };
+        for (i, row) in lin.j.iter_mut().enumerate() {
+            let x = i as f64;
+            *row = [1.0, 0.1 * x - 0.2, 0.05 * x * x - 0.1];
+        }
+        let mu = 0.5;
+        let d = damped_step(&lin, mu).unwrap();
+        for i in 0..3 {
+            let mut lhs = 0.0;
+            let mut rhs = 0.0;
+            for (row, r) in lin.j.iter().zip(&lin.r) {
+                lhs += row[i] * (0..3).map(|k| row[k] * d[k]).sum::<f64>();
+                rhs -= row[i] * r;
+            }
+            let diag: f64 = lin.j.iter().map(|row| row[i] * row[i]).sum();
+            lhs += mu * diag * d[i];
+            assert!((lhs - rhs).abs() < 1e-15, "equation {i}: {lhs} vs {rhs}");
+        }
+        // Collinear shoulders (all on one line through the body) have no unique roll.
+        let mut degenerate = lin;
+        for row in degenerate.j.iter_mut() {
+            row[2] = 0.0;
+        }
+        assert!(damped_step(&degenerate, 0.0).is_none());
     }
 }

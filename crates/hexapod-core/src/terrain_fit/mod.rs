@@ -151,6 +151,10 @@ pub struct TerrainFit {
     solver: Solver,
     last_good: TerrainPose,
     warm: TerrainPose,
+    /// The converged pose before `warm`, when the last two solves both converged.
+    previous: Option<TerrainPose>,
+    /// Whether the last solve converged (its pose is `last_good`).
+    last_converged: bool,
     multipliers: [f64; 2],
 }
 
@@ -201,6 +205,8 @@ impl TerrainFit {
             solver,
             last_good: TerrainPose::IDENTITY,
             warm: TerrainPose::IDENTITY,
+            previous: None,
+            last_converged: false,
             multipliers: [0.0; 2],
         })
     }
@@ -236,6 +242,8 @@ impl TerrainFit {
     pub fn reset(&mut self, pose: TerrainPose) {
         self.last_good = pose;
         self.warm = pose;
+        self.previous = None;
+        self.last_converged = false;
         self.multipliers = [0.0; 2];
     }
 
@@ -253,7 +261,14 @@ impl TerrainFit {
     pub fn solve<T: Terrain + ?Sized>(&mut self, terrain: &T, tr: &TrPose) -> FitReport {
         let frame = TrFrame::from(tr);
         let start = match self.mode {
-            FitMode::Full => self.warm,
+            FitMode::Full => match (&self.solver, self.previous) {
+                (Solver::Fast(p), Some(prev)) if p.extrapolate => TerrainPose {
+                    dz: 2.0 * self.warm.dz - prev.dz,
+                    alpha: 2.0 * self.warm.alpha - prev.alpha,
+                    beta: 2.0 * self.warm.beta - prev.beta,
+                },
+                _ => self.warm,
+            },
             FitMode::HeightOnly => TerrainPose {
                 dz: self.warm.dz,
                 ..TerrainPose::IDENTITY
@@ -300,10 +315,14 @@ impl TerrainFit {
             FitStatus::Converged
         };
         let pose = if status == FitStatus::Converged {
+            self.previous = self.last_converged.then_some(self.last_good);
+            self.last_converged = true;
             self.last_good = solved;
             self.warm = solved;
             solved
         } else {
+            self.previous = None;
+            self.last_converged = false;
             // Not used, but an unfinished descent is a better place to continue from.
             self.warm = if status == FitStatus::MaxIterations && cost <= start_cost {
                 solved
