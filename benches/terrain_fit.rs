@@ -7,7 +7,7 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use hexapod::cli::terrain_fit::{Stats, Walk, run_walk};
 use hexapod_core::HexapodModel;
-use hexapod_core::terrain::Sine;
+use hexapod_core::terrain::{Sine, Terrain};
 use hexapod_core::terrain_fit::{FastParams, FitMode, PaperParams, Solver, TerrainFit, TrPose};
 use std::hint::black_box;
 
@@ -67,6 +67,21 @@ fn bench(c: &mut Criterion) {
             })
         });
     }
+    // Calibration for a loaded machine: the terrain work of one linearisation (six
+    // height-and-gradient evaluations of the sine).
+    let pts: Vec<(f64, f64)> = model
+        .shoulders()
+        .0
+        .iter()
+        .map(|p| (p.x + 0.3, p.y - 0.1))
+        .collect();
+    group.bench_function("sine_height_gradient_x6", |b| {
+        b.iter(|| {
+            pts.iter()
+                .map(|&(x, y)| black_box(&sine).height_gradient(x, y).0)
+                .sum::<f64>()
+        })
+    });
     group.finish();
 }
 

@@ -10,7 +10,7 @@ use super::{CliError, common};
 use clap::{Args, Subcommand};
 use hexapod_core::terrain::{Ramp, Sine, Terrain};
 use hexapod_core::terrain_fit::{
-    FastParams, FitMode, FitReport, PaperParams, Solver, TerrainFit, TrPose,
+    FastParams, FitMode, FitReport, FitStatus, PaperParams, Solver, TerrainFit, TrPose,
 };
 use hexapod_core::{HexapodModel, math};
 use plotters::prelude::*;
@@ -50,6 +50,11 @@ pub struct StudyArgs {
     /// Ramp inclination for Figs. 7-8 (degrees).
     #[arg(long, default_value_t = 15.0)]
     pub ramp_angle_deg: f64,
+    /// The paper solver's step weight on δz (dimensionless; the paper's Weight, 1e-5). Its
+    /// height then moves by 1.2e-4 of the mean shoulder error per iteration; 1/12 ≈ 0.083
+    /// makes that step a Newton step.
+    #[arg(long, default_value_t = 1e-5)]
+    pub paper_weight_height: f64,
 }
 
 /// Runs a terrain-fit subcommand.
@@ -131,6 +136,10 @@ pub struct Stats {
     pub ticks: usize,
     /// Ticks whose solve converged.
     pub converged: usize,
+    /// Ticks whose solve ended with a higher cost than its start (pose kept).
+    pub cost_increased: usize,
+    /// Ticks whose solve hit the iteration cap (pose kept).
+    pub max_iterations: usize,
     /// Iterations per tick, sorted.
     pub sorted: Vec<u32>,
     /// Mean iterations.
@@ -151,6 +160,14 @@ impl Stats {
             solver,
             ticks: ticks.len(),
             converged: ticks.iter().filter(|t| t.report.converged()).count(),
+            cost_increased: ticks
+                .iter()
+                .filter(|t| t.report.status == FitStatus::CostIncreased)
+                .count(),
+            max_iterations: ticks
+                .iter()
+                .filter(|t| t.report.status == FitStatus::MaxIterations)
+                .count(),
             mean: sorted.iter().map(|&i| f64::from(i)).sum::<f64>() / n,
             rms_error: (ticks.iter().map(|t| t.report.cost).sum::<f64>() / n / 6.0).sqrt(),
             mean_seconds: ticks.iter().map(|t| t.seconds).sum::<f64>() / n,
@@ -178,6 +195,8 @@ impl Stats {
             "ticks": self.ticks,
             "converged": self.converged,
             "convergence_rate": self.converged as f64 / self.ticks.max(1) as f64,
+            "cost_increased": self.cost_increased,
+            "max_iterations": self.max_iterations,
             "iterations": {
                 "median": self.quantile(0.5),
                 "mean": self.mean,
@@ -201,10 +220,13 @@ fn check(name: &str, v: f64, positive: bool) -> Result<f64, CliError> {
     }
 }
 
-fn solvers() -> [Solver; 2] {
+fn solvers(paper_weight_height: f64) -> [Solver; 2] {
     [
         Solver::Fast(FastParams::default()),
-        Solver::Paper(PaperParams::default()),
+        Solver::Paper(PaperParams {
+            weight_height: paper_weight_height,
+            ..PaperParams::default()
+        }),
     ]
 }
 
@@ -218,6 +240,7 @@ fn study(a: &StudyArgs) -> Result<(), CliError> {
     let duration = check("duration", a.duration, true)?;
     let yaw_rate = check("yaw-rate", a.yaw_rate, false)?;
     let ramp_deg = check("ramp-angle-deg", a.ramp_angle_deg, false)?;
+    let solvers = solvers(check("paper-weight-height", a.paper_weight_height, true)?);
     if ramp_deg.abs() >= 60.0 {
         return Err(CliError::invalid(format!(
             "--ramp-angle-deg {ramp_deg}: must be within ±60 degrees"
@@ -241,7 +264,7 @@ fn study(a: &StudyArgs) -> Result<(), CliError> {
     };
     let n = (duration * rate).round() as usize;
     let mut runs = Vec::new();
-    for solver in solvers() {
+    for solver in solvers {
         let mut fit = new_fit(&model, FitMode::Full, solver)?;
         let ticks = run_walk(&mut fit, &sine, walk.take(n));
         runs.push((Stats::of(solver.name(), &ticks), ticks));
@@ -266,9 +289,9 @@ fn study(a: &StudyArgs) -> Result<(), CliError> {
     let ramp_n = (0.9 / speed * rate).round() as usize;
     let mut ramp_runs = Vec::new();
     for (mode, solver) in [
-        (FitMode::Full, solvers()[0]),
-        (FitMode::Full, solvers()[1]),
-        (FitMode::HeightOnly, solvers()[0]),
+        (FitMode::Full, solvers[0]),
+        (FitMode::Full, solvers[1]),
+        (FitMode::HeightOnly, solvers[0]),
     ] {
         let mut fit = new_fit(&model, mode, solver)?;
         ramp_runs.push(run_walk(&mut fit, &ramp, ramp_walk.take(ramp_n)));
@@ -356,6 +379,8 @@ fn fig6_table(stats: &[&Stats], n: usize, speed: f64, rate: f64) -> String {
                 100.0 * st.converged as f64 / st.ticks.max(1) as f64
             )
         }),
+        ("cost up", &|st: &Stats| format!("{}", st.cost_increased)),
+        ("iter cap", &|st: &Stats| format!("{}", st.max_iterations)),
         ("rms err mm", &|st: &Stats| {
             format!("{:.3}", st.rms_error * 1e3)
         }),

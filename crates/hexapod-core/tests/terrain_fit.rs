@@ -383,3 +383,46 @@ fn non_finite_terrain_is_flagged_and_the_pose_kept() {
         assert_eq!(fit.pose(), good.pose);
     }
 }
+
+/// The Fig. 6 walk (0.05 m/s, 0.02 rad/s, 50 Hz, 60 s) on the paper's sine: the fast solver
+/// converges on every tick, in a median of at most 4 iterations, and its pose is within its
+/// tolerance of a tightly converged cold solve.
+#[test]
+fn fast_solver_on_the_fig6_walk() {
+    let sine = Sine::default();
+    let mut fit = model_fit(FitMode::Full, fast());
+    let tight = Solver::Fast(FastParams {
+        tol_height: 1e-12,
+        tol_angle: 1e-12,
+        extrapolate: false,
+        max_iterations: 100,
+        ..FastParams::default()
+    });
+    let mut reference = model_fit(FitMode::Full, tight);
+    let mut tr = TrPose {
+        height: 0.1,
+        ..TrPose::default()
+    };
+    let mut iterations = Vec::new();
+    for k in 0..3000 {
+        let r = fit.solve(&sine, &tr);
+        assert!(r.converged(), "tick {k}: {r:?}");
+        iterations.push(r.iterations);
+        if k % 50 == 0 {
+            let exact = reference.solve(&sine, &tr);
+            assert!(exact.converged());
+            let (a, b) = (r.pose, exact.pose);
+            assert!(
+                (a.dz - b.dz).abs() < 2e-6
+                    && (a.alpha - b.alpha).abs() < 2e-6
+                    && (a.beta - b.beta).abs() < 2e-6,
+                "tick {k}: {a:?} vs {b:?}"
+            );
+        }
+        tr.x += 0.001 * tr.yaw.cos();
+        tr.y += 0.001 * tr.yaw.sin();
+        tr.yaw += 0.0004;
+    }
+    iterations.sort_unstable();
+    assert!(iterations[1500] <= 4, "median {}", iterations[1500]);
+}

@@ -39,12 +39,12 @@ pub struct FastParams {
 }
 
 impl Default for FastParams {
-    /// 1e-7 m and 1e-7 rad, edges within 0.1 mm / 0.1 mrad, at most 30 iterations,
+    /// 1 µm and 1 µrad (far below the AX-12A's 5 mrad resolution), edges within 0.1 mm / 0.1 mrad, at most 30 iterations,
     /// extrapolated warm start.
     fn default() -> Self {
         FastParams {
-            tol_height: 1e-7,
-            tol_angle: 1e-7,
+            tol_height: 1e-6,
+            tol_angle: 1e-6,
             tol_edge: 1e-4,
             max_iterations: 30,
             extrapolate: true,
