@@ -170,6 +170,8 @@ pub mod desc {
             self.build_analytic()
         }
 
+        /// The analytic terrains (every variant but `heightmap`, which `build_in` loads
+        /// before calling this).
         fn build_analytic(&self) -> Result<TerrainModel, TerrainDescError> {
             let p = |kind| move |source| TerrainDescError::Parameter { kind, source };
             Ok(match self {
@@ -194,7 +196,7 @@ pub mod desc {
                     TerrainModel::Boxes(b.clone())
                 }
                 #[cfg(feature = "std")]
-                TerrainDesc::Heightmap(_) => unreachable!("handled by build_in"),
+                TerrainDesc::Heightmap(h) => return self.load(h, Path::new(".")),
             })
         }
 
@@ -206,9 +208,19 @@ pub mod desc {
         /// file and the line/column of a malformed heightmap.
         #[cfg(feature = "std")]
         pub fn build_in(&self, base_dir: &Path) -> Result<TerrainModel, TerrainDescError> {
-            let TerrainDesc::Heightmap(h) = self else {
-                return self.build_analytic();
-            };
+            match self {
+                TerrainDesc::Heightmap(h) => self.load(h, base_dir),
+                _ => self.build_analytic(),
+            }
+        }
+
+        /// Loads a heightmap file, relative paths against `base_dir`.
+        #[cfg(feature = "std")]
+        fn load(
+            &self,
+            h: &HeightmapDesc,
+            base_dir: &Path,
+        ) -> Result<TerrainModel, TerrainDescError> {
             let path = if h.path.is_absolute() {
                 h.path.clone()
             } else {
