@@ -10,7 +10,11 @@
 //! - [`PaperParams`]: the paper's steepest descent on the Lagrangian (eqs 26-34), the
 //!   reference;
 //! - [`FastParams`]: Levenberg-Marquardt on (δz, α, β) with the terrain gradient,
-//!   warm-started from the previous solve.
+//!   warm-started from the previous solve (linearly extrapolated from the last two).
+//!
+//! The cost's target clearance for shoulder j is SP_z + z_j (see `cost.rs`): the paper's
+//! SP_z for shoulders in the body xy plane, as on the PhantomX, and Q_ter = identity on flat
+//! ground for any shoulder layout.
 //!
 //! Every solve returns a [`FitReport`] (iterations, cost, status). A solve that does not
 //! converge, produces a non-finite pose, or ends with a higher cost than its starting pose
@@ -102,7 +106,9 @@ pub struct FitReport {
     pub iterations: u32,
     /// Cost f of eq (24) at `solved` (m²).
     pub cost: f64,
-    /// Cost f at the starting (warm-start) pose (m²).
+    /// Cost f at the pose the solve started from (m²): the previous solve's pose, or for the
+    /// fast solver its extrapolation. `cost` ≤ `start_cost` whenever `status` is
+    /// [`FitStatus::Converged`] (up to [`COST_ROUNDING`] and [`COST_FLOOR`]).
     pub start_cost: f64,
     /// How the solve ended.
     pub status: FitStatus,
@@ -231,6 +237,15 @@ impl TerrainFit {
     /// The solver.
     pub fn solver(&self) -> &Solver {
         &self.solver
+    }
+
+    /// Switches the mode (e.g. to [`FitMode::HeightOnly`] for the ramp task); the next solve
+    /// starts from the last good pose.
+    pub fn set_mode(&mut self, mode: FitMode) {
+        if mode != self.mode {
+            self.mode = mode;
+            self.reset(self.last_good);
+        }
     }
 
     /// The last good pose: the last converged solve's, the Q_ter in use.
