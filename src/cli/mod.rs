@@ -10,6 +10,7 @@ mod error;
 pub mod kinematics;
 pub mod plot;
 pub mod sim;
+pub mod terrain_fit;
 
 pub use error::CliError;
 
@@ -40,6 +41,9 @@ pub enum Command {
     /// Constrained dynamic model and torque estimation (paper eqs 35-57).
     #[command(subcommand)]
     Dynamics(dynamics::DynamicsCommand),
+    /// Terrain compensation (paper §II-B, eqs 19-34): figure reproduction.
+    #[command(subcommand)]
+    TerrainFit(terrain_fit::TerrainFitCommand),
 }
 
 /// Runs a parsed command line.
@@ -53,5 +57,6 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Dxl(cmd) => dxl::run(cmd),
         Command::Calibrate(args) => calibrate::run(args),
         Command::Dynamics(cmd) => dynamics::run(cmd),
+        Command::TerrainFit(cmd) => terrain_fit::run(cmd),
     }
 }

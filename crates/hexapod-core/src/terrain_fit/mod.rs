@@ -10,7 +10,11 @@
 //! - [`PaperParams`]: the paper's steepest descent on the Lagrangian (eqs 26-34), the
 //!   reference;
 //! - [`FastParams`]: Levenberg-Marquardt on (δz, α, β) with the terrain gradient,
-//!   warm-started from the previous solve.
+//!   warm-started from the previous solve (linearly extrapolated from the last two).
+//!
+//! The cost's target clearance for shoulder j is SP_z + z_j (see `cost.rs`): the paper's
+//! SP_z for shoulders in the body xy plane, as on the PhantomX, and Q_ter = identity on flat
+//! ground for any shoulder layout.
 //!
 //! Every solve returns a [`FitReport`] (iterations, cost, status). A solve that does not
 //! converge, produces a non-finite pose, or ends with a higher cost than its starting pose
@@ -102,7 +106,9 @@ pub struct FitReport {
     pub iterations: u32,
     /// Cost f of eq (24) at `solved` (m²).
     pub cost: f64,
-    /// Cost f at the starting (warm-start) pose (m²).
+    /// Cost f at the pose the solve started from (m²): the previous solve's pose, or for the
+    /// fast solver its extrapolation. `cost` ≤ `start_cost` whenever `status` is
+    /// [`FitStatus::Converged`] (up to [`COST_ROUNDING`] and [`COST_FLOOR`]).
     pub start_cost: f64,
     /// How the solve ended.
     pub status: FitStatus,
@@ -151,6 +157,10 @@ pub struct TerrainFit {
     solver: Solver,
     last_good: TerrainPose,
     warm: TerrainPose,
+    /// The converged pose before `warm`, when the last two solves both converged.
+    previous: Option<TerrainPose>,
+    /// Whether the last solve converged (its pose is `last_good`).
+    last_converged: bool,
     multipliers: [f64; 2],
 }
 
@@ -201,6 +211,8 @@ impl TerrainFit {
             solver,
             last_good: TerrainPose::IDENTITY,
             warm: TerrainPose::IDENTITY,
+            previous: None,
+            last_converged: false,
             multipliers: [0.0; 2],
         })
     }
@@ -227,6 +239,15 @@ impl TerrainFit {
         &self.solver
     }
 
+    /// Switches the mode (e.g. to [`FitMode::HeightOnly`] for the ramp task); the next solve
+    /// starts from the last good pose.
+    pub fn set_mode(&mut self, mode: FitMode) {
+        if mode != self.mode {
+            self.mode = mode;
+            self.reset(self.last_good);
+        }
+    }
+
     /// The last good pose: the last converged solve's, the Q_ter in use.
     pub fn pose(&self) -> TerrainPose {
         self.last_good
@@ -236,6 +257,8 @@ impl TerrainFit {
     pub fn reset(&mut self, pose: TerrainPose) {
         self.last_good = pose;
         self.warm = pose;
+        self.previous = None;
+        self.last_converged = false;
         self.multipliers = [0.0; 2];
     }
 
@@ -253,7 +276,14 @@ impl TerrainFit {
     pub fn solve<T: Terrain + ?Sized>(&mut self, terrain: &T, tr: &TrPose) -> FitReport {
         let frame = TrFrame::from(tr);
         let start = match self.mode {
-            FitMode::Full => self.warm,
+            FitMode::Full => match (&self.solver, self.previous) {
+                (Solver::Fast(p), Some(prev)) if p.extrapolate => TerrainPose {
+                    dz: 2.0 * self.warm.dz - prev.dz,
+                    alpha: 2.0 * self.warm.alpha - prev.alpha,
+                    beta: 2.0 * self.warm.beta - prev.beta,
+                },
+                _ => self.warm,
+            },
             FitMode::HeightOnly => TerrainPose {
                 dz: self.warm.dz,
                 ..TerrainPose::IDENTITY
@@ -300,10 +330,14 @@ impl TerrainFit {
             FitStatus::Converged
         };
         let pose = if status == FitStatus::Converged {
+            self.previous = self.last_converged.then_some(self.last_good);
+            self.last_converged = true;
             self.last_good = solved;
             self.warm = solved;
             solved
         } else {
+            self.previous = None;
+            self.last_converged = false;
             // Not used, but an unfinished descent is a better place to continue from.
             self.warm = if status == FitStatus::MaxIterations && cost <= start_cost {
                 solved
