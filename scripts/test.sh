@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs every test of the project on a fresh machine: formatting, lints, the Rust test suite,
-# the no_std proofs (and, as the project grows, the Python wheel's tests).
+# the no_std proofs and the Python wheel's tests.
 # Usage: scripts/test.sh        (from anywhere; installs what it needs)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -49,6 +49,13 @@ if (cd "$scratch/check" && CARGO_TARGET_DIR="$root/$nostd_target-std" cargo buil
 fi
 grep -q "duplicate lang item" "$scratch/log" || { cat "$scratch/log"; echo "FAILED: unexpected error"; exit 1; }
 echo "ok: with std linked the check fails with: $(grep -m1 'duplicate lang item' "$scratch/log")"
+
+step "Python wheel: build, install in .venv, pytest against the installed wheel, stubtest"
+py_log=$(mktemp)
+scripts/py-test.sh 2>&1 | tee "$py_log"
+py_passed=$(tail -n 1 "$py_log" | awk '/^python:/{print $2}')
+rm -f "$py_log"
+passed=$((passed + ${py_passed:-0}))
 
 step "all tests passed"
 echo "tests: $passed passed, 0 failed"

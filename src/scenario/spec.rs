@@ -254,6 +254,12 @@ impl Scenario {
                 "must be at or after command.start (s)",
             ));
         }
+        self.sim.validate().map_err(|e| ScenarioError::Invalid {
+            path: self.source.clone(),
+            field: "sim".to_owned(),
+            value: String::new(),
+            reason: e.to_string(),
+        })?;
         let rate_ratio = self.sim.physics_rate / self.controller.control_rate;
         if (rate_ratio - rate_ratio.round()).abs() > 1e-9 || rate_ratio < 1.0 {
             return Err(self.invalid(
@@ -270,12 +276,6 @@ impl Scenario {
                 reason: e.to_string(),
             })?;
         }
-        self.sim.validate().map_err(|e| ScenarioError::Invalid {
-            path: self.source.clone(),
-            field: "sim".to_owned(),
-            value: String::new(),
-            reason: e.to_string(),
-        })?;
         Ok(())
     }
 }

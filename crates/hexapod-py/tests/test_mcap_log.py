@@ -1,0 +1,110 @@
+"""The MCAP log of `hexapod sim`, read back with the independent Python `mcap` reader.
+
+Checks topics, schemas and encodings, message counts, monotonic log time per channel, the URDF
+attachment, the run metadata, and the decoded content of a /tf message.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, Callable
+
+from mcap.reader import make_reader
+from mcap_protobuf.decoder import DecoderFactory
+
+SCENARIO = """
+name = "log_check"
+description = "short walk for the log test"
+duration = 1.2
+seed = 3
+
+[command]
+gait = "tripod"
+vx = 0.05
+start = 0.2
+
+[terrain]
+type = "flat"
+
+[[obstacles]]
+center = [0.5, 0.0, 0.015]
+size = [0.1, 0.3, 0.03]
+hidden_from_controller = true
+"""
+
+EXPECTED = {
+    ("/tf", "foxglove.FrameTransforms"),
+    ("/joint_states", "foxglove.JointStates"),
+    ("/terrain", "foxglove.Grid"),
+    ("/markers", "foxglove.SceneUpdate"),
+    ("/legs", "hexapod.LegStates"),
+}
+
+
+def run_sim(cli: Callable[..., list[dict[str, Any]]], tmp_path: Path) -> tuple[dict[str, Any], Path]:
+    scenario = tmp_path / "log_check.toml"
+    scenario.write_text(SCENARIO)
+    out = cli("sim", str(scenario), "--json", "--out", str(tmp_path / "out"))
+    report = out[-1]
+    return report, Path(report["log"])
+
+
+def test_log_has_the_foxglove_topics_counts_and_monotonic_time(
+    cli: Callable[..., list[dict[str, Any]]], tmp_path: Path
+) -> None:
+    report, log = run_sim(cli, tmp_path)
+    ticks = round(1.2 * 50)
+    assert abs(report["metrics"]["duration"] - 1.2) < 1e-9
+    with log.open("rb") as f:
+        reader = make_reader(f)
+        summary = reader.get_summary()
+        assert summary is not None and summary.statistics is not None
+        got = {
+            (c.topic, summary.schemas[c.schema_id].name)
+            for c in summary.channels.values()
+        }
+        assert EXPECTED <= got, EXPECTED - got
+        for c in summary.channels.values():
+            assert c.message_encoding == "protobuf"
+            assert summary.schemas[c.schema_id].encoding == "protobuf"
+        counts: dict[str, int] = {}
+        last: dict[int, int] = {}
+        for _schema, channel, message in reader.iter_messages(log_time_order=False):
+            assert message.log_time >= last.get(channel.id, 0), channel.topic
+            last[channel.id] = message.log_time
+            counts[channel.topic] = counts.get(channel.topic, 0) + 1
+        for topic in ("/tf", "/joint_states", "/markers", "/legs"):
+            assert counts[topic] == ticks, (topic, counts[topic])
+        assert counts["/terrain"] == 1
+        assert summary.statistics.message_count == sum(counts.values())
+        attachments = list(reader.iter_attachments())
+        assert [a.name for a in attachments] == ["robot.urdf"]
+        assert b'<robot name="phantomx_mk2">' in attachments[0].data
+        metadata = {m.name: m.metadata for m in reader.iter_metadata()}
+        assert metadata["run"]["scenario"] == "log_check"
+        assert metadata["run"]["seed"] == "3"
+        assert "hidden_from_controller = true" in metadata["run"]["scenario_toml"]
+
+
+def test_tf_messages_decode_to_the_urdf_frame_tree(
+    cli: Callable[..., list[dict[str, Any]]], tmp_path: Path
+) -> None:
+    _report, log = run_sim(cli, tmp_path)
+    with log.open("rb") as f:
+        reader = make_reader(f, decoder_factories=[DecoderFactory()])
+        first = None
+        for _schema, _channel, _message, decoded in reader.iter_decoded_messages(topics=["/tf"]):
+            first = decoded
+            break
+    assert first is not None
+    pairs = {(t.parent_frame_id, t.child_frame_id) for t in first.transforms}
+    assert ("world", "base_link") in pairs
+    for leg in ("lf", "lm", "lr", "rf", "rm", "rr"):
+        assert ("base_link", f"{leg}_coxa_link") in pairs
+        assert (f"{leg}_coxa_link", f"{leg}_femur_link") in pairs
+        assert (f"{leg}_femur_link", f"{leg}_tibia_link") in pairs
+        assert (f"{leg}_tibia_link", f"{leg}_foot") in pairs
+    assert len(first.transforms) == 25
+    body = next(t for t in first.transforms if t.child_frame_id == "base_link")
+    # The robot stands 100 mm above the ground plus the 8 mm foot sphere, within servo sag.
+    assert 0.095 < body.translation.z < 0.112
