@@ -9,6 +9,7 @@ pub mod dynamics;
 mod error;
 pub mod kinematics;
 pub mod plot;
+pub mod run;
 pub mod sim;
 pub mod terrain_fit;
 
@@ -33,6 +34,9 @@ pub enum Command {
     Kinematics(kinematics::KinematicsCommand),
     /// Run a simulated scenario (TOML) end to end: metrics, MCAP log and plots.
     Sim(sim::SimArgs),
+    /// Drive a PhantomX on its Dynamixel bus (or the emulator) with the simulator's
+    /// controller: safe start, walk, safe stop; MCAP log.
+    Run(run::RunArgs),
     /// Dynamixel AX-12A bus tools and the servo emulator.
     #[command(subcommand)]
     Dxl(dxl::DxlCommand),
@@ -54,6 +58,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Command::Kinematics(cmd) => kinematics::run(cmd),
         Command::Sim(args) => sim::run(args),
+        Command::Run(args) => run::run(args),
         Command::Dxl(cmd) => dxl::run(cmd),
         Command::Calibrate(args) => calibrate::run(args),
         Command::Dynamics(cmd) => dynamics::run(cmd),

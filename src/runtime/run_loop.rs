@@ -76,6 +76,8 @@ pub struct RunOutcome<P> {
     pub log: Option<PathBuf>,
     /// True if the run was stopped early by the stop flag (Ctrl-C).
     pub interrupted: bool,
+    /// Why the platform asked the run to stop early ([`Observe::fault`]), if it did.
+    pub fault: Option<String>,
     /// Control ticks run.
     pub ticks: u64,
 }
@@ -132,8 +134,9 @@ pub struct TickView<'a> {
     pub data: &'a ControllerData,
 }
 
-/// Runs `parts` for its duration (or until `stop` is raised), showing each tick to
-/// `observe` (progress bars, time series). The log is finished on every exit path.
+/// Runs `parts` for its duration (or until `stop` is raised, or the platform reports a
+/// fault after a read: [`Observe::fault`]), showing each tick to `observe` (progress bars,
+/// time series). The log is finished on every exit path.
 ///
 /// # Errors
 /// [`RunError`] naming the failing part and the time.
@@ -171,6 +174,7 @@ where
     let ticks = (duration * control_rate).round() as u64;
     let wall = Instant::now();
     let mut interrupted = false;
+    let mut fault = None;
     let mut done = 0;
     let platform_err = |time: f64, e: P::Error| RunError::Platform {
         time,
@@ -184,6 +188,10 @@ where
             }
             let time = k as f64 * dt;
             let feedback: Feedback = platform.read().map_err(|e| platform_err(time, e))?;
+            if let Some(reason) = platform.fault() {
+                fault = Some(reason);
+                break;
+            }
             let walking = time >= start && stop_time.is_none_or(|s| time < s);
             let command = if walking { &walk } else { &stand };
             let (q_ter, report) = q_ter_for(
@@ -253,6 +261,7 @@ where
         data,
         log,
         interrupted,
+        fault,
         ticks: done,
     })
 }

@@ -1,0 +1,316 @@
+//! `hexapod run` against the AX-12A emulator on a pty (issue 8 item 6): it stands up, walks,
+//! sits and switches torque off; a servo alarm and a lost servo stop the gait and sit; the
+//! MCAP log reads back. Serialised: pty pairs are not thread-safe.
+
+use hexapod::cli::run::{HardwareRun, run_hardware, sitting_pose};
+use hexapod::core::gait::GaitKind;
+use hexapod::core::terrain_fit::FitMode;
+use hexapod::core::{HexapodModel, Twist};
+use hexapod_dxl::ax12;
+use hexapod_dxl::config::PHANTOMX_IDS;
+use hexapod_dxl::emulator::EmulatedServo;
+use hexapod_dxl::protocol1::ErrorBits;
+use hexapod_dxl::{Emulator, EmulatorHandle, EmulatorOptions, RobotConfig};
+use serde_json::Value;
+use std::collections::HashMap;
+use std::path::PathBuf;
+use std::process::Command;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+static PTY: Mutex<()> = Mutex::new(());
+
+fn serial() -> std::sync::MutexGuard<'static, ()> {
+    PTY.lock().unwrap_or_else(|p| p.into_inner())
+}
+
+const RATE: f64 = 50.0;
+
+fn out_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("hexapod-run-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn hardware_run(config: RobotConfig, duration: Option<f64>, log: PathBuf) -> HardwareRun {
+    HardwareRun {
+        config,
+        gait: GaitKind::Tripod,
+        twist: Twist::new(0.04, 0.0, 0.0),
+        duration,
+        control_rate: RATE,
+        fit: FitMode::Off,
+        stand_time: 1.0,
+        sit_time: 1.0,
+        sit_height: hexapod::cli::run::SIT_HEIGHT,
+        log,
+    }
+}
+
+/// The emulated servo of joint `k` (stock IDs): its angle (rad, model = servo convention of
+/// the uncalibrated config) and torque state.
+fn servo_state(emu: &EmulatorHandle, id: u8) -> (f64, bool) {
+    let e = emu.lock();
+    let s = e.servo(id).expect("servo present");
+    (
+        (s.position() - f64::from(ax12::CENTRE_TICKS)) * ax12::RAD_PER_TICK,
+        s.torque_on(),
+    )
+}
+
+/// Direction reversals of a sampled signal, ignoring wiggles below `band`.
+fn reversals(x: &[f64], band: f64) -> usize {
+    let mut n = 0;
+    let mut dir = 0i8;
+    let mut anchor = x[0];
+    for &v in x {
+        let d = v - anchor;
+        if d.abs() < band {
+            continue;
+        }
+        let s = if d > 0.0 { 1 } else { -1 };
+        if dir != 0 && s != dir {
+            n += 1;
+        }
+        dir = s;
+        anchor = v;
+    }
+    n
+}
+
+#[test]
+fn stands_walks_sits_and_logs_on_the_emulator() {
+    let _g = serial();
+    let emu = EmulatorHandle::spawn(Emulator::phantomx(EmulatorOptions::default())).unwrap();
+    let model = HexapodModel::phantomx();
+    let neutral = model.neutral_joints().to_array();
+    let sit = sitting_pose(&model, hexapod::cli::run::SIT_HEIGHT).unwrap();
+    let log = out_dir("walk").join("run.mcap");
+    let walk = 2.5;
+    let run = hardware_run(
+        RobotConfig::phantomx(emu.port_name()),
+        Some(walk),
+        log.clone(),
+    );
+    let stop = AtomicBool::new(false);
+    let mut first: Option<[f64; 18]> = None;
+    let mut coxa: Vec<f64> = Vec::new();
+    let mut torque_on_while_walking = true;
+    let report = run_hardware(&run, &stop, |v| {
+        first.get_or_insert(v.feedback.position);
+        coxa.push(servo_state(&emu, PHANTOMX_IDS[0]).0);
+        torque_on_while_walking &= PHANTOMX_IDS.iter().all(|&id| servo_state(&emu, id).1);
+    })
+    .expect("run");
+
+    // Stood up: the emulated servos reached the neutral stance.
+    let first = first.unwrap();
+    for k in 0..18 {
+        assert!(
+            (first[k] - neutral[k]).abs() < 0.03,
+            "joint {k}: {} vs neutral {}",
+            first[k],
+            neutral[k]
+        );
+    }
+    assert!(report.stand_error < 0.03, "{}", report.stand_error);
+    assert!(torque_on_while_walking);
+
+    // Walked: the loop ran walk + one tripod cycle; the LF coxa swung back and forth once
+    // per cycle (0.392 s): ≥ 2 reversals per cycle over the 2.5 s walk, tens of mrad apart.
+    let cycle = GaitKind::Tripod.gait().cycle_time();
+    assert_eq!(report.ticks, ((walk + cycle) * RATE).round() as u64);
+    assert_eq!(report.stopped_by, "duration");
+    assert!(report.fault.is_none());
+    let range = coxa.iter().cloned().fold(f64::MIN, f64::max)
+        - coxa.iter().cloned().fold(f64::MAX, f64::min);
+    assert!(range > 0.05, "LF coxa range {range} rad");
+    let cycles = walk / cycle;
+    let rev = reversals(&coxa, 0.01);
+    assert!(
+        rev as f64 >= 2.0 * cycles.floor() - 2.0,
+        "{rev} reversals in {cycles:.1} cycles"
+    );
+    assert!(report.clamps.is_empty(), "{:?}", report.clamps);
+    assert_eq!(report.ik_failures, 0);
+
+    // One tick on the wire: 98-byte SYNC_WRITE + 18 × (8 + 12)-byte READs = 458 bytes,
+    // 4.58 ms at 1 Mbps (dynamixel-ax12a.md §10), no retries.
+    let t = report.traffic;
+    assert_eq!(t.ticks, report.ticks);
+    assert_eq!((t.min_bytes, t.max_bytes), (458, 458));
+    assert_eq!(t.mean_packets, 19.0);
+    assert_eq!(t.retries, 0);
+    assert!((t.wire_time - 4.58e-3).abs() < 1e-9);
+    eprintln!("walk report: {report:?}");
+
+    // Sat down and went limp: torque off read back from all 18, the servos at the sitting pose.
+    assert_eq!(report.torque_off, 18);
+    assert!(report.torque_unconfirmed.is_empty());
+    for (k, &id) in PHANTOMX_IDS.iter().enumerate() {
+        let (q, on) = servo_state(&emu, id);
+        assert!(!on, "servo {id} still has torque");
+        assert!(
+            (q - sit[k]).abs() < 0.03,
+            "joint {k}: {q} vs sit {}",
+            sit[k]
+        );
+    }
+
+    // The log: one /joint_states and /tf per tick, the URDF attached.
+    let bytes = std::fs::read(&report.log).expect("log");
+    let summary = mcap::read::Summary::read(&bytes).unwrap().unwrap();
+    assert_eq!(summary.attachment_indexes[0].name, "robot.urdf");
+    let mut counts: HashMap<String, u64> = HashMap::new();
+    for m in mcap::MessageStream::new(&bytes).unwrap() {
+        *counts.entry(m.unwrap().channel.topic.clone()).or_default() += 1;
+    }
+    assert_eq!(counts["/joint_states"], report.ticks);
+    assert_eq!(counts["/tf"], report.ticks);
+    assert_eq!(counts["/terrain"], 1);
+}
+
+#[test]
+fn an_overheating_servo_stops_the_gait_and_sits() {
+    let _g = serial();
+    let emu = EmulatorHandle::spawn(Emulator::phantomx(EmulatorOptions::default())).unwrap();
+    let sit = sitting_pose(&HexapodModel::phantomx(), hexapod::cli::run::SIT_HEIGHT).unwrap();
+    let run = hardware_run(
+        RobotConfig::phantomx(emu.port_name()),
+        None,
+        out_dir("alarm").join("run.mcap"),
+    );
+    let stop = AtomicBool::new(false);
+    let rm_femur = PHANTOMX_IDS[13];
+    let mut injected_at = None;
+    let report = run_hardware(&run, &stop, |v| {
+        if v.time >= 1.0 && injected_at.is_none() {
+            injected_at = Some(v.time);
+            let mut e = emu.lock();
+            e.servo_mut(rm_femur)
+                .unwrap()
+                .inject_alarm(ErrorBits(ErrorBits::OVERHEATING));
+        }
+        if v.time > 5.0 {
+            stop.store(true, Ordering::Relaxed); // a guard: the fault must end the run first
+        }
+    })
+    .expect("run");
+    assert_eq!(report.stopped_by, "fault");
+    let fault = report.fault.as_deref().unwrap();
+    assert!(fault.contains("rm.femur"), "{fault}");
+    assert!(fault.to_lowercase().contains("overheat"), "{fault}");
+    // The fault is seen by the next read: one tick after the injection.
+    assert_eq!(report.ticks, (injected_at.unwrap() * RATE).round() as u64);
+    assert_eq!(report.torque_off, 18);
+    for (k, &id) in PHANTOMX_IDS.iter().enumerate() {
+        let (q, on) = servo_state(&emu, id);
+        assert!(!on, "servo {id} still has torque");
+        if id != rm_femur {
+            assert!(
+                (q - sit[k]).abs() < 0.03,
+                "joint {k}: {q} vs sit {}",
+                sit[k]
+            );
+        }
+    }
+    assert!(report.reset_servo.is_none());
+}
+
+#[test]
+fn a_servo_reset_to_id_1_is_found_after_it_is_lost() {
+    let _g = serial();
+    // The common setup: LF coxa renumbered 1 → 19 (phantomx.md §6).
+    let mut ids = PHANTOMX_IDS;
+    ids[0] = 19;
+    let servos = ids
+        .iter()
+        .map(|&id| EmulatedServo::new(id, ax12::CENTRE_TICKS))
+        .collect();
+    let emu = EmulatorHandle::spawn(Emulator::new(servos, EmulatorOptions::default())).unwrap();
+    let mut config = RobotConfig::phantomx(emu.port_name());
+    config.joints[0].id = 19;
+    let run = hardware_run(config, Some(3.0), out_dir("reset").join("run.mcap"));
+    let stop = AtomicBool::new(false);
+    let mut done = false;
+    let report = run_hardware(&run, &stop, |v| {
+        if v.time >= 0.5 && !done {
+            done = true;
+            // A brown-out reset: the servo comes back with the factory ID 1.
+            let mut e = emu.lock();
+            let old = e.remove_servo(19).unwrap();
+            e.add_servo(EmulatedServo::new(1, old.position().round() as u16));
+        }
+    })
+    .expect("run");
+    assert_eq!(report.stopped_by, "fault");
+    let fault = report.fault.as_deref().unwrap();
+    assert!(
+        fault.contains("lf.coxa") && fault.contains("no reply"),
+        "{fault}"
+    );
+    assert_eq!(report.ticks, 25);
+    let reset = report.reset_servo.expect("reset servo detected");
+    assert_eq!(reset.lost, vec!["lf.coxa".to_owned()]);
+    assert!(!reset.collision);
+    assert_eq!(report.torque_off, 17);
+    assert_eq!(report.torque_unconfirmed, vec!["lf.coxa".to_owned()]);
+    for &id in &ids[1..] {
+        assert!(!servo_state(&emu, id).1, "servo {id} still has torque");
+    }
+}
+
+fn hexapod(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_hexapod"))
+        .args(args)
+        .output()
+        .expect("hexapod runs")
+}
+
+#[test]
+fn cli_runs_on_the_emulator_port_and_reports_json() {
+    let _g = serial();
+    let emu = EmulatorHandle::spawn(Emulator::phantomx(EmulatorOptions::default())).unwrap();
+    let out = out_dir("cli");
+    let o = hexapod(&[
+        "run",
+        "--port",
+        emu.port_name(),
+        "--duration",
+        "1",
+        "--stand-time",
+        "0.5",
+        "--sit-time",
+        "0.5",
+        "--json",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: Value = serde_json::from_slice(&o.stdout).expect("JSON report");
+    assert_eq!(v["stopped_by"], "duration");
+    assert_eq!(v["torque_off"], 18);
+    assert_eq!(v["traffic"]["max_bytes"], 458);
+    assert!(out.join("run.mcap").exists() && out.join("report.json").exists());
+    for &id in &PHANTOMX_IDS {
+        assert!(!servo_state(&emu, id).1);
+    }
+}
+
+#[test]
+fn cli_fails_with_a_json_error_on_a_missing_port() {
+    let o = hexapod(&["run", "--port", "/nonexistent", "--out", "/tmp/unused"]);
+    assert!(!o.status.success());
+    let v: Value = serde_json::from_slice(&o.stdout).expect("JSON error on stdout");
+    assert_eq!(v["error"]["kind"], "io", "{v}");
+    let msg = v["error"]["message"].as_str().unwrap();
+    assert!(msg.contains("/nonexistent"), "{msg}");
+}
+
+#[test]
+fn cli_requires_a_port_or_a_config() {
+    let o = hexapod(&["run"]);
+    assert!(!o.status.success());
+    let v: Value = serde_json::from_slice(&o.stdout).expect("JSON error on stdout");
+    assert_eq!(v["error"]["kind"], "invalid_input", "{v}");
+}
