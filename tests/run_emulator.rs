@@ -96,8 +96,10 @@ fn stands_walks_sits_and_logs_on_the_emulator() {
     let mut first: Option<[f64; 18]> = None;
     let mut coxa: Vec<f64> = Vec::new();
     let mut torque_on_while_walking = true;
+    let mut stats = Vec::new();
     let report = run_hardware(&run, &stop, |v| {
         first.get_or_insert(v.feedback.position);
+        stats.push(emu.stats());
         coxa.push(servo_state(&emu, PHANTOMX_IDS[0]).0);
         torque_on_while_walking &= PHANTOMX_IDS.iter().all(|&id| servo_state(&emu, id).1);
     })
@@ -142,7 +144,32 @@ fn stands_walks_sits_and_logs_on_the_emulator() {
     assert_eq!(t.mean_packets, 19.0);
     assert_eq!(t.retries, 0);
     assert!((t.wire_time - 4.58e-3).abs() < 1e-9);
-    eprintln!("walk report: {report:?}");
+    // The emulator's model of the same ticks: 458 bytes = 4.58 ms of wire time, and 18
+    // replies each 22 µs firmware + 500 µs Return Delay Time (factory RDT 250) late. Replies
+    // are synchronous, so their counts between two observer calls are exact; the tick's
+    // SYNC_WRITE may still be in the pty when the observer runs after an overrun, so the
+    // instruction bytes are exact to one 98-byte packet.
+    let (a, b) = (stats[0], stats[stats.len() - 1]);
+    let n = (stats.len() - 1) as u64;
+    let latency = (b.reply_latency - a.reply_latency).as_secs_f64() / n as f64;
+    assert!(
+        (latency - 18.0 * 522e-6).abs() < 1e-6,
+        "reply latency {latency}"
+    );
+    assert_eq!(b.tx_bytes - a.tx_bytes, n * 18 * 12);
+    let rx = (b.rx_bytes - a.rx_bytes) as i64;
+    assert!(
+        (rx - (n * (98 + 18 * 8)) as i64).abs() <= 98,
+        "{rx} instruction bytes"
+    );
+    let bytes = rx as u64 + (b.tx_bytes - a.tx_bytes);
+    let wire = (b.wire_time - a.wire_time).as_secs_f64();
+    assert!(
+        (wire - bytes as f64 * 10e-6).abs() < 1e-6,
+        "modelled wire time {wire}"
+    );
+    let wire = wire / n as f64;
+    eprintln!("walk report: {report:?}\nmodelled per tick: wire {wire} s, replies {latency} s");
 
     // Sat down and went limp: torque off read back from all 18, the servos at the sitting pose.
     assert_eq!(report.torque_off, 18);
@@ -215,6 +242,56 @@ fn an_overheating_servo_stops_the_gait_and_sits() {
         }
     }
     assert!(report.reset_servo.is_none());
+}
+
+#[test]
+fn the_stop_flag_ends_the_walk_and_sits() {
+    let _g = serial();
+    let emu = EmulatorHandle::spawn(Emulator::phantomx(EmulatorOptions::default())).unwrap();
+    let run = hardware_run(
+        RobotConfig::phantomx(emu.port_name()),
+        None,
+        out_dir("stop").join("run.mcap"),
+    );
+    let stop = AtomicBool::new(false);
+    let report = run_hardware(&run, &stop, |v| {
+        if v.time >= 1.0 {
+            stop.store(true, Ordering::Relaxed); // what the Ctrl-C handler does
+        }
+    })
+    .expect("run");
+    assert_eq!(report.stopped_by, "interrupt");
+    assert_eq!(report.ticks, 50);
+    assert_eq!(report.torque_off, 18);
+    for &id in &PHANTOMX_IDS {
+        assert!(!servo_state(&emu, id).1, "servo {id} still has torque");
+    }
+}
+
+#[test]
+fn clamped_targets_are_counted_per_joint_and_never_exceed_the_limit() {
+    let _g = serial();
+    let emu = EmulatorHandle::spawn(Emulator::phantomx(EmulatorOptions::default())).unwrap();
+    let mut config = RobotConfig::phantomx(emu.port_name());
+    // The walking LF coxa swings tens of mrad about 0: a ±20 mrad limit clamps it.
+    config.joints[0].min = -0.02;
+    config.joints[0].max = 0.02;
+    let run = hardware_run(config, Some(1.0), out_dir("clamp").join("run.mcap"));
+    let stop = AtomicBool::new(false);
+    let mut widest: f64 = 0.0;
+    let report = run_hardware(&run, &stop, |_| {
+        widest = widest.max(servo_state(&emu, PHANTOMX_IDS[0]).0.abs());
+    })
+    .expect("run");
+    assert_eq!(report.clamps.len(), 1, "{:?}", report.clamps);
+    let c = &report.clamps[0];
+    assert_eq!(c.joint, "lf.coxa");
+    assert!(c.count > 5 && c.count <= report.ticks, "{c:?}");
+    assert!(c.worst > 0.01, "{c:?}");
+    assert!(
+        widest <= 0.02 + ax12::RAD_PER_TICK,
+        "LF coxa reached {widest} rad"
+    );
 }
 
 #[test]
