@@ -4,6 +4,7 @@
 
 use hexapod::cli::run::{HardwareRun, run_hardware, sitting_pose};
 use hexapod::core::gait::GaitKind;
+use hexapod::core::terrain::{Flat, TerrainModel};
 use hexapod::core::terrain_fit::FitMode;
 use hexapod::core::{HexapodModel, Twist};
 use hexapod_dxl::ax12;
@@ -40,6 +41,7 @@ fn hardware_run(config: RobotConfig, duration: Option<f64>, log: PathBuf) -> Har
         duration,
         control_rate: RATE,
         fit: FitMode::Off,
+        terrain: TerrainModel::Flat(Flat { height: 0.0 }),
         stand_time: 1.0,
         sit_time: 1.0,
         sit_height: hexapod::cli::run::SIT_HEIGHT,
@@ -116,12 +118,14 @@ fn stands_walks_sits_and_logs_on_the_emulator() {
         );
     }
     assert!(report.stand_error < 0.03, "{}", report.stand_error);
+    // The controller's first (standing) target is the safe-start pose.
+    assert!(report.first_step < 1e-9, "{}", report.first_step);
     assert!(torque_on_while_walking);
 
     // Walked: the loop ran walk + one tripod cycle; the LF coxa swung back and forth once
     // per cycle (0.392 s): ≥ 2 reversals per cycle over the 2.5 s walk, tens of mrad apart.
     let cycle = GaitKind::Tripod.gait().cycle_time();
-    assert_eq!(report.ticks, ((walk + cycle) * RATE).round() as u64);
+    assert_eq!(report.ticks, ((walk + cycle) * RATE).round() as u64 + 2);
     assert_eq!(report.stopped_by, "duration");
     assert!(report.fault.is_none());
     let range = coxa.iter().cloned().fold(f64::MIN, f64::max)
@@ -390,4 +394,23 @@ fn cli_requires_a_port_or_a_config() {
     assert!(!o.status.success());
     let v: Value = serde_json::from_slice(&o.stdout).expect("JSON error on stdout");
     assert_eq!(v["error"]["kind"], "invalid_input", "{v}");
+}
+
+#[test]
+fn cli_rejects_a_bad_terrain_file_naming_the_field() {
+    let dir = out_dir("terrain");
+    let path = dir.join("bad.toml");
+    std::fs::write(&path, "type = \"ramp\"\nangel = 0.2\n").unwrap();
+    let o = hexapod(&[
+        "run",
+        "--port",
+        "/nonexistent",
+        "--terrain",
+        path.to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
+    let v: Value = serde_json::from_slice(&o.stdout).expect("JSON error on stdout");
+    assert_eq!(v["error"]["kind"], "invalid_input", "{v}");
+    let msg = v["error"]["message"].as_str().unwrap();
+    assert!(msg.contains("angel") && msg.contains("--terrain"), "{msg}");
 }

@@ -23,7 +23,7 @@ use crate::recorder::Recorder;
 use crate::runtime::{self, Observe, RunParts, TickView, Truth};
 use clap::Args;
 use hexapod_core::gait::GaitKind;
-use hexapod_core::terrain::Flat;
+use hexapod_core::terrain::{Flat, TerrainDesc, TerrainModel};
 use hexapod_core::terrain_fit::{FitMode, Solver, TerrainFit};
 use hexapod_core::{
     Command, Controller, ControllerConfig, Feedback, HexapodModel, JointTargets, Platform, Stance,
@@ -47,6 +47,10 @@ const PHANTOMX_URDF: &str = include_str!("../../robots/phantomx_mk2.urdf");
 /// Body height SP_z of the sitting pose (m) [assumption: the coxa plane 35 mm over the
 /// ground puts the PhantomX body plates on the floor, feet at the stance radius].
 pub const SIT_HEIGHT: f64 = 0.035;
+
+/// Control ticks the loop stands before walking, so that its first targets show the step
+/// from the safe-start pose into the controller's stance ([`HardwareReport::first_step`]).
+const STAND_TICKS: f64 = 2.0;
 
 /// "Until Ctrl-C": a run length no one reaches (s).
 const FOREVER: f64 = 1e9;
@@ -80,9 +84,14 @@ pub struct RunArgs {
     /// Control rate (Hz).
     #[arg(long, default_value_t = 50.0)]
     pub control_rate: f64,
-    /// Terrain compensation Q_ter: full, height_only or off (the terrain is assumed flat).
+    /// Terrain compensation Q_ter: full, height_only or off.
     #[arg(long, default_value = "off")]
     pub terrain_fit: String,
+    /// The terrain the controller believes it walks on: a TOML terrain description
+    /// (`type = "ramp"`, `angle = 0.2`, ...; hexapod_core::terrain::TerrainDesc); default flat
+    /// ground at height 0.
+    #[arg(long, value_name = "FILE")]
+    pub terrain: Option<PathBuf>,
     /// Time to stand up from the present pose (s).
     #[arg(long, default_value_t = 2.0)]
     pub stand_time: f64,
@@ -116,8 +125,10 @@ pub struct HardwareRun {
     pub duration: Option<f64>,
     /// Control rate (Hz).
     pub control_rate: f64,
-    /// Terrain compensation mode (flat terrain).
+    /// Terrain compensation mode.
     pub fit: FitMode,
+    /// The terrain the controller believes in (the robot starts at the origin on it).
+    pub terrain: TerrainModel,
     /// Safe-start interpolation time (s).
     pub stand_time: f64,
     /// Safe-stop interpolation time (s).
@@ -176,6 +187,11 @@ pub struct HardwareReport {
     pub fault: Option<String>,
     /// Largest |measured − neutral| joint angle after the safe start (rad).
     pub stand_error: f64,
+    /// Largest |first loop target − neutral| joint angle (rad), from a standing tick: the
+    /// step from the safe-start pose into the controller's initial stance (zero on flat
+    /// ground; on a `--terrain` the controller stands its feet on the terrain, which the
+    /// safe start does not).
+    pub first_step: f64,
     /// Joints whose targets were clamped (only those clamped at least once).
     pub clamps: Vec<JointClamps>,
     /// Per-tick bus traffic.
@@ -333,7 +349,7 @@ pub fn sitting_pose(model: &HexapodModel, height: f64) -> Result<[f64; 18], CliE
 pub fn run_hardware(
     run: &HardwareRun,
     stop: &AtomicBool,
-    observe: impl FnMut(&TickView<'_>),
+    mut observe: impl FnMut(&TickView<'_>),
 ) -> Result<HardwareReport, CliError> {
     if !(run.control_rate.is_finite() && run.control_rate > 0.0) {
         return Err(invalid(
@@ -374,12 +390,7 @@ pub fn run_hardware(
         }
         Err(e) => return Err(platform_error(&e)),
     };
-    let stand_error = stood
-        .position
-        .iter()
-        .zip(&standing)
-        .map(|(q, s)| (q - s).abs())
-        .fold(0.0, f64::max);
+    let stand_error = max_difference(&stood.position, &standing);
     let metadata = BTreeMap::from([
         ("platform".to_owned(), "dynamixel".to_owned()),
         ("port".to_owned(), run.config.port.clone()),
@@ -392,30 +403,37 @@ pub fn run_hardware(
     ]);
     let mut recorder = Recorder::create(&run.log, &model, PHANTOMX_URDF, metadata)
         .map_err(|e| CliError::new("log", e.to_string()))?;
-    let flat = Flat { height: 0.0 };
-    recorder.record_terrain(&flat, [-1.0, -1.0], [1.0, 1.0], 0.05);
+    recorder.record_terrain(&run.terrain, [-1.0, -1.0], [1.0, 1.0], 0.02);
     let walk = Command {
         twist: run.twist,
         gait: run.gait.gait(),
         ..Command::default()
     };
     let settle = walk.gait.cycle_time();
+    let mut first_step = None;
     let outcome = runtime::run(
         RunParts {
             model: &model,
             controller,
             fit,
-            believed: &flat,
+            believed: &run.terrain,
             walk,
-            start: 0.0,
-            stop: run.duration,
-            duration: run.duration.map_or(FOREVER, |d| d + settle),
+            start: STAND_TICKS / run.control_rate,
+            stop: run.duration.map(|d| d + STAND_TICKS / run.control_rate),
+            duration: run
+                .duration
+                .map_or(FOREVER, |d| STAND_TICKS / run.control_rate + d + settle),
             control_rate: run.control_rate,
             platform: Metered::new(dxl),
             recorder: Some(recorder),
         },
         stop,
-        observe,
+        |v| {
+            if first_step.is_none() {
+                first_step = Some(max_difference(&v.data.targets().position, &standing));
+            }
+            observe(v);
+        },
     );
     let outcome = match outcome {
         Ok(o) => o,
@@ -466,6 +484,7 @@ pub fn run_hardware(
         stopped_by,
         fault: outcome.fault,
         stand_error,
+        first_step: first_step.unwrap_or(0.0),
         clamps,
         traffic: platform.traffic(),
         overruns: platform.inner.overruns(),
@@ -477,6 +496,13 @@ pub fn run_hardware(
     })
 }
 
+fn max_difference(a: &[f64; 18], b: &[f64; 18]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+}
+
 fn fit_mode(s: &str) -> Result<FitMode, CliError> {
     match s {
         "full" => Ok(FitMode::Full),
@@ -486,6 +512,21 @@ fn fit_mode(s: &str) -> Result<FitMode, CliError> {
             "--terrain-fit `{s}`: expected full, height_only or off"
         ))),
     }
+}
+
+/// Reads a terrain description (TOML); relative heightmap paths are resolved against the
+/// file's directory.
+///
+/// # Errors
+/// An unreadable file, a description that does not parse (naming the field) or build.
+pub fn load_terrain(path: &Path) -> Result<TerrainModel, CliError> {
+    let name = path.display();
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| CliError::new("io", format!("--terrain {name}: {e}")))?;
+    let desc: TerrainDesc =
+        toml::from_str(&text).map_err(|e| CliError::invalid(format!("--terrain {name}: {e}")))?;
+    desc.build_in(path.parent().unwrap_or(Path::new(".")))
+        .map_err(|e| CliError::invalid(format!("--terrain {name}: {e}")))
 }
 
 /// The [`HardwareRun`] of the command line.
@@ -533,6 +574,10 @@ pub fn hardware_run(args: &RunArgs) -> Result<HardwareRun, CliError> {
         duration: (args.duration > 0.0).then_some(args.duration),
         control_rate: args.control_rate,
         fit: fit_mode(&args.terrain_fit)?,
+        terrain: match &args.terrain {
+            Some(path) => load_terrain(path)?,
+            None => TerrainModel::Flat(Flat { height: 0.0 }),
+        },
         stand_time: args.stand_time,
         sit_time: args.sit_time,
         sit_height: args.sit_height,
