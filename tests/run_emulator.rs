@@ -246,6 +246,16 @@ fn an_overheating_servo_stops_the_gait_and_sits() {
         }
     }
     assert!(report.reset_servo.is_none());
+    // The log says why the run stopped.
+    let bytes = std::fs::read(&report.log).expect("log");
+    let logs: Vec<_> = mcap::MessageStream::new(&bytes)
+        .unwrap()
+        .map(Result::unwrap)
+        .filter(|m| m.channel.topic == "/log")
+        .collect();
+    assert_eq!(logs.len(), 1);
+    let text = String::from_utf8_lossy(&logs[0].data);
+    assert!(text.contains("platform fault: rm.femur"), "{text}");
 }
 
 #[test]

@@ -189,6 +189,10 @@ where
             let time = k as f64 * dt;
             let feedback: Feedback = platform.read().map_err(|e| platform_err(time, e))?;
             if let Some(reason) = platform.fault() {
+                if let Some(rec) = recorder.as_mut() {
+                    let level = foxglove::messages::log::Level::Error;
+                    rec.event(time, level, &format!("platform fault: {reason}"));
+                }
                 fault = Some(reason);
                 break;
             }
