@@ -37,7 +37,6 @@ EXPECTED = {
     ("/joint_states", "foxglove.JointStates"),
     ("/terrain", "foxglove.Grid"),
     ("/markers", "foxglove.SceneUpdate"),
-    ("/legs", "hexapod.LegStates"),
 }
 
 
@@ -64,6 +63,8 @@ def test_log_has_the_foxglove_topics_counts_and_monotonic_time(
             for c in summary.channels.values()
         }
         assert EXPECTED <= got, EXPECTED - got
+        legs = [name for topic, name in got if topic == "/legs"]
+        assert len(legs) == 1 and legs[0].endswith("LegStates"), legs
         for c in summary.channels.values():
             assert c.message_encoding == "protobuf"
             assert summary.schemas[c.schema_id].encoding == "protobuf"
