@@ -4,6 +4,7 @@
 
 pub mod common;
 mod error;
+pub mod gait;
 pub mod kinematics;
 
 pub use error::CliError;
@@ -25,6 +26,9 @@ pub enum Command {
     /// Leg forward and inverse kinematics (paper eqs 2-7, 38-40).
     #[command(subcommand)]
     Kinematics(kinematics::KinematicsCommand),
+    /// Walk the kinematic controller over a terrain and write joint and foot trajectories
+    /// (paper eqs 8-18).
+    Gait(gait::GaitArgs),
 }
 
 /// Runs a parsed command line.
@@ -34,5 +38,6 @@ pub enum Command {
 pub fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Command::Kinematics(cmd) => kinematics::run(cmd),
+        Command::Gait(args) => gait::run(args),
     }
 }

@@ -1,0 +1,62 @@
+//! One full kinematic control tick: command limiting, gait engine, transform chain (8)-(18)
+//! and 18-joint IK (2)-(7), walking steadily (tripod, 0.05 m/s forward while turning) at
+//! 100 Hz on flat ground and on a sinusoid.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use hexapod::core::terrain::{Flat, Terrain};
+use hexapod::core::{
+    Command, Controller, ControllerConfig, Feedback, GaitKind, HexapodModel, Isometry3, TickInput,
+    Twist, Vector2,
+};
+use std::hint::black_box;
+
+/// h = A (sin(x / L) + cos(y / L)); local until the terrain module's sine is merged.
+struct Sine;
+
+impl Terrain for Sine {
+    fn height(&self, x: f64, y: f64) -> f64 {
+        0.012 * ((x / 0.1).sin() + (y / 0.1).cos())
+    }
+    fn gradient(&self, x: f64, y: f64) -> Vector2<f64> {
+        Vector2::new(0.12 * (x / 0.1).cos(), -0.12 * (y / 0.1).sin())
+    }
+}
+
+fn bench_tick<T: Terrain>(c: &mut Criterion, name: &str, terrain: &T) {
+    let model = HexapodModel::phantomx();
+    let controller = Controller::new(ControllerConfig::default()).unwrap();
+    let cmd = Command {
+        twist: Twist::new(0.05, 0.0, 0.2),
+        gait: GaitKind::Tripod.gait(),
+        ..Command::default()
+    };
+    let mut data = controller.init(&model, &cmd, terrain).unwrap();
+    let feedback = Feedback::default();
+    let q_ter = Isometry3::identity();
+    let input = TickInput {
+        command: &cmd,
+        feedback: &feedback,
+        q_ter: &q_ter,
+        terrain,
+        dt: 0.01,
+    };
+    // Past the acceleration ramp, into steady walking.
+    for _ in 0..200 {
+        controller.tick(&model, &mut data, &input).unwrap();
+    }
+    c.bench_function(name, |b| {
+        b.iter(|| {
+            controller
+                .tick(black_box(&model), &mut data, black_box(&input))
+                .unwrap()
+        })
+    });
+}
+
+fn control_tick(c: &mut Criterion) {
+    bench_tick(c, "control_tick_flat", &Flat::default());
+    bench_tick(c, "control_tick_sine", &Sine);
+}
+
+criterion_group!(benches, control_tick);
+criterion_main!(benches);

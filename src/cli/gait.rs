@@ -1,0 +1,315 @@
+//! `hexapod gait`: walk the kinematic controller open loop over a known terrain and write the
+//! joint and foot trajectories (CSV or JSON lines) for inspection and plotting.
+//!
+//! One row per control tick (the first is the initial stance at t = 0): time, gait mode and
+//! phase, the body pose T_gb (world x, y, z and roll, pitch, yaw with R = Rz·Ry·Rx), and per
+//! leg its role (`stance`, `lift`, `lower`), world and body-frame foot positions (m), joint
+//! angles (rad) and whether its IK succeeded.
+
+use super::{CliError, common};
+use clap::{Args, ValueEnum};
+use hexapod_core::gait::{GaitKind, LegPhase, SwingPart, gait_from_toml_str};
+use hexapod_core::terrain::{Flat, Terrain};
+use hexapod_core::{
+    Command, Controller, ControllerConfig, ControllerData, Feedback, Gait, HexapodModel, Isometry3,
+    LegId, TickInput, Twist, Vector2,
+};
+use serde_json::{Value, json};
+use std::io::Write;
+use std::path::PathBuf;
+
+/// Terrain to walk on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum TerrainArg {
+    /// Flat ground at height 0.
+    Flat,
+    /// The paper's sinusoid h = A (sin(x / L) + cos(y / L)).
+    Sine,
+}
+
+/// Output format.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Format {
+    /// Comma-separated values with a header row.
+    Csv,
+    /// One JSON object per line.
+    Jsonl,
+}
+
+/// `gait` arguments.
+#[derive(Debug, Args)]
+pub struct GaitArgs {
+    /// Built-in gait: ripple, ripple-smooth, amble, amble-smooth, tripod or wave.
+    #[arg(long, default_value = "tripod", conflicts_with = "gait_file")]
+    pub gait: GaitKind,
+    /// User gait table (TOML; see `hexapod_core::gait` for the format) instead of --gait.
+    #[arg(long, value_name = "PATH")]
+    pub gait_file: Option<PathBuf>,
+    /// Forward speed v_x (m/s).
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    pub vx: f64,
+    /// Leftward speed v_y (m/s).
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    pub vy: f64,
+    /// Yaw rate ω_z (rad/s), counter-clockwise positive.
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    pub yaw_rate: f64,
+    /// Simulated time (s).
+    #[arg(long, default_value_t = 5.0)]
+    pub duration: f64,
+    /// Command zero motion from this time on (s): the robot stops and re-centres its feet.
+    #[arg(long, value_name = "SECONDS")]
+    pub stop_at: Option<f64>,
+    /// Control rate (Hz).
+    #[arg(long, default_value_t = 100.0)]
+    pub rate: f64,
+    /// Swing lift height (m).
+    #[arg(long, default_value_t = 0.03)]
+    pub lift_height: f64,
+    /// Terrain.
+    #[arg(long, value_enum, default_value = "flat")]
+    pub terrain: TerrainArg,
+    /// Sine amplitude A (m). The paper's Fig. 6 uses 0.05, which needs terrain compensation
+    /// (Q_ter); without it the PhantomX reaches about 0.015.
+    #[arg(long, default_value_t = 0.012)]
+    pub amplitude: f64,
+    /// Sine length L (m): the wavelength is 2πL (paper: 0.1).
+    #[arg(long, default_value_t = 0.1)]
+    pub length: f64,
+    /// Output format.
+    #[arg(long, value_enum, default_value = "csv")]
+    pub format: Format,
+    /// Output file (default: standard output).
+    #[arg(long, value_name = "PATH")]
+    pub out: Option<PathBuf>,
+    /// Robot description to use instead of the built-in PhantomX Mark II.
+    #[arg(long, value_name = "PATH")]
+    pub urdf: Option<PathBuf>,
+}
+
+/// The paper's sinusoid, local to this command until `hexapod_core::terrain` provides its
+/// own sine terrain (being added on the `terrain` branch): replace `LocalSine` by it then.
+struct LocalSine {
+    amplitude: f64,
+    length: f64,
+}
+
+impl Terrain for LocalSine {
+    fn height(&self, x: f64, y: f64) -> f64 {
+        self.amplitude * ((x / self.length).sin() + (y / self.length).cos())
+    }
+    fn gradient(&self, x: f64, y: f64) -> Vector2<f64> {
+        let k = self.amplitude / self.length;
+        Vector2::new(k * (x / self.length).cos(), -k * (y / self.length).sin())
+    }
+}
+
+fn positive(name: &str, v: f64) -> Result<f64, CliError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err(CliError::invalid(format!(
+            "--{name} {v} must be finite and positive"
+        )))
+    }
+}
+
+fn load_gait(args: &GaitArgs) -> Result<(String, Gait), CliError> {
+    match &args.gait_file {
+        None => Ok((args.gait.name().to_owned(), args.gait.gait())),
+        Some(path) => {
+            let text = std::fs::read_to_string(path)
+                .map_err(|e| CliError::new("io", format!("{}: {e}", path.display())))?;
+            let g = gait_from_toml_str(&text)
+                .map_err(|e| CliError::new("invalid_gait", format!("{}: {e}", path.display())))?;
+            Ok((g.name, g.gait))
+        }
+    }
+}
+
+fn phase_name(p: &LegPhase) -> &'static str {
+    match p.swing_part() {
+        None => "stance",
+        Some(SwingPart::Lifting) => "lift",
+        Some(SwingPart::Lowering) => "lower",
+    }
+}
+
+fn mode_name(d: &ControllerData) -> &'static str {
+    match d.gait_mode() {
+        hexapod_core::gait::GaitMode::Standing => "standing",
+        hexapod_core::gait::GaitMode::Walking => "walking",
+        hexapod_core::gait::GaitMode::Stopping => "stopping",
+    }
+}
+
+fn csv_header() -> String {
+    let mut h = String::from("t,mode,phase,body_x,body_y,body_z,body_roll,body_pitch,body_yaw");
+    for leg in LegId::ALL {
+        for f in [
+            "phase", "foot_x", "foot_y", "foot_z", "body_x", "body_y", "body_z", "theta", "phi",
+            "psi", "ik_ok",
+        ] {
+            h.push_str(&format!(",{leg}_{f}"));
+        }
+    }
+    h
+}
+
+fn csv_row(d: &ControllerData) -> String {
+    let c = d.locomotion();
+    let t_gb = c.t_gb();
+    let (roll, pitch, yaw) = t_gb.rotation.euler_angles();
+    let p = t_gb.translation.vector;
+    let mut row = format!(
+        "{},{},{},{},{},{},{},{},{}",
+        d.time(),
+        mode_name(d),
+        d.gait().phase(),
+        p.x,
+        p.y,
+        p.z,
+        roll,
+        pitch,
+        yaw
+    );
+    for leg in LegId::ALL {
+        let w = c.foot_world(leg);
+        let b = c.feet()[leg];
+        let q = d.joints()[leg];
+        row.push_str(&format!(
+            ",{},{},{},{},{},{},{},{},{},{},{}",
+            phase_name(&d.leg_phase(leg)),
+            w.x,
+            w.y,
+            w.z,
+            b.x,
+            b.y,
+            b.z,
+            q.theta,
+            q.phi,
+            q.psi,
+            u8::from(d.ik_error(leg).is_none())
+        ));
+    }
+    row
+}
+
+fn json_row(d: &ControllerData) -> Value {
+    let c = d.locomotion();
+    let t_gb = c.t_gb();
+    let (roll, pitch, yaw) = t_gb.rotation.euler_angles();
+    let p = t_gb.translation.vector;
+    let legs: Vec<Value> = LegId::ALL
+        .into_iter()
+        .map(|leg| {
+            let w = c.foot_world(leg);
+            let b = c.feet()[leg];
+            let phase = d.leg_phase(leg);
+            let progress = match phase {
+                LegPhase::Swing(s) => json!(s.progress()),
+                LegPhase::Stance => Value::Null,
+            };
+            json!({
+                "leg": leg.name(),
+                "phase": phase_name(&phase),
+                "swing_progress": progress,
+                "foot_world": [w.x, w.y, w.z],
+                "foot_body": [b.x, b.y, b.z],
+                "joints": d.joints()[leg].to_array(),
+                "ik_error": d.ik_error(leg).map(|e| e.to_string()),
+            })
+        })
+        .collect();
+    json!({
+        "t": d.time(),
+        "mode": mode_name(d),
+        "phase": d.gait().phase(),
+        "body": {"position": [p.x, p.y, p.z], "roll": roll, "pitch": pitch, "yaw": yaw},
+        "legs": legs,
+    })
+}
+
+/// Runs `gait`.
+///
+/// # Errors
+/// Invalid arguments, an unreadable or invalid gait file or URDF, a refused tick, or an
+/// output error.
+pub fn run(args: GaitArgs) -> Result<(), CliError> {
+    let model: HexapodModel = common::load_model(args.urdf.as_deref())?;
+    let rate = positive("rate", args.rate)?;
+    let duration = positive("duration", args.duration)?;
+    let (name, gait) = load_gait(&args)?;
+    let dt = 1.0 / rate;
+    if dt > gait.max_time_step() {
+        return Err(CliError::invalid(format!(
+            "--rate {rate} Hz is too slow for gait `{name}`: at least {} Hz (half its shortest swing or push per tick)",
+            1.0 / gait.max_time_step()
+        )));
+    }
+    let terrain: Box<dyn Terrain> = match args.terrain {
+        TerrainArg::Flat => Box::new(Flat::default()),
+        TerrainArg::Sine => Box::new(LocalSine {
+            amplitude: args.amplitude,
+            length: positive("length", args.length)?,
+        }),
+    };
+    if !args.amplitude.is_finite() {
+        return Err(CliError::invalid("--amplitude must be finite"));
+    }
+    let controller = Controller::new(ControllerConfig::default())
+        .map_err(|e| CliError::new("controller", e.to_string()))?;
+    let walk = Command {
+        twist: Twist::new(args.vx, args.vy, args.yaw_rate),
+        gait,
+        lift_height: args.lift_height,
+        ..Command::default()
+    };
+    let mut data = controller
+        .init(&model, &walk, terrain.as_ref())
+        .map_err(|e| CliError::new("controller", e.to_string()))?;
+    let mut out: Box<dyn Write> = match &args.out {
+        Some(path) => Box::new(std::io::BufWriter::new(
+            std::fs::File::create(path)
+                .map_err(|e| CliError::new("io", format!("{}: {e}", path.display())))?,
+        )),
+        None => Box::new(std::io::BufWriter::new(std::io::stdout().lock())),
+    };
+    let emit = |out: &mut dyn Write, d: &ControllerData| -> std::io::Result<()> {
+        match args.format {
+            Format::Csv => writeln!(out, "{}", csv_row(d)),
+            Format::Jsonl => writeln!(out, "{}", json_row(d)),
+        }
+    };
+    if args.format == Format::Csv {
+        writeln!(out, "{}", csv_header())?;
+    }
+    emit(out.as_mut(), &data)?;
+    let feedback = Feedback::default();
+    let q_ter = Isometry3::identity();
+    let ticks = (duration * rate).round() as usize;
+    let stopped = Command {
+        twist: Twist::default(),
+        ..walk
+    };
+    for i in 1..=ticks {
+        let t = i as f64 * dt;
+        let cmd = match args.stop_at {
+            Some(stop) if t >= stop => &stopped,
+            _ => &walk,
+        };
+        let input = TickInput {
+            command: cmd,
+            feedback: &feedback,
+            q_ter: &q_ter,
+            terrain: terrain.as_ref(),
+            dt,
+        };
+        controller
+            .tick(&model, &mut data, &input)
+            .map_err(|e| CliError::new("controller", e.to_string()))?;
+        emit(out.as_mut(), &data)?;
+    }
+    out.flush()?;
+    Ok(())
+}
