@@ -53,9 +53,24 @@ fn bench_tick<T: Terrain>(c: &mut Criterion, name: &str, terrain: &T) {
     });
 }
 
+/// 18-joint IK alone, measured in the same run, so the tick can be read relative to it on
+/// a loaded machine.
+fn ik_reference(c: &mut Criterion) {
+    let model = HexapodModel::phantomx();
+    let q = model.neutral_joints();
+    let feet = model
+        .fk(&q)
+        .map(|p| p + hexapod::core::Vector3::new(0.011, -0.007, 0.013));
+    let mut out = q;
+    c.bench_function("control_tick_ik_18_reference", |b| {
+        b.iter(|| model.ik_into(black_box(&feet), &mut out).unwrap())
+    });
+}
+
 fn control_tick(c: &mut Criterion) {
     bench_tick(c, "control_tick_flat", &Flat::default());
     bench_tick(c, "control_tick_sine", &Sine);
+    ik_reference(c);
 }
 
 criterion_group!(benches, control_tick);

@@ -187,20 +187,16 @@ impl Controller {
             &input.command.gait,
             data.command.lift_height,
         );
-        let legs = *data.gait.legs();
-        data.chain.step(
-            model,
-            &ChainInput {
-                increment: gait_increment(&twist, dt),
-                twist,
-                q_ter: input.q_ter,
-                pose: &data.command.pose,
-                gait: data.gait.gait(),
-                legs: &legs,
-                events: &events,
-                terrain: input.terrain,
-            },
-        );
+        data.chain.step(&ChainInput {
+            increment: gait_increment(&twist, dt),
+            twist,
+            q_ter: input.q_ter,
+            pose: &data.command.pose,
+            gait: data.gait.gait(),
+            legs: data.gait.legs(),
+            events: &events,
+            terrain: input.terrain,
+        });
         for leg in LegId::ALL {
             match model.leg_ik(leg, &data.chain.feet()[leg]) {
                 Ok(q) => {

@@ -17,7 +17,8 @@
 //! - Switching: a requested gait replaces the active one immediately when standing, and
 //!   otherwise only when the clock crosses a safe boundary of the active gait
 //!   ([`Gait::is_safe_boundary`]: no leg mid-swing); the new gait then starts at its own
-//!   first safe boundary.
+//!   first safe boundary. A gait without any safe boundary (overlapping swings at every
+//!   step) can only be left while standing.
 
 use super::{Gait, SwingPart};
 
@@ -205,7 +206,8 @@ impl GaitEngine {
             clock = self.gait.first_safe_boundary().unwrap_or(0) as f64 + advance;
         }
         let n = self.gait.steps() as f64;
-        self.clock = clock % n;
+        // One wrap at most: the advance is below one swing, hence below one cycle.
+        self.clock = if clock >= n { clock - n } else { clock };
 
         for leg in LegId::ALL {
             let held = self.mode == GaitMode::Stopping && self.landed_while_stopping[leg];
@@ -213,7 +215,10 @@ impl GaitEngine {
                 continue;
             }
             let w = self.gait.swing_window(leg);
-            let into = (self.clock - f64::from(w.start) + n) % n;
+            let mut into = self.clock - f64::from(w.start);
+            if into < 0.0 {
+                into += n;
+            }
             if into <= advance + CLOCK_EPS && into < f64::from(w.length) {
                 self.legs[leg] = LegPhase::Swing(Swing {
                     elapsed: into * self.gait.transition_time(),

@@ -40,6 +40,8 @@ pub struct Locomotion {
     /// Push time (s) of the gait each leg lifted off under: its touchdown target centres
     /// that push on the neutral endpoint, even if the gait is switched before it lands.
     push_time: PerLeg<f64>,
+    /// The model's neutral endpoints x_neu, y_neu, z_neu of eq (16) (body frame, m), cached.
+    neutral: PerLeg<Vector3<f64>>,
 }
 
 impl Locomotion {
@@ -60,6 +62,7 @@ impl Locomotion {
             feet,
             lift_off: PerLeg::from_fn(|leg| t_gb * Point3::from(feet[leg])),
             push_time: PerLeg([0.0; 6]),
+            neutral: model.neutral_feet(),
         }
     }
 
@@ -91,7 +94,7 @@ impl Locomotion {
 
     /// One tick of the chain: T_tr (9)-(12), T_gb (8), Q_body (14); pushing legs by (15),
     /// swinging legs by (16)-(17), then (18).
-    pub fn step<T: Terrain + ?Sized>(&mut self, model: &HexapodModel, input: &ChainInput<'_, T>) {
+    pub fn step<T: Terrain + ?Sized>(&mut self, input: &ChainInput<'_, T>) {
         let t_gb_prev = self.t_gb;
         self.t_tr = chain::accumulate_gait(&self.t_tr, &chain::gait_step(&input.increment));
         let pose = chain::body_pose_transform(input.pose);
@@ -104,19 +107,13 @@ impl Locomotion {
             }
             self.feet[leg] = match (input.legs[leg], input.events.touchdown[leg]) {
                 (LegPhase::Stance, Some(since)) => {
-                    let p = self.swing_point(model, leg, input, 1.0, -since, 0.0);
+                    let p = self.swing_point(leg, input, 1.0, -since, 0.0);
                     chain::world_to_body(&self.t_gb, &p)
                 }
                 (LegPhase::Stance, None) => chain::push_endpoint(&q_body, &self.feet[leg]),
                 (LegPhase::Swing(s), _) => {
-                    let p = self.swing_point(
-                        model,
-                        leg,
-                        input,
-                        s.progress(),
-                        s.remaining(),
-                        s.lift_height,
-                    );
+                    let p =
+                        self.swing_point(leg, input, s.progress(), s.remaining(), s.lift_height);
                     chain::world_to_body(&self.t_gb, &p)
                 }
             };
@@ -130,7 +127,6 @@ impl Locomotion {
     /// [`travel_profile`] and is lifted by `lift` · [`lift_profile`] above the terrain, eq (17).
     fn swing_point<T: Terrain + ?Sized>(
         &self,
-        model: &HexapodModel,
         leg: LegId,
         input: &ChainInput<'_, T>,
         tau: f64,
@@ -144,7 +140,7 @@ impl Locomotion {
             input.q_ter,
             rot_z_gait,
             &Vector3::new(x_gait, y_gait, 0.0),
-            &model.neutral_foot(leg),
+            &self.neutral[leg],
         );
         let start = self.lift_off[leg];
         let p = start + (target - start) * travel_profile(tau);
