@@ -91,12 +91,19 @@ pub struct CommandLimits {
     pub max_body_rate: f64,
     /// Largest lift height (m).
     pub max_lift_height: f64,
+    /// Largest distance the body may travel during one push (m): the stride, which the
+    /// legs' workspace bounds. With the push time T_push of the gait, the commanded twist is
+    /// scaled down until |v| T_push / max_stride + |ω_z| T_push / max_stride_angle ≤ 1.
+    pub max_stride: f64,
+    /// Largest body rotation during one push (rad); see `max_stride`.
+    pub max_stride_angle: f64,
 }
 
 impl Default for CommandLimits {
-    /// Within the PhantomX workspace at the default stance with every built-in gait:
     /// 0.12 m/s, 0.8 rad/s, 0.5 m/s², 3 rad/s², body ±30 mm (z ±25 mm) and ±0.2 rad moving at
-    /// 0.1 m/s and 1 rad/s, lift ≤ 60 mm.
+    /// 0.1 m/s and 1 rad/s, lift ≤ 60 mm, strides ≤ 80 mm and ≤ 0.3 rad: within the
+    /// PhantomX workspace at the default stance for every built-in gait and any direction
+    /// (the `hexapod-core` test `limits_keep_every_gait_reachable` checks it).
     fn default() -> Self {
         CommandLimits {
             max_speed: 0.12,
@@ -108,6 +115,8 @@ impl Default for CommandLimits {
             max_body_speed: 0.1,
             max_body_rate: 1.0,
             max_lift_height: 0.06,
+            max_stride: 0.08,
+            max_stride_angle: 0.3,
         }
     }
 }
@@ -132,6 +141,8 @@ impl CommandLimits {
             ("max_body_speed", self.max_body_speed),
             ("max_body_rate", self.max_body_rate),
             ("max_lift_height", self.max_lift_height),
+            ("max_stride", self.max_stride),
+            ("max_stride_angle", self.max_stride_angle),
         ];
         for (name, value) in named {
             if !(value.is_finite() && value > 0.0) {
@@ -182,12 +193,20 @@ pub struct Saturation {
     pub body_angles: bool,
     /// The lift height exceeded `max_lift_height`.
     pub lift_height: bool,
+    /// The twist would have exceeded `max_stride` / `max_stride_angle` for the gait's push
+    /// time (scaled down, direction kept).
+    pub stride: bool,
 }
 
 impl Saturation {
     /// True if anything was saturated.
     pub fn any(&self) -> bool {
-        self.speed || self.yaw_rate || self.body_offset || self.body_angles || self.lift_height
+        self.speed
+            || self.yaw_rate
+            || self.body_offset
+            || self.body_angles
+            || self.lift_height
+            || self.stride
     }
 }
 
@@ -237,7 +256,8 @@ fn finite(name: &'static str, value: f64) -> Result<(), CommandError> {
 
 impl CommandState {
     /// Advances the state by `dt` seconds towards `command`: saturates the command at
-    /// `limits`, then limits the twist's acceleration and the pose's rates.
+    /// `limits` (the stride limits for pushes of `push_time` seconds, the longest push of
+    /// the gait), then limits the twist's acceleration and the pose's rates.
     ///
     /// # Errors
     /// [`CommandError::NonFinite`] or [`CommandError::NegativeLift`]; the state is then
@@ -246,6 +266,7 @@ impl CommandState {
         &mut self,
         command: &Command,
         limits: &CommandLimits,
+        push_time: f64,
         dt: f64,
     ) -> Result<(), CommandError> {
         let (t, p) = (&command.twist, &command.pose);
@@ -275,7 +296,15 @@ impl CommandState {
             vx *= k;
             vy *= k;
         }
-        let yaw_rate = saturate(t.yaw_rate, limits.max_yaw_rate, &mut sat.yaw_rate);
+        let mut yaw_rate = saturate(t.yaw_rate, limits.max_yaw_rate, &mut sat.yaw_rate);
+        let stride = crate::math::hypot(vx, vy) * push_time / limits.max_stride
+            + yaw_rate.abs() * push_time / limits.max_stride_angle;
+        if stride > 1.0 {
+            sat.stride = true;
+            vx /= stride;
+            vy /= stride;
+            yaw_rate /= stride;
+        }
         let (dvx, dvy) = (vx - self.twist.vx, vy - self.twist.vy);
         let dv = crate::math::hypot(dvx, dvy);
         let max_dv = limits.max_acceleration * dt;
@@ -328,7 +357,7 @@ mod tests {
     fn run(cmd: &Command, ticks: usize, dt: f64) -> CommandState {
         let mut s = CommandState::default();
         for _ in 0..ticks {
-            s.update(cmd, &CommandLimits::default(), dt).unwrap();
+            s.update(cmd, &CommandLimits::default(), 0.1, dt).unwrap();
         }
         s
     }
@@ -341,7 +370,7 @@ mod tests {
             ..Command::default()
         };
         let mut s = CommandState::default();
-        s.update(&cmd, &lim, 0.01).unwrap();
+        s.update(&cmd, &lim, 0.1, 0.01).unwrap();
         // 0.5 m/s² for 10 ms along the direction (0.6, −0.8).
         assert!((s.twist.vx - 0.003).abs() < 1e-15 && (s.twist.vy + 0.004).abs() < 1e-15);
         assert!((s.twist.yaw_rate - 0.03).abs() < 1e-15);
@@ -370,12 +399,34 @@ mod tests {
     }
 
     #[test]
+    fn long_pushes_scale_the_twist_down_to_the_stride_budget() {
+        let cmd = Command {
+            twist: Twist::new(0.1, 0.0, 0.5),
+            ..Command::default()
+        };
+        let mut s = CommandState::default();
+        for _ in 0..1000 {
+            s.update(&cmd, &CommandLimits::default(), 1.0, 0.01)
+                .unwrap();
+        }
+        // 0.1 m/s · 1 s / 0.08 m + 0.5 rad/s · 1 s / 0.3 rad = 2.9167: scaled by 1 / 2.9167.
+        let k = 1.0 / (0.1 / 0.08 + 0.5 / 0.3);
+        assert!((s.twist.vx - 0.1 * k).abs() < 1e-12 && (s.twist.yaw_rate - 0.5 * k).abs() < 1e-12);
+        assert!(s.saturation.stride && !s.saturation.speed);
+        let mut s = CommandState::default();
+        s.update(&cmd, &CommandLimits::default(), 0.1, 0.01)
+            .unwrap();
+        assert!(!s.saturation.stride);
+    }
+
+    #[test]
     fn pose_is_rate_limited() {
         let mut cmd = Command::default();
         cmd.pose.position.z = 0.02;
         cmd.pose.roll = 0.1;
         let mut s = CommandState::default();
-        s.update(&cmd, &CommandLimits::default(), 0.02).unwrap();
+        s.update(&cmd, &CommandLimits::default(), 0.1, 0.02)
+            .unwrap();
         assert!((s.pose.position.z - 0.002).abs() < 1e-15);
         assert!((s.pose.roll - 0.02).abs() < 1e-15);
     }
@@ -385,7 +436,9 @@ mod tests {
         let mut s = CommandState::default();
         let mut cmd = Command::default();
         cmd.pose.pitch = f64::NAN;
-        let e = s.update(&cmd, &CommandLimits::default(), 0.01).unwrap_err();
+        let e = s
+            .update(&cmd, &CommandLimits::default(), 0.1, 0.01)
+            .unwrap_err();
         assert!(
             matches!(
                 e,
@@ -399,7 +452,7 @@ mod tests {
         cmd.pose.pitch = 0.0;
         cmd.lift_height = -0.01;
         assert_eq!(
-            s.update(&cmd, &CommandLimits::default(), 0.01),
+            s.update(&cmd, &CommandLimits::default(), 0.1, 0.01),
             Err(CommandError::NegativeLift { value: -0.01 })
         );
         let lim = CommandLimits {

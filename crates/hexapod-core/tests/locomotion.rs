@@ -385,6 +385,7 @@ fn feet_move_without_jumps_through_start_stop_and_gait_switches() {
     // would be 2 m/s.
     let v = max_foot_speed(&s);
     assert!(v < 1.2, "a foot jumped: {v} m/s");
+    assert!(s.iter().all(|x| !x.ik_failed), "IK failed");
     assert_eq!(s.last().unwrap().mode, GaitMode::Standing);
     // Touchdowns are soft: the last swing tick before each touchdown moves slowly upwards or
     // downwards, and so does the first.
@@ -408,7 +409,9 @@ fn the_trajectory_does_not_depend_on_the_control_rate() {
         max_yaw_acceleration: 1e6,
         ..CommandLimits::default()
     };
-    let twist = Twist::new(0.04, 0.02, 0.25);
+    // Within the stride budget even while the gait settles, so no limit switches at a
+    // tick-quantised instant.
+    let twist = Twist::new(0.02, 0.01, 0.05);
     let runs: Vec<Vec<Sample>> = [0.01f64, 0.004, 0.0125]
         .into_iter()
         .map(|dt| {
@@ -536,4 +539,65 @@ fn bad_time_steps_and_terrain_transforms_are_refused_without_changing_state() {
         .tick(&run.model, &mut run.data, &input)
         .unwrap_err();
     assert_eq!(e.to_string(), "command twist.vy = inf is not finite");
+}
+
+#[test]
+fn limits_keep_every_gait_reachable() {
+    // Commands far beyond the limits, saturated by the speed, yaw-rate and stride limits:
+    // in every direction, with and without turning, no foot leaves the workspace.
+    let terrain = Flat::default();
+    for gait in GaitKind::ALL {
+        for k in 0..8 {
+            let a = f64::from(k) * core::f64::consts::FRAC_PI_4;
+            for yaw_rate in [-3.0, 0.0, 3.0] {
+                let twist = Twist::new(0.5 * a.cos(), 0.5 * a.sin(), yaw_rate);
+                let mut run = Run::new(&terrain, CommandLimits::default());
+                let ticks = ((2.0 * gait.gait().cycle_time() + 0.5) / 0.02) as usize;
+                let s = run.run(&terrain, ticks, 0.02, walk(twist, gait), identity);
+                assert!(run.data.saturation().any());
+                assert!(
+                    s.iter().all(|x| !x.ik_failed),
+                    "{gait} at {twist:?}: IK failed"
+                );
+            }
+        }
+    }
+    // Pure yaw at the limit.
+    let mut run = Run::new(&terrain, CommandLimits::default());
+    let s = run.run(
+        &terrain,
+        300,
+        0.01,
+        walk(Twist::new(0.0, 0.0, 9.0), GaitKind::Tripod),
+        identity,
+    );
+    assert!(s.iter().all(|x| !x.ik_failed));
+    assert!((run.data.twist().yaw_rate - 0.8).abs() < 1e-12);
+}
+
+#[test]
+fn joint_speed_targets_reach_the_new_angles_in_one_tick() {
+    let terrain = Flat::default();
+    let mut run = Run::new(&terrain, CommandLimits::default());
+    run.run(
+        &terrain,
+        50,
+        0.01,
+        walk(Twist::new(0.05, 0.0, 0.1), GaitKind::Tripod),
+        identity,
+    );
+    let before = *run.data.targets();
+    run.run(
+        &terrain,
+        1,
+        0.01,
+        walk(Twist::new(0.05, 0.0, 0.1), GaitKind::Tripod),
+        identity,
+    );
+    let after = run.data.targets();
+    for k in 0..18 {
+        let expected = (after.position[k] - before.position[k]).abs() / 0.01;
+        assert!((after.speed[k] - expected).abs() < 1e-12, "joint {k}");
+    }
+    assert!(after.speed.iter().any(|&v| v > 0.01), "the legs move");
 }

@@ -178,8 +178,17 @@ impl Controller {
         {
             return Err(ControllerError::TerrainTransform);
         }
+        // The stride budget: pushes of the longest push time, doubled while the gait settles
+        // after a start or switch (a foot may then travel a whole stride from neutral).
+        let settling = if data.gait.settling() { 2.0 } else { 1.0 };
+        let push_time = settling
+            * data
+                .gait
+                .gait()
+                .longest_push_time()
+                .max(input.command.gait.longest_push_time());
         data.command
-            .update(input.command, &self.config.limits, dt)?;
+            .update(input.command, &self.config.limits, push_time, dt)?;
         let twist = data.command.twist;
         let events = data.gait.advance(
             dt,

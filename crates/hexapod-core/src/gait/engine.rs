@@ -109,6 +109,9 @@ pub struct GaitEngine {
     mode: GaitMode,
     legs: PerLeg<LegPhase>,
     landed_while_stopping: PerLeg<bool>,
+    /// Legs that have not lifted off since the gait started or was switched: their stance
+    /// did not begin at a touchdown planned for the active gait.
+    unplanned: PerLeg<bool>,
 }
 
 impl GaitEngine {
@@ -120,6 +123,7 @@ impl GaitEngine {
             mode: GaitMode::Standing,
             legs: PerLeg([LegPhase::Stance; 6]),
             landed_while_stopping: PerLeg([false; 6]),
+            unplanned: PerLeg([true; 6]),
         }
     }
 
@@ -141,6 +145,15 @@ impl GaitEngine {
     /// The role of `leg`.
     pub fn leg(&self, leg: LegId) -> LegPhase {
         self.legs[leg]
+    }
+
+    /// True while standing, and after a start or a gait switch until every leg has lifted
+    /// off once: some feet then push from where they stood (the neutral endpoint, or a
+    /// touchdown planned for the previous gait) instead of from a touchdown half a stride
+    /// ahead, so they travel up to a whole stride behind the neutral endpoint. The
+    /// controller halves the stride budget meanwhile (`CommandLimits::max_stride`).
+    pub fn settling(&self) -> bool {
+        self.mode == GaitMode::Standing || self.unplanned.0.iter().any(|&u| u)
     }
 
     /// The roles of all legs.
@@ -170,6 +183,7 @@ impl GaitEngine {
                 }
                 self.mode = GaitMode::Walking;
                 self.clock = self.gait.first_safe_boundary().unwrap_or(0) as f64;
+                self.unplanned = PerLeg([true; 6]);
             }
             GaitMode::Walking if !moving => {
                 self.mode = GaitMode::Stopping;
@@ -202,6 +216,7 @@ impl GaitEngine {
                 }
             }
             self.gait = *requested;
+            self.unplanned = PerLeg([true; 6]);
             advance = excess / self.gait.transition_time();
             clock = self.gait.first_safe_boundary().unwrap_or(0) as f64 + advance;
         }
@@ -226,6 +241,7 @@ impl GaitEngine {
                     lift_height,
                 });
                 events.lift_off[leg] = true;
+                self.unplanned[leg] = false;
             }
         }
 

@@ -130,6 +130,14 @@ impl Gait {
         self.cycle_time() - self.swing_time(leg)
     }
 
+    /// The longest push of any leg (s).
+    pub fn longest_push_time(&self) -> f64 {
+        LegId::ALL
+            .into_iter()
+            .map(|l| self.push_time(l))
+            .fold(0.0, f64::max)
+    }
+
     /// Duty factor of `leg`: the fraction of the cycle its foot is down.
     pub fn duty_factor(&self, leg: LegId) -> f64 {
         1.0 - f64::from(self.table.swing[leg].length) / self.table.steps as f64
