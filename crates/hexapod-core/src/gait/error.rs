@@ -3,7 +3,7 @@
 use crate::leg::LegId;
 
 /// A gait table that is not a valid gait. Every variant names the field or leg and step at
-/// fault; field paths are those of the TOML form ([`super::GaitSpec`]).
+/// fault; field paths are those of the TOML form (`GaitSpec`, features `alloc` + `serde`).
 #[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum GaitError {
