@@ -29,6 +29,7 @@ compile_error!("hexapod-core needs floating-point math: enable the `std` or the 
 
 pub mod command;
 pub mod controller;
+pub mod dynamics;
 pub mod gait;
 pub mod kinematics;
 pub mod leg;
@@ -37,9 +38,11 @@ pub mod math;
 pub mod model;
 pub mod platform;
 pub mod terrain;
+pub mod terrain_fit;
 
 pub use command::{BodyPose, Command, CommandLimits, Twist};
 pub use controller::{Controller, ControllerConfig, ControllerData, ControllerError, TickInput};
+pub use dynamics::{DynamicsData, DynamicsError, DynamicsModel};
 pub use gait::{Gait, GaitKind};
 pub use kinematics::{IkError, LegFrames};
 pub use leg::{Joint, JointAngles, LegId, PerLeg};
