@@ -30,7 +30,9 @@ fn bench_tick<T: Terrain>(c: &mut Criterion, name: &str, terrain: &T) {
         gait: GaitKind::Tripod.gait(),
         ..Command::default()
     };
-    let mut data = controller.init(&model, &cmd, terrain).unwrap();
+    let mut data = controller
+        .init(&model, &cmd, &Isometry3::identity(), terrain)
+        .unwrap();
     let feedback = Feedback::default();
     let q_ter = Isometry3::identity();
     let input = TickInput {

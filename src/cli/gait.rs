@@ -9,10 +9,11 @@
 use super::{CliError, common};
 use clap::{Args, ValueEnum};
 use hexapod_core::gait::{GaitKind, LegPhase, SwingPart, gait_from_toml_str};
-use hexapod_core::terrain::{Flat, Terrain};
+use hexapod_core::terrain::{Flat, Sine, Terrain};
+use hexapod_core::terrain_fit::{FitMode, Solver, TerrainFit, TrPose};
 use hexapod_core::{
     Command, Controller, ControllerConfig, ControllerData, Feedback, Gait, HexapodModel, Isometry3,
-    LegId, TickInput, Twist, Vector2,
+    LegId, TickInput, Twist,
 };
 use serde_json::{Value, json};
 use std::io::Write;
@@ -25,6 +26,17 @@ pub enum TerrainArg {
     Flat,
     /// The paper's sinusoid h = A (sin(x / L) + cos(y / L)).
     Sine,
+}
+
+/// Terrain compensation (paper §II-B) supplying Q_ter each tick.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum FitArg {
+    /// Q_ter = identity.
+    Off,
+    /// δz, α, β by the terrain fit, eq (19).
+    Full,
+    /// δz only, body kept horizontal, eq (58).
+    HeightOnly,
 }
 
 /// Output format.
@@ -69,13 +81,17 @@ pub struct GaitArgs {
     /// Terrain.
     #[arg(long, value_enum, default_value = "flat")]
     pub terrain: TerrainArg,
-    /// Sine amplitude A (m). The paper's Fig. 6 uses 0.05, which needs terrain compensation
-    /// (Q_ter); without it the PhantomX reaches about 0.015.
-    #[arg(long, default_value_t = 0.012)]
+    /// Sine amplitude A (m). The paper's Fig. 6 uses 0.05, which needs `--terrain-fit full`;
+    /// without terrain compensation the PhantomX reaches about 0.015.
+    #[arg(long, default_value_t = 0.012, allow_hyphen_values = true)]
     pub amplitude: f64,
-    /// Sine length L (m): the wavelength is 2πL (paper: 0.1).
+    /// Sine wavelength parameter λ (m), the divisor of x and y (paper: 0.1).
     #[arg(long, default_value_t = 0.1)]
     pub length: f64,
+    /// Terrain compensation: Q_ter from the terrain fit (fast solver, warm-started, solved
+    /// at the previous tick's gait pose T_tr).
+    #[arg(long, value_enum, default_value = "off")]
+    pub terrain_fit: FitArg,
     /// Output format.
     #[arg(long, value_enum, default_value = "csv")]
     pub format: Format,
@@ -85,23 +101,6 @@ pub struct GaitArgs {
     /// Robot description to use instead of the built-in PhantomX Mark II.
     #[arg(long, value_name = "PATH")]
     pub urdf: Option<PathBuf>,
-}
-
-/// The paper's sinusoid, local to this command until `hexapod_core::terrain` provides its
-/// own sine terrain (being added on the `terrain` branch): replace `LocalSine` by it then.
-struct LocalSine {
-    amplitude: f64,
-    length: f64,
-}
-
-impl Terrain for LocalSine {
-    fn height(&self, x: f64, y: f64) -> f64 {
-        self.amplitude * ((x / self.length).sin() + (y / self.length).cos())
-    }
-    fn gradient(&self, x: f64, y: f64) -> Vector2<f64> {
-        let k = self.amplitude / self.length;
-        Vector2::new(k * (x / self.length).cos(), -k * (y / self.length).sin())
-    }
 }
 
 fn positive(name: &str, v: f64) -> Result<f64, CliError> {
@@ -249,14 +248,27 @@ pub fn run(args: GaitArgs) -> Result<(), CliError> {
     }
     let terrain: Box<dyn Terrain> = match args.terrain {
         TerrainArg::Flat => Box::new(Flat::default()),
-        TerrainArg::Sine => Box::new(LocalSine {
-            amplitude: args.amplitude,
-            length: positive("length", args.length)?,
-        }),
+        TerrainArg::Sine => Box::new(
+            Sine::new(args.amplitude, args.length)
+                .map_err(|e| CliError::invalid(format!("--terrain sine: {e}")))?,
+        ),
     };
-    if !args.amplitude.is_finite() {
-        return Err(CliError::invalid("--amplitude must be finite"));
-    }
+    let mode = match args.terrain_fit {
+        FitArg::Off => FitMode::Off,
+        FitArg::Full => FitMode::Full,
+        FitArg::HeightOnly => FitMode::HeightOnly,
+    };
+    let mut fit = TerrainFit::for_model(&model, mode, Solver::default())
+        .map_err(|e| CliError::new("terrain_fit", e.to_string()))?;
+    let mut solve = |t_tr: &Isometry3<f64>| -> Isometry3<f64> {
+        let tr = TrPose {
+            x: t_tr.translation.x,
+            y: t_tr.translation.y,
+            yaw: t_tr.rotation.euler_angles().2,
+            height: t_tr.translation.z,
+        };
+        fit.solve(terrain.as_ref(), &tr).pose.q_ter()
+    };
     let controller = Controller::new(ControllerConfig::default())
         .map_err(|e| CliError::new("controller", e.to_string()))?;
     let walk = Command {
@@ -265,8 +277,11 @@ pub fn run(args: GaitArgs) -> Result<(), CliError> {
         lift_height: args.lift_height,
         ..Command::default()
     };
+    let [x0, y0] = controller.config().start;
+    let start = Isometry3::translation(x0, y0, model.stance().body_height);
+    let q_ter0 = solve(&start);
     let mut data = controller
-        .init(&model, &walk, terrain.as_ref())
+        .init(&model, &walk, &q_ter0, terrain.as_ref())
         .map_err(|e| CliError::new("controller", e.to_string()))?;
     let mut out: Box<dyn Write> = match &args.out {
         Some(path) => Box::new(std::io::BufWriter::new(
@@ -286,7 +301,6 @@ pub fn run(args: GaitArgs) -> Result<(), CliError> {
     }
     emit(out.as_mut(), &data)?;
     let feedback = Feedback::default();
-    let q_ter = Isometry3::identity();
     let ticks = (duration * rate).round() as usize;
     let stopped = Command {
         twist: Twist::default(),
@@ -298,6 +312,7 @@ pub fn run(args: GaitArgs) -> Result<(), CliError> {
             Some(stop) if t >= stop => &stopped,
             _ => &walk,
         };
+        let q_ter = solve(data.locomotion().t_tr());
         let input = TickInput {
             command: cmd,
             feedback: &feedback,

@@ -60,7 +60,7 @@ impl Run {
         })
         .unwrap();
         let data = controller
-            .init(&model, &Command::default(), terrain)
+            .init(&model, &Command::default(), &Isometry3::identity(), terrain)
             .unwrap();
         Run {
             model,

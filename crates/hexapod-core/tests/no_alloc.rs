@@ -44,7 +44,12 @@ fn the_control_tick_does_not_allocate() {
     .unwrap();
     let terrain = Flat::default();
     let mut data = controller
-        .init(&model, &Command::default(), &terrain)
+        .init(
+            &model,
+            &Command::default(),
+            &Isometry3::identity(),
+            &terrain,
+        )
         .unwrap();
     let feedback = Feedback::default();
     let q_ter = Isometry3::identity();

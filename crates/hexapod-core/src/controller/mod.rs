@@ -61,8 +61,8 @@ pub enum ControllerError {
 pub struct ControllerConfig {
     /// Command bounds and rate limits.
     pub limits: CommandLimits,
-    /// Starting position SP_x, SP_y in the world (m), eq (1); SP_z is the terrain height
-    /// there plus the stance body height.
+    /// Starting position SP_x, SP_y in the world (m), eq (1); SP_z is the stance body
+    /// height (terrain elevation is Q_ter's business).
     pub start: [f64; 2],
 }
 
@@ -117,8 +117,9 @@ impl Controller {
         &self.config
     }
 
-    /// The per-tick data at the starting position, standing, feet on the terrain under
-    /// their neutral endpoints, with `command`'s gait active.
+    /// The per-tick data at the starting position with the initial terrain transform
+    /// Q_ter,0 (identity on flat ground), standing, feet on the terrain under their neutral
+    /// endpoints, with `command`'s gait active.
     ///
     /// # Errors
     /// [`ControllerError::InitialStance`] if a foot cannot be reached there.
@@ -126,10 +127,14 @@ impl Controller {
         &self,
         model: &HexapodModel,
         command: &Command,
+        q_ter: &Isometry3<f64>,
         terrain: &T,
     ) -> Result<ControllerData, ControllerError> {
+        if !is_finite(q_ter) {
+            return Err(ControllerError::TerrainTransform);
+        }
         let [x, y] = self.config.start;
-        let chain = Locomotion::new(model, x, y, terrain);
+        let chain = Locomotion::new(model, x, y, q_ter, terrain);
         let joints = model
             .ik(chain.feet())
             .map_err(ControllerError::InitialStance)?;
@@ -172,10 +177,7 @@ impl Controller {
         if !(dt.is_finite() && dt > 0.0 && dt <= max) {
             return Err(ControllerError::TimeStep { dt, max });
         }
-        let q = input.q_ter;
-        if !(q.translation.vector.iter().all(|v| v.is_finite())
-            && q.rotation.coords.iter().all(|v| v.is_finite()))
-        {
+        if !is_finite(input.q_ter) {
             return Err(ControllerError::TerrainTransform);
         }
         // The stride budget: pushes of the longest push time, doubled while the gait settles
@@ -228,4 +230,10 @@ impl Controller {
         data.time += dt;
         Ok(data.targets)
     }
+}
+
+/// True if every entry of the transform is finite.
+fn is_finite(q: &Isometry3<f64>) -> bool {
+    q.translation.vector.iter().all(|v| v.is_finite())
+        && q.rotation.coords.iter().all(|v| v.is_finite())
 }

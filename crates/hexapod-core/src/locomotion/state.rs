@@ -45,19 +45,26 @@ pub struct Locomotion {
 }
 
 impl Locomotion {
-    /// The chain at the starting position: T_gb,0 of eq (1) with SP = (x, y, h(x, y) + SP_z)
-    /// (SP_z the stance body height), and each foot placed on the terrain under its neutral
-    /// endpoint (eq 17 with z_gait = 0, then eq 18). On flat ground at height 0 the feet are
-    /// the neutral endpoints.
-    pub fn new<T: Terrain + ?Sized>(model: &HexapodModel, x: f64, y: f64, terrain: &T) -> Self {
-        let sp = Vector3::new(x, y, terrain.height(x, y) + model.stance().body_height);
-        let t_gb = chain::start_transform(&sp);
+    /// The chain at the starting position: T_tr,0 = T_gb,0 of eq (1) with SP = (x, y, SP_z),
+    /// SP_z the stance body height above z = 0, and T_gb,0 = T_tr,0 · Q_ter,0 (eq 8 with the
+    /// body pose at zero); each foot is placed on the terrain under its neutral endpoint
+    /// (eq 17 with z_gait = 0, then eq 18). On flat ground at height 0 with Q_ter,0 = I the
+    /// feet are the neutral endpoints.
+    pub fn new<T: Terrain + ?Sized>(
+        model: &HexapodModel,
+        x: f64,
+        y: f64,
+        q_ter: &Isometry3<f64>,
+        terrain: &T,
+    ) -> Self {
+        let t_tr = chain::start_transform(&Vector3::new(x, y, model.stance().body_height));
+        let t_gb = chain::global_body(&t_tr, q_ter, &Isometry3::identity());
         let feet = PerLeg::from_fn(|leg| {
             let p = t_gb * Point3::from(model.neutral_foot(leg));
             chain::world_to_body(&t_gb, &chain::terrain_correction(&p, 0.0, terrain))
         });
         Locomotion {
-            t_tr: t_gb,
+            t_tr,
             t_gb,
             feet,
             lift_off: PerLeg::from_fn(|leg| t_gb * Point3::from(feet[leg])),
