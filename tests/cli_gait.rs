@@ -234,6 +234,45 @@ fn gait_csv_on_the_sine_has_a_header_and_one_row_per_tick() {
     for r in &rows {
         assert_eq!(r.split(',').count(), header.len());
     }
+    // With the height-only terrain fit (eq 58) the body rides the terrain, level.
+    let out = hexapod(&[
+        "gait",
+        "--vx",
+        "0.05",
+        "--duration",
+        "2",
+        "--terrain",
+        "sine",
+        "--terrain-fit",
+        "height-only",
+        "--out",
+        path.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&path).unwrap();
+    let rows: Vec<Vec<f64>> = text
+        .lines()
+        .skip(1)
+        .map(|r| {
+            r.split(',')
+                .map(|v| v.parse().unwrap_or(f64::NAN))
+                .collect()
+        })
+        .collect();
+    let z: Vec<f64> = rows.iter().map(|r| r[5]).collect();
+    let (lo, hi) = z
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(a, b), &v| (a.min(v), b.max(v)));
+    assert!(hi - lo > 0.001, "body z {lo} .. {hi} follows the terrain");
+    assert!(
+        rows.iter()
+            .all(|r| r[6].abs() < 1e-12 && r[7].abs() < 1e-12),
+        "level body"
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

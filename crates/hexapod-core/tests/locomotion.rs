@@ -12,7 +12,8 @@ use hexapod_core::{
 };
 
 /// The paper's sinusoid h = A (sin(x / L) + cos(y / L)) (Fig. 6 uses A = 50 mm,
-/// L = 100 mm). Local to these tests until the terrain module's `Sine` lands on this branch.
+/// L = 100 mm), written here independently of `terrain::Sine` so these tests check the chain
+/// and not the terrain module.
 struct Sine {
     amplitude: f64,
     length: f64,
