@@ -80,11 +80,8 @@ pub struct RunOutcome<P> {
     pub ticks: u64,
 }
 
-/// Q_ter for the gait frame `t_tr` (world): the fit of (19)-(34) with SP_z = `body_height`.
-///
-/// The fit measures δz from a gait frame at height SP_z over the world datum (eq 1); the
-/// controller's T_tr starts at h(SP) + SP_z, so δz is shifted by h(SP) = t_tr.z − SP_z to
-/// give the same body height above the terrain.
+/// Q_ter for the gait frame `t_tr` (world, at height SP_z over the world datum as eq (1) has
+/// it): the fit of (19)-(34) with SP_z = `body_height`.
 pub fn q_ter_for(
     fit: &mut TerrainFit,
     terrain: &dyn Terrain,
@@ -100,9 +97,7 @@ pub fn q_ter_for(
         height: body_height,
     };
     let report = fit.solve(terrain, &tr);
-    let mut pose = report.pose;
-    pose.dz -= p.z - body_height;
-    (pose.q_ter(), report)
+    (report.pose.q_ter(), report)
 }
 
 fn leg_telemetry(data: &ControllerData) -> ([f64; 6], [bool; 6], [bool; 6]) {
@@ -164,8 +159,11 @@ where
         twist: Twist::default(),
         ..walk
     };
+    let [x0, y0] = controller.config().start;
+    let start_frame = Isometry3::translation(x0, y0, model.stance().body_height);
+    let (q_ter0, _) = q_ter_for(&mut fit, believed, &start_frame, model.stance().body_height);
     let mut data = controller
-        .init(model, &stand, believed)
+        .init(model, &stand, &q_ter0, believed)
         .map_err(|source| RunError::Controller { time: 0.0, source })?;
     let mut metrics = Metrics::default();
     let ticks = (duration * control_rate).round() as u64;

@@ -61,8 +61,8 @@ pub enum ControllerError {
 pub struct ControllerConfig {
     /// Command bounds and rate limits.
     pub limits: CommandLimits,
-    /// Starting position SP_x, SP_y in the world (m), eq (1); SP_z is the terrain height
-    /// there plus the stance body height.
+    /// Starting position SP_x, SP_y in the world (m), eq (1); SP_z is the stance body
+    /// height (terrain elevation is Q_ter's business).
     pub start: [f64; 2],
 }
 
@@ -117,8 +117,9 @@ impl Controller {
         &self.config
     }
 
-    /// The per-tick data at the starting position, standing, feet on the terrain under
-    /// their neutral endpoints, with `command`'s gait active.
+    /// The per-tick data at the starting position with the initial terrain transform
+    /// Q_ter,0 (identity on flat ground), standing, feet on the terrain under their neutral
+    /// endpoints, with `command`'s gait active.
     ///
     /// # Errors
     /// [`ControllerError::InitialStance`] if a foot cannot be reached there.
@@ -126,10 +127,14 @@ impl Controller {
         &self,
         model: &HexapodModel,
         command: &Command,
+        q_ter: &Isometry3<f64>,
         terrain: &T,
     ) -> Result<ControllerData, ControllerError> {
+        if !is_finite(q_ter) {
+            return Err(ControllerError::TerrainTransform);
+        }
         let [x, y] = self.config.start;
-        let chain = Locomotion::new(model, x, y, terrain);
+        let chain = Locomotion::new(model, x, y, q_ter, terrain);
         let joints = model
             .ik(chain.feet())
             .map_err(ControllerError::InitialStance)?;
@@ -172,14 +177,20 @@ impl Controller {
         if !(dt.is_finite() && dt > 0.0 && dt <= max) {
             return Err(ControllerError::TimeStep { dt, max });
         }
-        let q = input.q_ter;
-        if !(q.translation.vector.iter().all(|v| v.is_finite())
-            && q.rotation.coords.iter().all(|v| v.is_finite()))
-        {
+        if !is_finite(input.q_ter) {
             return Err(ControllerError::TerrainTransform);
         }
+        // The stride budget: pushes of the longest push time, doubled while the gait settles
+        // after a start or switch (a foot may then travel a whole stride from neutral).
+        let settling = if data.gait.settling() { 2.0 } else { 1.0 };
+        let push_time = settling
+            * data
+                .gait
+                .gait()
+                .longest_push_time()
+                .max(input.command.gait.longest_push_time());
         data.command
-            .update(input.command, &self.config.limits, dt)?;
+            .update(input.command, &self.config.limits, push_time, dt)?;
         let twist = data.command.twist;
         let events = data.gait.advance(
             dt,
@@ -187,27 +198,24 @@ impl Controller {
             &input.command.gait,
             data.command.lift_height,
         );
-        let legs = *data.gait.legs();
-        data.chain.step(
-            model,
-            &ChainInput {
-                increment: gait_increment(&twist, dt),
-                twist,
-                q_ter: input.q_ter,
-                pose: &data.command.pose,
-                gait: data.gait.gait(),
-                legs: &legs,
-                events: &events,
-                terrain: input.terrain,
-            },
-        );
+        data.chain.step(&ChainInput {
+            increment: gait_increment(&twist, dt),
+            twist,
+            q_ter: input.q_ter,
+            pose: &data.command.pose,
+            gait: data.gait.gait(),
+            legs: data.gait.legs(),
+            events: &events,
+            terrain: input.terrain,
+        });
         for leg in LegId::ALL {
             match model.leg_ik(leg, &data.chain.feet()[leg]) {
                 Ok(q) => {
                     let i = 3 * leg.index();
                     let (prev, new) = (data.joints[leg].to_array(), q.to_array());
                     for j in 0..3 {
-                        data.targets.speed[i + j] = (new[j] - prev[j]).abs() / dt;
+                        data.targets.speed[i + j] =
+                            tracking_speed(new[j] - prev[j], dt, model.leg(leg).limits[j].velocity);
                         data.targets.position[i + j] = new[j];
                     }
                     data.joints[leg] = q;
@@ -223,4 +231,19 @@ impl Controller {
         data.time += dt;
         Ok(data.targets)
     }
+}
+
+/// The goal speed (rad/s) that reaches a target `delta` rad away in one tick of `dt` s: the
+/// servo then arrives as the next target is sent. A joint that cannot move that fast (more
+/// than `limit`, the joint's velocity limit) gets 0, which in the `JointTargets` convention
+/// (the AX-12A Moving Speed register) means "as fast as the servo can".
+fn tracking_speed(delta: f64, dt: f64, limit: f64) -> f64 {
+    let speed = delta.abs() / dt;
+    if speed > limit { 0.0 } else { speed }
+}
+
+/// True if every entry of the transform is finite.
+fn is_finite(q: &Isometry3<f64>) -> bool {
+    q.translation.vector.iter().all(|v| v.is_finite())
+        && q.rotation.coords.iter().all(|v| v.is_finite())
 }
