@@ -9,15 +9,24 @@ use hexapod_core::{
     Twist,
 };
 use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 struct Counting;
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
 
+thread_local! {
+    /// Only the thread running the ticks counts: the test harness's own threads allocate
+    /// at times of their own (output capture, timing), which made the count flaky.
+    static COUNTING: Cell<bool> = const { Cell::new(false) };
+}
+
 // SAFETY: forwards to the system allocator unchanged, only counting calls.
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        if COUNTING.try_with(Cell::get).unwrap_or(false) {
+            ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        }
         // SAFETY: the caller's layout contract is passed through.
         unsafe { System.alloc(layout) }
     }
@@ -58,8 +67,9 @@ fn the_control_tick_does_not_allocate() {
         (GaitKind::Ripple, Twist::new(0.03, 0.0, -0.3), 0.02),
         (GaitKind::Wave, Twist::new(0.0, 0.0, 0.0), 0.25), // out of reach: IK failures
     ];
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
     let mut ik_failures = 0;
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    COUNTING.with(|c| c.set(true));
     for (gait, twist, z) in commands {
         let mut cmd = Command {
             twist,
@@ -75,10 +85,15 @@ fn the_control_tick_does_not_allocate() {
                 terrain: &terrain,
                 dt: 0.005,
             };
-            controller.tick(&model, &mut data, &input).unwrap();
+            let ticked = controller.tick(&model, &mut data, &input);
             ik_failures += usize::from(data.any_ik_error());
+            if ticked.is_err() {
+                COUNTING.with(|c| c.set(false));
+                panic!("tick failed: {ticked:?}");
+            }
         }
     }
+    COUNTING.with(|c| c.set(false));
     let after = ALLOCATIONS.load(Ordering::SeqCst);
     assert_eq!(after - before, 0, "allocations during 3000 ticks");
     assert!(ik_failures > 0, "the IK failure path was exercised");
