@@ -8,7 +8,11 @@ use hexapod_sim::servo::units;
 #[test]
 fn position_speed_and_load_words_decode_identically() {
     for raw in 0u16..=1023 {
-        assert_eq!(units::ticks_to_angle(raw), ax12::ticks_to_rad(raw), "position {raw}");
+        assert_eq!(
+            units::ticks_to_angle(raw),
+            ax12::ticks_to_rad(raw),
+            "position {raw}"
+        );
     }
     for raw in 0u16..2048 {
         let (s, d) = (units::decode_speed(raw), ax12::present_speed_to_rad_s(raw));
@@ -22,7 +26,11 @@ fn position_speed_and_load_words_decode_identically() {
 fn goal_position_and_moving_speed_encode_identically() {
     for k in -2000..=2000 {
         let angle = f64::from(k) * 1e-3;
-        assert_eq!(units::angle_to_ticks(angle), ax12::rad_to_ticks(angle).ok(), "angle {angle}");
+        assert_eq!(
+            units::angle_to_ticks(angle),
+            ax12::rad_to_ticks(angle).ok(),
+            "angle {angle}"
+        );
     }
     for k in 0..=1190 {
         let speed = f64::from(k) * 0.01;

@@ -1,0 +1,82 @@
+//! `hexapod sim`: JSON metrics, the artifacts it promises, and clear errors for bad scenarios.
+
+use serde_json::Value;
+use std::process::Command;
+
+fn hexapod(args: &[&str]) -> (bool, Value, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_hexapod"))
+        .args(args)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let last = stdout.lines().last().unwrap_or("null");
+    (
+        out.status.success(),
+        serde_json::from_str(last).unwrap_or(Value::Null),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn short_walk_reports_metrics_and_writes_log_plot_and_json() {
+    let dir = std::env::temp_dir().join(format!("hexapod-cli-sim-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let scenario = dir.join("short.toml");
+    std::fs::write(
+        &scenario,
+        "name = \"short\"\nduration = 2.0\n[command]\nvx = 0.05\nstart = 0.5\n",
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let (ok, v, err) = hexapod(&[
+        "sim",
+        scenario.to_str().unwrap(),
+        "--json",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    let m = &v["metrics"];
+    assert!((m["duration"].as_f64().unwrap() - 2.0).abs() < 1e-9);
+    assert_eq!(m["falls"], 0);
+    assert!(m["distance"].as_f64().unwrap() > 0.01, "it walked: {m}");
+    assert!(m["commanded_distance"].as_f64().unwrap() > 0.05);
+    assert!(m["real_time_factor"].as_f64().unwrap() > 0.0);
+    for f in ["short.mcap", "metrics.json", "body.svg"] {
+        let p = out.join(f);
+        assert!(
+            p.metadata().map(|m| m.len() > 100).unwrap_or(false),
+            "{}",
+            p.display()
+        );
+    }
+    let svg = std::fs::read_to_string(out.join("body.svg")).unwrap();
+    assert!(svg.contains("<svg") && svg.contains("roll"));
+}
+
+#[test]
+fn bad_scenarios_fail_with_json_errors_naming_the_problem() {
+    let (ok, v, _) = hexapod(&["sim", "/nonexistent/scenario.toml"]);
+    assert!(!ok);
+    assert_eq!(v["error"]["kind"], "scenario");
+    assert!(
+        v["error"]["message"]
+            .as_str()
+            .unwrap()
+            .contains("/nonexistent/scenario.toml")
+    );
+    let dir = std::env::temp_dir().join(format!("hexapod-cli-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("bad.toml");
+    std::fs::write(
+        &bad,
+        "name = \"bad\"\nduration = 1.0\n[command]\nvx = 0.05\nwobble = 1\n",
+    )
+    .unwrap();
+    let (ok, v, _) = hexapod(&["sim", bad.to_str().unwrap()]);
+    assert!(!ok);
+    assert!(
+        v["error"]["message"].as_str().unwrap().contains("wobble"),
+        "{v}"
+    );
+}
