@@ -7,6 +7,7 @@ pub mod common;
 pub mod dxl;
 pub mod dynamics;
 mod error;
+pub mod gait;
 pub mod kinematics;
 pub mod plot;
 pub mod run;
@@ -48,6 +49,9 @@ pub enum Command {
     /// Terrain compensation (paper §II-B, eqs 19-34): figure reproduction.
     #[command(subcommand)]
     TerrainFit(terrain_fit::TerrainFitCommand),
+    /// Walk the kinematic controller over a terrain and write joint and foot trajectories
+    /// (paper eqs 8-18).
+    Gait(gait::GaitArgs),
 }
 
 /// Runs a parsed command line.
@@ -63,5 +67,6 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Calibrate(args) => calibrate::run(args),
         Command::Dynamics(cmd) => dynamics::run(cmd),
         Command::TerrainFit(cmd) => terrain_fit::run(cmd),
+        Command::Gait(args) => gait::run(args),
     }
 }

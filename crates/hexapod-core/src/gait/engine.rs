@@ -17,7 +17,8 @@
 //! - Switching: a requested gait replaces the active one immediately when standing, and
 //!   otherwise only when the clock crosses a safe boundary of the active gait
 //!   ([`Gait::is_safe_boundary`]: no leg mid-swing); the new gait then starts at its own
-//!   first safe boundary.
+//!   first safe boundary. A gait without any safe boundary (overlapping swings at every
+//!   step) can only be left while standing.
 
 use super::{Gait, SwingPart};
 
@@ -108,6 +109,9 @@ pub struct GaitEngine {
     mode: GaitMode,
     legs: PerLeg<LegPhase>,
     landed_while_stopping: PerLeg<bool>,
+    /// Legs that have not lifted off since the gait started or was switched: their stance
+    /// did not begin at a touchdown planned for the active gait.
+    unplanned: PerLeg<bool>,
 }
 
 impl GaitEngine {
@@ -119,6 +123,7 @@ impl GaitEngine {
             mode: GaitMode::Standing,
             legs: PerLeg([LegPhase::Stance; 6]),
             landed_while_stopping: PerLeg([false; 6]),
+            unplanned: PerLeg([true; 6]),
         }
     }
 
@@ -140,6 +145,15 @@ impl GaitEngine {
     /// The role of `leg`.
     pub fn leg(&self, leg: LegId) -> LegPhase {
         self.legs[leg]
+    }
+
+    /// True while standing, and after a start or a gait switch until every leg has lifted
+    /// off once: some feet then push from where they stood (the neutral endpoint, or a
+    /// touchdown planned for the previous gait) instead of from a touchdown half a stride
+    /// ahead, so they travel up to a whole stride behind the neutral endpoint. The
+    /// controller halves the stride budget meanwhile (`CommandLimits::max_stride`).
+    pub fn settling(&self) -> bool {
+        self.mode == GaitMode::Standing || self.unplanned.0.iter().any(|&u| u)
     }
 
     /// The roles of all legs.
@@ -169,6 +183,7 @@ impl GaitEngine {
                 }
                 self.mode = GaitMode::Walking;
                 self.clock = self.gait.first_safe_boundary().unwrap_or(0) as f64;
+                self.unplanned = PerLeg([true; 6]);
             }
             GaitMode::Walking if !moving => {
                 self.mode = GaitMode::Stopping;
@@ -201,11 +216,13 @@ impl GaitEngine {
                 }
             }
             self.gait = *requested;
+            self.unplanned = PerLeg([true; 6]);
             advance = excess / self.gait.transition_time();
             clock = self.gait.first_safe_boundary().unwrap_or(0) as f64 + advance;
         }
         let n = self.gait.steps() as f64;
-        self.clock = clock % n;
+        // One wrap at most: the advance is below one swing, hence below one cycle.
+        self.clock = if clock >= n { clock - n } else { clock };
 
         for leg in LegId::ALL {
             let held = self.mode == GaitMode::Stopping && self.landed_while_stopping[leg];
@@ -213,7 +230,10 @@ impl GaitEngine {
                 continue;
             }
             let w = self.gait.swing_window(leg);
-            let into = (self.clock - f64::from(w.start) + n) % n;
+            let mut into = self.clock - f64::from(w.start);
+            if into < 0.0 {
+                into += n;
+            }
             if into <= advance + CLOCK_EPS && into < f64::from(w.length) {
                 self.legs[leg] = LegPhase::Swing(Swing {
                     elapsed: into * self.gait.transition_time(),
@@ -221,6 +241,7 @@ impl GaitEngine {
                     lift_height,
                 });
                 events.lift_off[leg] = true;
+                self.unplanned[leg] = false;
             }
         }
 
