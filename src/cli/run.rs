@@ -66,7 +66,7 @@ pub struct RunArgs {
     /// PhantomX (uncalibrated) at 1 Mbps on --port.
     #[arg(long, value_name = "FILE")]
     pub config: Option<PathBuf>,
-    /// Gait: ripple, ripple-smooth, amble, amble-smooth, tripod, ...
+    /// Gait: ripple, ripple-smooth, amble, amble-smooth, tripod or wave.
     #[arg(long, default_value = "tripod")]
     pub gait: String,
     /// Forward speed (m/s).
