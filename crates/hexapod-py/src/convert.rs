@@ -84,14 +84,13 @@ fn shape_text(shape: &[usize], batched: bool) -> String {
     }
 }
 
-/// Reads array argument `name` (a numpy array or anything `numpy.asarray` turns into real
-/// numbers) whose shape must be one of `forms`, or one of them with a leading batch axis.
+/// Reads array argument `name` of any shape (a numpy array, a number, or anything
+/// `numpy.asarray` turns into real numbers) as float64.
 ///
 /// # Errors
 /// `TypeError` for non-real data (complex or bool arrays, objects numpy cannot convert);
-/// `ValueError` for data numpy rejects as values (ragged lists, unparsable strings) and for
-/// any other shape, naming the accepted ones.
-pub fn read_batch(obj: &Bound<'_, PyAny>, name: &str, forms: &[&[usize]]) -> PyResult<Batch> {
+/// `ValueError` for data numpy rejects as values (ragged lists, unparsable strings).
+pub fn read_array(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<ArrayD<f64>> {
     if let Ok(array) = obj.cast::<PyUntypedArray>() {
         let kind = array.dtype().kind();
         if !matches!(kind, b'f' | b'i' | b'u') {
@@ -100,6 +99,10 @@ pub fn read_batch(obj: &Bound<'_, PyAny>, name: &str, forms: &[&[usize]]) -> PyR
                 array.dtype()
             )));
         }
+    } else if obj.is_instance_of::<PyBool>() {
+        return Err(PyTypeError::new_err(format!(
+            "{name}: expected real numbers, got a bool"
+        )));
     }
     let array = obj
         .extract::<PyArrayLikeDyn<'_, f64, AllowTypeChange>>()
@@ -115,6 +118,18 @@ pub fn read_batch(obj: &Bound<'_, PyAny>, name: &str, forms: &[&[usize]]) -> PyR
                 PyTypeError::new_err(message)
             }
         })?;
+    Ok(array.as_array().to_owned())
+}
+
+/// Reads array argument `name` (a numpy array or anything `numpy.asarray` turns into real
+/// numbers) whose shape must be one of `forms`, or one of them with a leading batch axis.
+///
+/// # Errors
+/// `TypeError` for non-real data (complex or bool arrays, objects numpy cannot convert);
+/// `ValueError` for data numpy rejects as values (ragged lists, unparsable strings) and for
+/// any other shape, naming the accepted ones.
+pub fn read_batch(obj: &Bound<'_, PyAny>, name: &str, forms: &[&[usize]]) -> PyResult<Batch> {
+    let array = read_array(obj, name)?;
     let shape = array.shape();
     let count = forms.iter().find_map(|form| {
         if shape == *form {
@@ -139,7 +154,7 @@ pub fn read_batch(obj: &Bound<'_, PyAny>, name: &str, forms: &[&[usize]]) -> PyR
         )));
     };
     Ok(Batch {
-        data: array.as_array().iter().copied().collect(),
+        data: array.iter().copied().collect(),
         item_len: form.iter().product(),
         count,
     })

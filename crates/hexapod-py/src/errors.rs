@@ -11,7 +11,8 @@
 //! │   │   ├── JointLimitError
 //! │   │   ├── SingularError
 //! │   │   └── NonFiniteError
-//! │   └── ModelError (+ ValueError)     a robot description was rejected
+//! │   ├── ModelError (+ ValueError)     a robot description was rejected
+//! │   └── TerrainError (+ ValueError)   a terrain parameter or heightmap file was rejected
 //! └── RuntimeError
 //!     └── InternalError                 a bug in hexapod (a caught Rust panic)
 //! ```
@@ -21,12 +22,14 @@
 //! from `HexapodError` the same way: one [`ExceptionClass`] static each, listed in
 //! [`CLASSES`], plus a mapping function like [`ik_error`].
 
+use hexapod_core::terrain::{HeightmapError, HeightmapErrorKind, TerrainError};
 use hexapod_core::{IkError, ModelError, Vector3};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyDict, PyTuple, PyType};
 use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::path::Path;
 
 /// A base class of an [`ExceptionClass`].
 pub enum Base {
@@ -164,6 +167,16 @@ pub static MODEL_ERROR: ExceptionClass = ExceptionClass::new(
     &[Base::Class(&HEXAPOD_ERROR), Base::ValueError],
 );
 
+/// `hexapod.TerrainError`.
+pub static TERRAIN_ERROR: ExceptionClass = ExceptionClass::new(
+    "TerrainError",
+    "A terrain parameter or heightmap file was rejected; the message names it. Also a \
+     ValueError.\n\n\
+     Attributes: parameter (the offending parameter's name, e.g. 'wavelength', or None), \
+     value (its value, or None), path (the heightmap file, or None).",
+    &[Base::Class(&HEXAPOD_ERROR), Base::ValueError],
+);
+
 /// `hexapod.InternalError`.
 pub static INTERNAL_ERROR: ExceptionClass = ExceptionClass::new(
     "InternalError",
@@ -181,6 +194,7 @@ pub const CLASSES: &[&ExceptionClass] = &[
     &SINGULAR_ERROR,
     &NON_FINITE_ERROR,
     &MODEL_ERROR,
+    &TERRAIN_ERROR,
     &INTERNAL_ERROR,
 ];
 
@@ -257,6 +271,62 @@ pub fn model_error(py: Python<'_>, e: &ModelError, source: Option<&str>) -> PyEr
         None => e.to_string(),
     };
     MODEL_ERROR.error(py, message, &[])
+}
+
+/// The Python exception of a rejected terrain parameter.
+pub fn terrain_error(py: Python<'_>, e: &TerrainError) -> PyErr {
+    let (parameter, value) = match *e {
+        TerrainError::NotFinite { name, value }
+        | TerrainError::NotPositive { name, value }
+        | TerrainError::Block { name, value, .. } => (Some(name), Some(value)),
+        TerrainError::RampAngle { value } => (Some("angle"), Some(value)),
+        TerrainError::GridShape { .. } => (Some("heights"), None),
+        TerrainError::GridValue { value, .. } => (Some("heights"), Some(value)),
+    };
+    terrain_error_with(py, e.to_string(), parameter, value, None)
+}
+
+/// The Python exception of a heightmap file that could not be loaded.
+pub fn heightmap_error(py: Python<'_>, e: &HeightmapError) -> PyErr {
+    let (parameter, value) = match e.kind {
+        HeightmapErrorKind::Spec { name, value } => (Some(name), Some(value)),
+        _ => (None, None),
+    };
+    terrain_error_with(py, e.to_string(), parameter, value, e.path.as_deref())
+}
+
+fn terrain_error_with(
+    py: Python<'_>,
+    message: String,
+    parameter: Option<&str>,
+    value: Option<f64>,
+    path: Option<&Path>,
+) -> PyErr {
+    let attrs = || -> PyResult<_> {
+        Ok(vec![
+            ("parameter", parameter.into_pyobject(py)?.into_any()),
+            ("value", value.into_pyobject(py)?.into_any()),
+            (
+                "path",
+                path.map(|p| p.display().to_string())
+                    .into_pyobject(py)?
+                    .into_any(),
+            ),
+        ])
+    };
+    match attrs() {
+        Ok(attrs) => TERRAIN_ERROR.error(py, message, &attrs),
+        Err(err) => err,
+    }
+}
+
+/// The `OSError` (FileNotFoundError, PermissionError, ...) of a failed file access.
+pub fn os_error(e: &std::io::Error, path: &Path) -> PyErr {
+    pyo3::exceptions::PyOSError::new_err((
+        e.raw_os_error().unwrap_or(0),
+        e.to_string(),
+        path.display().to_string(),
+    ))
 }
 
 /// A `ValueError` for a bad argument.

@@ -5,7 +5,8 @@
 //! - [`errors`]: the exception hierarchy, the mapping of core errors, the panic guard;
 //! - [`convert`]: numpy arrays and leg names in, numpy arrays out;
 //! - [`robot`]: `Robot`, the immutable model;
-//! - [`kinematics`]: leg FK/IK, Jacobians and frames as `Robot` methods.
+//! - [`kinematics`]: leg FK/IK, Jacobians and frames as `Robot` methods;
+//! - [`terrain`]: `Terrain` and its types (h(x, y), gradient, normal, heightmaps).
 //!
 //! Entry points run inside [`errors::guard`], so a Rust panic reaches Python as
 //! `hexapod.InternalError`; batched computations release the GIL.
@@ -14,6 +15,7 @@ mod convert;
 mod errors;
 mod kinematics;
 mod robot;
+mod terrain;
 
 use pyo3::prelude::*;
 
@@ -23,5 +25,6 @@ fn _hexapod(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     errors::register(m)?;
     robot::register(m)?;
+    terrain::register(m)?;
     Ok(())
 }

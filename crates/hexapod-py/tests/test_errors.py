@@ -20,6 +20,7 @@ HIERARCHY = {
     hexapod.SingularError: (hexapod.IkError,),
     hexapod.NonFiniteError: (hexapod.IkError,),
     hexapod.ModelError: (hexapod.HexapodError, ValueError),
+    hexapod.TerrainError: (hexapod.HexapodError, ValueError),
     hexapod.InternalError: (RuntimeError,),
 }
 

@@ -3,7 +3,10 @@
 # One section per area, in the order of src/lib.rs; keep each in step with its Rust file.
 
 from os import PathLike
-from typing import ClassVar, Final, Literal, final
+from collections.abc import Iterable, Mapping
+from typing import Any, ClassVar, Final, Literal, final, overload
+
+from typing_extensions import disjoint_base
 
 import numpy as np
 import numpy.typing as npt
@@ -17,11 +20,19 @@ __all__ = [
     "SingularError",
     "NonFiniteError",
     "ModelError",
+    "TerrainError",
     "InternalError",
     "_debug_panic",
     "Robot",
     "LEGS",
     "JOINTS",
+    "Terrain",
+    "Flat",
+    "Ramp",
+    "Sine",
+    "Steps",
+    "Boxes",
+    "HeightGrid",
 ]
 
 __version__: Final[str]
@@ -78,6 +89,16 @@ class NonFiniteError(IkError):
 
 class ModelError(HexapodError, ValueError):
     """A robot description (URDF, stance) was rejected."""
+
+class TerrainError(HexapodError, ValueError):
+    """A terrain parameter or heightmap file was rejected."""
+
+    parameter: str | None
+    """The offending parameter's name, or None."""
+    value: float | None
+    """Its value, or None."""
+    path: str | None
+    """The heightmap file, or None."""
 
 class InternalError(RuntimeError):
     """A bug in hexapod: the native code panicked."""
@@ -149,3 +170,96 @@ class Robot:
     def leg_frames(self, leg: _Leg, joints: npt.ArrayLike) -> _Array: ...
     def fk(self, joints: npt.ArrayLike) -> _Array: ...
     def ik(self, feet: npt.ArrayLike, *, errors: _OnError = "raise") -> _Array: ...
+
+# --- terrain (src/terrain.rs) -----------------------------------------------------------
+
+_RowOrder = Literal["first_row_max_y", "first_row_min_y"]
+
+@disjoint_base
+class Terrain:
+    """A terrain: the ground height h(x, y) over the world plane (z up), in metres."""
+
+    @overload
+    def height(self, x: float, y: float) -> float: ...
+    @overload
+    def height(self, x: npt.ArrayLike, y: npt.ArrayLike) -> float | _Array: ...
+    def gradient(self, x: npt.ArrayLike, y: npt.ArrayLike) -> _Array: ...
+    def normal(self, x: npt.ArrayLike, y: npt.ArrayLike) -> _Array: ...
+
+@final
+class Flat(Terrain):
+    """Flat ground at ``height`` (m)."""
+
+    def __new__(cls, height: float = 0.0) -> Flat: ...
+
+@final
+class Ramp(Terrain):
+    """Flat at ``base`` up to a start line, then rising at ``angle`` along ``direction``."""
+
+    def __new__(
+        cls,
+        angle: float,
+        start: tuple[float, float] = ...,
+        direction: float = 0.0,
+        base: float = 0.0,
+    ) -> Ramp: ...
+
+@final
+class Sine(Terrain):
+    """h = A·(sin(x/λ) + cos(y/λ)), the paper's Fig. 6 terrain."""
+
+    def __new__(cls, amplitude: float = 0.05, wavelength: float = 0.1) -> Sine: ...
+
+@final
+class Steps(Terrain):
+    """A staircase of ``count`` risers of ``rise`` and treads of ``run`` (m)."""
+
+    def __new__(
+        cls,
+        rise: float,
+        run: float,
+        count: int,
+        start: tuple[float, float] = ...,
+        direction: float = 0.0,
+        base: float = 0.0,
+    ) -> Steps: ...
+
+@final
+class Boxes(Terrain):
+    """Rectangular blocks (or pits) on a base plane at ``base`` (m)."""
+
+    def __new__(cls, blocks: Iterable[Mapping[str, Any]], base: float = 0.0) -> Boxes: ...
+
+@final
+class HeightGrid(Terrain):
+    """Heights on a regular grid (rows along y, columns along x), interpolated bilinearly."""
+
+    def __new__(
+        cls, heights: npt.ArrayLike, resolution: float, origin: tuple[float, float] = ...
+    ) -> HeightGrid: ...
+    @staticmethod
+    def from_csv(
+        path: str | PathLike[str],
+        resolution: float,
+        *,
+        origin: tuple[float, float] = ...,
+        height_scale: float = 1.0,
+        height_offset: float = 0.0,
+        row_order: _RowOrder = "first_row_max_y",
+    ) -> HeightGrid: ...
+    @staticmethod
+    def from_png(
+        path: str | PathLike[str],
+        resolution: float,
+        *,
+        origin: tuple[float, float] = ...,
+        height_scale: float = 1.0,
+        height_offset: float = 0.0,
+        row_order: _RowOrder = "first_row_max_y",
+    ) -> HeightGrid: ...
+    @property
+    def heights(self) -> _Array: ...
+    @property
+    def resolution(self) -> float: ...
+    @property
+    def origin(self) -> tuple[float, float]: ...
