@@ -6,7 +6,8 @@
 //! - [`convert`]: numpy arrays and leg names in, numpy arrays out;
 //! - [`robot`]: `Robot`, the immutable model;
 //! - [`kinematics`]: leg FK/IK, Jacobians and frames as `Robot` methods;
-//! - [`terrain`]: `Terrain` and its types (h(x, y), gradient, normal, heightmaps).
+//! - [`terrain`]: `Terrain` and its types (h(x, y), gradient, normal, heightmaps);
+//! - [`terrain_fit`]: `TerrainFit` and `FitReport` (Q_ter, eqs (19)-(34)).
 //!
 //! Entry points run inside [`errors::guard`], so a Rust panic reaches Python as
 //! `hexapod.InternalError`; batched computations release the GIL.
@@ -16,6 +17,7 @@ mod errors;
 mod kinematics;
 mod robot;
 mod terrain;
+mod terrain_fit;
 
 use pyo3::prelude::*;
 
@@ -26,5 +28,6 @@ fn _hexapod(m: &Bound<'_, PyModule>) -> PyResult<()> {
     errors::register(m)?;
     robot::register(m)?;
     terrain::register(m)?;
+    terrain_fit::register(m)?;
     Ok(())
 }

@@ -43,6 +43,7 @@ from ._hexapod import (
     JOINTS,
     LEGS,
     Boxes,
+    FitReport,
     Flat,
     HeightGrid,
     HexapodError,
@@ -59,6 +60,7 @@ from ._hexapod import (
     Steps,
     Terrain,
     TerrainError,
+    TerrainFit,
     __version__,
 )
 
@@ -66,6 +68,7 @@ __all__ = [
     "JOINTS",
     "LEGS",
     "Boxes",
+    "FitReport",
     "Flat",
     "HeightGrid",
     "HexapodError",
@@ -82,6 +85,7 @@ __all__ = [
     "Steps",
     "Terrain",
     "TerrainError",
+    "TerrainFit",
     "__version__",
     "fk",
     "ik",

@@ -33,6 +33,8 @@ __all__ = [
     "Steps",
     "Boxes",
     "HeightGrid",
+    "TerrainFit",
+    "FitReport",
 ]
 
 __version__: Final[str]
@@ -263,3 +265,72 @@ class HeightGrid(Terrain):
     def resolution(self) -> float: ...
     @property
     def origin(self) -> tuple[float, float]: ...
+
+# --- terrain fit (src/terrain_fit.rs) ---------------------------------------------------
+
+_FitMode = Literal["full", "height_only", "off"]
+_Solver = Literal["fast", "paper"]
+
+@final
+class FitReport:
+    """The result of one TerrainFit.solve: the Q_ter to use and how the solve went."""
+
+    @property
+    def dz(self) -> float: ...
+    @property
+    def alpha(self) -> float: ...
+    @property
+    def beta(self) -> float: ...
+    @property
+    def pose(self) -> tuple[float, float, float]: ...
+    @property
+    def solved(self) -> tuple[float, float, float]: ...
+    @property
+    def q_ter(self) -> _Array: ...
+    @property
+    def tilt(self) -> float: ...
+    @property
+    def iterations(self) -> int: ...
+    @property
+    def cost(self) -> float: ...
+    @property
+    def start_cost(self) -> float: ...
+    @property
+    def status(self) -> Literal["converged", "max_iterations", "non_finite", "cost_increased"]: ...
+    @property
+    def converged(self) -> bool: ...
+
+@final
+class TerrainFit:
+    """The terrain fit of a robot: Q_ter (dz, alpha, beta) over a terrain, warm-started."""
+
+    def __new__(
+        cls,
+        robot: Robot | None = None,
+        *,
+        mode: _FitMode = "full",
+        solver: _Solver = "fast",
+        params: dict[str, float | int | bool] | None = None,
+    ) -> TerrainFit: ...
+    def solve(self, terrain: Terrain, x: float, y: float, yaw: float, height: float) -> FitReport: ...
+    def solve_path(self, terrain: Terrain, poses: npt.ArrayLike) -> dict[str, _Array]: ...
+    def cost(
+        self,
+        terrain: Terrain,
+        x: float,
+        y: float,
+        yaw: float,
+        height: float,
+        dz: float,
+        alpha: float,
+        beta: float,
+    ) -> float: ...
+    def reset(self, dz: float = 0.0, alpha: float = 0.0, beta: float = 0.0) -> None: ...
+    @property
+    def pose(self) -> tuple[float, float, float]: ...
+    @property
+    def mode(self) -> _FitMode: ...
+    @mode.setter
+    def mode(self, mode: _FitMode) -> None: ...
+    @property
+    def solver(self) -> _Solver: ...
