@@ -12,7 +12,8 @@
 //! │   │   ├── SingularError
 //! │   │   └── NonFiniteError
 //! │   ├── ModelError (+ ValueError)     a robot description was rejected
-//! │   └── TerrainError (+ ValueError)   a terrain parameter or heightmap file was rejected
+//! │   ├── TerrainError (+ ValueError)   a terrain parameter or heightmap file was rejected
+//! │   └── DynamicsError (+ ValueError)  eq (53) cannot be evaluated (stance, state)
 //! └── RuntimeError
 //!     └── InternalError                 a bug in hexapod (a caught Rust panic)
 //! ```
@@ -22,6 +23,7 @@
 //! from `HexapodError` the same way: one [`ExceptionClass`] static each, listed in
 //! [`CLASSES`], plus a mapping function like [`ik_error`].
 
+use hexapod_core::dynamics::DynamicsError;
 use hexapod_core::terrain::{HeightmapError, HeightmapErrorKind, TerrainError};
 use hexapod_core::{IkError, ModelError, Vector3};
 use pyo3::exceptions::PyValueError;
@@ -177,6 +179,17 @@ pub static TERRAIN_ERROR: ExceptionClass = ExceptionClass::new(
     &[Base::Class(&HEXAPOD_ERROR), Base::ValueError],
 );
 
+/// `hexapod.DynamicsError`.
+pub static DYNAMICS_ERROR: ExceptionClass = ExceptionClass::new(
+    "DynamicsError",
+    "The dynamic model cannot evaluate eq (53) for this state or stance. Also a ValueError.\n\n\
+     Attributes: kind (as in the CLI's JSON: 'non_finite', 'overflow', \
+     'too_few_stance_legs', 'degenerate_support', 'singular_leg', 'gimbal_lock'), and the \
+     numbers of the failure: field, index, value (non_finite); field (overflow); \
+     stance_legs; pivot, tolerance; leg, det; rot_y.",
+    &[Base::Class(&HEXAPOD_ERROR), Base::ValueError],
+);
+
 /// `hexapod.InternalError`.
 pub static INTERNAL_ERROR: ExceptionClass = ExceptionClass::new(
     "InternalError",
@@ -195,6 +208,7 @@ pub const CLASSES: &[&ExceptionClass] = &[
     &NON_FINITE_ERROR,
     &MODEL_ERROR,
     &TERRAIN_ERROR,
+    &DYNAMICS_ERROR,
     &INTERNAL_ERROR,
 ];
 
@@ -316,6 +330,50 @@ fn terrain_error_with(
     };
     match attrs() {
         Ok(attrs) => TERRAIN_ERROR.error(py, message, &attrs),
+        Err(err) => err,
+    }
+}
+
+/// The Python exception of a failed dynamics evaluation; `kind` and the attributes are the
+/// CLI's JSON error (`hexapod dynamics torques`).
+pub fn dynamics_error(py: Python<'_>, e: &DynamicsError) -> PyErr {
+    let attrs = || -> PyResult<Vec<(&str, Bound<'_, PyAny>)>> {
+        let f = |v: f64| v.into_pyobject(py).map(Bound::into_any);
+        let s = |v: &str| v.into_pyobject(py).map(Bound::into_any);
+        let (kind, mut extra) = match *e {
+            DynamicsError::NonFinite {
+                field,
+                index,
+                value,
+            } => (
+                "non_finite",
+                vec![
+                    ("field", s(field)?),
+                    ("index", index.into_pyobject(py)?.into_any()),
+                    ("value", f(value)?),
+                ],
+            ),
+            DynamicsError::Overflow { field } => ("overflow", vec![("field", s(field)?)]),
+            DynamicsError::TooFewStanceLegs { count } => (
+                "too_few_stance_legs",
+                vec![("stance_legs", count.into_pyobject(py)?.into_any())],
+            ),
+            DynamicsError::DegenerateSupport { pivot, tolerance } => (
+                "degenerate_support",
+                vec![("pivot", f(pivot)?), ("tolerance", f(tolerance)?)],
+            ),
+            DynamicsError::SingularLeg { leg, det } => (
+                "singular_leg",
+                vec![("leg", s(leg.name())?), ("det", f(det)?)],
+            ),
+            DynamicsError::GimbalLock { rot_y } => ("gimbal_lock", vec![("rot_y", f(rot_y)?)]),
+            _ => ("dynamics", vec![]),
+        };
+        extra.insert(0, ("kind", s(kind)?));
+        Ok(extra)
+    };
+    match attrs() {
+        Ok(attrs) => DYNAMICS_ERROR.error(py, e.to_string(), &attrs),
         Err(err) => err,
     }
 }

@@ -6,6 +6,7 @@
 //! - [`convert`]: numpy arrays and leg names in, numpy arrays out;
 //! - [`robot`]: `Robot`, the immutable model;
 //! - [`kinematics`]: leg FK/IK, Jacobians and frames as `Robot` methods;
+//! - [`dynamics`]: constrained torques (eq (53)) and touchdown as `Robot` methods;
 //! - [`terrain`]: `Terrain` and its types (h(x, y), gradient, normal, heightmaps);
 //! - [`terrain_fit`]: `TerrainFit` and `FitReport` (Q_ter, eqs (19)-(34)).
 //!
@@ -13,6 +14,7 @@
 //! `hexapod.InternalError`; batched computations release the GIL.
 
 mod convert;
+mod dynamics;
 mod errors;
 mod kinematics;
 mod robot;

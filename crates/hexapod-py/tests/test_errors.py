@@ -21,6 +21,7 @@ HIERARCHY = {
     hexapod.NonFiniteError: (hexapod.IkError,),
     hexapod.ModelError: (hexapod.HexapodError, ValueError),
     hexapod.TerrainError: (hexapod.HexapodError, ValueError),
+    hexapod.DynamicsError: (hexapod.HexapodError, ValueError),
     hexapod.InternalError: (RuntimeError,),
 }
 

@@ -21,6 +21,7 @@ __all__ = [
     "NonFiniteError",
     "ModelError",
     "TerrainError",
+    "DynamicsError",
     "InternalError",
     "_debug_panic",
     "Robot",
@@ -102,6 +103,31 @@ class TerrainError(HexapodError, ValueError):
     path: str | None
     """The heightmap file, or None."""
 
+class DynamicsError(HexapodError, ValueError):
+    """The dynamic model cannot evaluate eq (53) for this state or stance."""
+
+    kind: str
+    """As in the CLI's JSON: "non_finite", "too_few_stance_legs", "degenerate_support", ..."""
+    # The numbers of the failure, present for the kinds named.
+    field: str
+    """non_finite, overflow: the state field ("joints.qd", ...)."""
+    index: int
+    """non_finite: the index in that field."""
+    value: float
+    """non_finite: the offending value."""
+    stance_legs: int
+    """too_few_stance_legs: how many legs were in stance."""
+    pivot: float
+    """degenerate_support: the relative pivot of A_c^T A_c."""
+    tolerance: float
+    """degenerate_support: the pivot tolerance."""
+    leg: str
+    """singular_leg: the leg."""
+    det: float
+    """singular_leg: |det B_c,l| (m^3)."""
+    rot_y: float
+    """gimbal_lock: the body pitch (rad)."""
+
 class InternalError(RuntimeError):
     """A bug in hexapod: the native code panicked."""
 
@@ -172,6 +198,30 @@ class Robot:
     def leg_frames(self, leg: _Leg, joints: npt.ArrayLike) -> _Array: ...
     def fk(self, joints: npt.ArrayLike) -> _Array: ...
     def ik(self, feet: npt.ArrayLike, *, errors: _OnError = "raise") -> _Array: ...
+
+    # --- dynamics (src/dynamics.rs) -------------------------------------------------------
+
+    def torques(
+        self,
+        body_q: npt.ArrayLike,
+        body_qd: npt.ArrayLike,
+        body_qdd: npt.ArrayLike,
+        q: npt.ArrayLike,
+        qd: npt.ArrayLike,
+        qdd: npt.ArrayLike,
+        stance: Iterable[bool | np.bool_],
+    ) -> dict[str, _Array]: ...
+    def touchdown(
+        self,
+        body_q: npt.ArrayLike,
+        body_qd: npt.ArrayLike,
+        body_qdd: npt.ArrayLike,
+        q: npt.ArrayLike,
+        qd: npt.ArrayLike,
+        qdd: npt.ArrayLike,
+        stance: Iterable[bool | np.bool_],
+        leg: _Leg,
+    ) -> dict[str, _Array]: ...
 
 # --- terrain (src/terrain.rs) -----------------------------------------------------------
 

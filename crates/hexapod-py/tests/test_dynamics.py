@@ -1,0 +1,93 @@
+"""Robot.torques and Robot.touchdown (eq (53), Algorithm 1): agreement with the CLI's
+`hexapod dynamics torques`, statics balance, the touchdown what-if, and the errors."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+import pytest
+
+import hexapod
+from support import CliRunner
+
+BODY_Q = [0.1, -0.2, 0.1, 0.05, -0.1, 0.7]
+BODY_QD = [0.1, 0.0, 0.0, 0.2, 0.0, 0.3]
+BODY_QDD = [0.0, 1.0, 0.0, 0.0, 0.5, 0.0]
+
+
+def document(robot: hexapod.Robot, stance: list[bool]) -> dict[str, Any]:
+    return {
+        "body": {"q": BODY_Q, "qd": BODY_QD, "qdd": BODY_QDD},
+        "joints": {"q": robot.neutral_joints().ravel().tolist(), "qd": [0.3] * 18, "qdd": [-1.0] * 18},
+        "stance": stance,
+    }
+
+
+def args(robot: hexapod.Robot) -> tuple[Any, Any, Any, Any, Any, Any]:
+    return (BODY_Q, BODY_QD, BODY_QDD, robot.neutral_joints(), np.full(18, 0.3), np.full((6, 3), -1.0))
+
+
+@pytest.mark.parametrize("stance", [[True, False, True, False, True, False], [True] * 6, [False] * 6])
+def test_torques_agree_with_the_cli(robot: hexapod.Robot, cli: CliRunner, stance: list[bool]) -> None:
+    [expected] = cli("dynamics", "torques", "--batch", stdin=[document(robot, stance)])
+    out = robot.torques(*args(robot), stance)
+    assert set(out) == {"tau", "tau_a", "tau_b", "contact_forces"}
+    assert out["tau"].shape == (18,) and out["tau_b"].shape == (6,) and out["contact_forces"].shape == (6, 3)
+    for key in ("tau", "tau_a", "tau_b"):
+        np.testing.assert_allclose(out[key], expected[key], rtol=1e-14, atol=1e-14)
+    swing = ~np.array(stance)
+    assert not out["contact_forces"][swing].any()
+    if not any(stance):
+        np.testing.assert_array_equal(out["tau"], out["tau_a"])
+
+
+def test_standing_still_the_feet_carry_the_weight(robot: hexapod.Robot) -> None:
+    q = robot.neutral_joints()
+    body = [0.0, 0.0, robot.body_height, 0.0, 0.0, 0.0]
+    zero6, zero18 = np.zeros(6), np.zeros(18)
+    out = robot.torques(body, zero6, zero6, q, zero18, zero18, [True] * 6)
+    total = out["contact_forces"].sum(axis=0)
+    np.testing.assert_allclose(total, [0.0, 0.0, robot.total_mass * 9.81], atol=1e-9)
+    # Symmetric stance: mirrored legs carry the same vertical load.
+    fz = out["contact_forces"][:, 2]
+    np.testing.assert_allclose(fz[:3], fz[3:], rtol=1e-9)
+    assert (fz > 0).all()
+
+
+def test_touchdown_is_torques_with_the_leg_grounded(robot: hexapod.Robot) -> None:
+    tripod = [True, False, True, False, True, False]
+    for leg in (1, "rf", "RR"):
+        what_if = robot.touchdown(*args(robot), tripod, leg)
+        index = leg if isinstance(leg, int) else hexapod.LEGS.index(leg.lower())
+        grounded = list(tripod)
+        grounded[index] = True
+        direct = robot.torques(*args(robot), grounded)
+        for key in direct:
+            np.testing.assert_array_equal(what_if[key], direct[key])
+        assert what_if["contact_forces"][index].any()
+
+
+def test_errors(robot: hexapod.Robot) -> None:
+    a = args(robot)
+    with pytest.raises(hexapod.DynamicsError, match="2 stance leg") as e:
+        robot.torques(*a, [True, True, False, False, False, False])
+    assert e.value.kind == "too_few_stance_legs" and e.value.stance_legs == 2
+    assert isinstance(e.value, ValueError) and isinstance(e.value, hexapod.HexapodError)
+    qd = np.full(18, 0.3)
+    qd[4] = math.nan
+    with pytest.raises(hexapod.DynamicsError) as e:
+        robot.torques(a[0], a[1], a[2], a[3], qd, a[5], [True] * 6)
+    assert e.value.kind == "non_finite" and e.value.index == 4
+    with pytest.raises(ValueError, match=r"qdd: expected shape"):
+        robot.torques(*a[:5], np.zeros(17), [True] * 6)
+    with pytest.raises(ValueError, match=r"body_q: expected one state"):
+        robot.torques(np.zeros((2, 6)), *a[1:], [True] * 6)
+    with pytest.raises(ValueError, match=r"stance: expected 6 booleans"):
+        robot.torques(*a, [True] * 5)
+    with pytest.raises(ValueError, match=r"stance\[1\] \(lm\): 0 is not a boolean"):
+        robot.torques(*a, [True, 0, True, True, True, True])  # type: ignore[list-item]
+    assert robot.torques(*a, np.ones(6, dtype=bool))["tau"].shape == (18,)
+    with pytest.raises(ValueError, match=r"leg"):
+        robot.touchdown(*a, [True] * 6, "xx")
