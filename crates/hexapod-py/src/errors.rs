@@ -13,7 +13,8 @@
 //! │   │   └── NonFiniteError
 //! │   ├── ModelError (+ ValueError)     a robot description was rejected
 //! │   ├── TerrainError (+ ValueError)   a terrain parameter or heightmap file was rejected
-//! │   └── DynamicsError (+ ValueError)  eq (53) cannot be evaluated (stance, state)
+//! │   ├── DynamicsError (+ ValueError)  eq (53) cannot be evaluated (stance, state)
+//! │   └── ControllerError (+ ValueError) a controller tick or setup was rejected
 //! └── RuntimeError
 //!     └── InternalError                 a bug in hexapod (a caught Rust panic)
 //! ```
@@ -190,6 +191,15 @@ pub static DYNAMICS_ERROR: ExceptionClass = ExceptionClass::new(
     &[Base::Class(&HEXAPOD_ERROR), Base::ValueError],
 );
 
+/// `hexapod.ControllerError`.
+pub static CONTROLLER_ERROR: ExceptionClass = ExceptionClass::new(
+    "ControllerError",
+    "The controller rejected a tick or its setup: a time step that is not finite and \
+     positive or longer than the gait allows, a command out of its limits, a start position \
+     that is not finite, or an initial stance a foot cannot reach. Also a ValueError.",
+    &[Base::Class(&HEXAPOD_ERROR), Base::ValueError],
+);
+
 /// `hexapod.InternalError`.
 pub static INTERNAL_ERROR: ExceptionClass = ExceptionClass::new(
     "InternalError",
@@ -209,6 +219,7 @@ pub const CLASSES: &[&ExceptionClass] = &[
     &MODEL_ERROR,
     &TERRAIN_ERROR,
     &DYNAMICS_ERROR,
+    &CONTROLLER_ERROR,
     &INTERNAL_ERROR,
 ];
 
@@ -376,6 +387,11 @@ pub fn dynamics_error(py: Python<'_>, e: &DynamicsError) -> PyErr {
         Ok(attrs) => DYNAMICS_ERROR.error(py, e.to_string(), &attrs),
         Err(err) => err,
     }
+}
+
+/// The Python exception of a rejected controller tick or setup.
+pub fn controller_error(py: Python<'_>, e: &hexapod_core::ControllerError) -> PyErr {
+    CONTROLLER_ERROR.error(py, e.to_string(), &[])
 }
 
 /// The `OSError` (FileNotFoundError, PermissionError, ...) of a failed file access.

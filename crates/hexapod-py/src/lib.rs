@@ -6,6 +6,7 @@
 //! - [`convert`]: numpy arrays and leg names in, numpy arrays out;
 //! - [`robot`]: `Robot`, the immutable model;
 //! - [`kinematics`]: leg FK/IK, Jacobians and frames as `Robot` methods;
+//! - [`controller`]: `Controller`, the kinematic controller tick by tick;
 //! - [`dynamics`]: constrained torques (eq (53)) and touchdown as `Robot` methods;
 //! - [`terrain`]: `Terrain` and its types (h(x, y), gradient, normal, heightmaps);
 //! - [`terrain_fit`]: `TerrainFit` and `FitReport` (Q_ter, eqs (19)-(34)).
@@ -13,6 +14,7 @@
 //! Entry points run inside [`errors::guard`], so a Rust panic reaches Python as
 //! `hexapod.InternalError`; batched computations release the GIL.
 
+mod controller;
 mod convert;
 mod dynamics;
 mod errors;
@@ -31,5 +33,6 @@ fn _hexapod(m: &Bound<'_, PyModule>) -> PyResult<()> {
     robot::register(m)?;
     terrain::register(m)?;
     terrain_fit::register(m)?;
+    controller::register(m)?;
     Ok(())
 }

@@ -22,6 +22,7 @@ HIERARCHY = {
     hexapod.ModelError: (hexapod.HexapodError, ValueError),
     hexapod.TerrainError: (hexapod.HexapodError, ValueError),
     hexapod.DynamicsError: (hexapod.HexapodError, ValueError),
+    hexapod.ControllerError: (hexapod.HexapodError, ValueError),
     hexapod.InternalError: (RuntimeError,),
 }
 

@@ -22,6 +22,7 @@ __all__ = [
     "ModelError",
     "TerrainError",
     "DynamicsError",
+    "ControllerError",
     "InternalError",
     "_debug_panic",
     "Robot",
@@ -36,6 +37,7 @@ __all__ = [
     "HeightGrid",
     "TerrainFit",
     "FitReport",
+    "Controller",
 ]
 
 __version__: Final[str]
@@ -127,6 +129,9 @@ class DynamicsError(HexapodError, ValueError):
     """singular_leg: |det B_c,l| (m^3)."""
     rot_y: float
     """gimbal_lock: the body pitch (rad)."""
+
+class ControllerError(HexapodError, ValueError):
+    """The controller rejected a tick or its setup (time step, command, start, stance)."""
 
 class InternalError(RuntimeError):
     """A bug in hexapod: the native code panicked."""
@@ -384,3 +389,31 @@ class TerrainFit:
     def mode(self, mode: _FitMode) -> None: ...
     @property
     def solver(self) -> _Solver: ...
+
+# --- controller (src/controller.rs) -----------------------------------------------------
+
+@final
+class Controller:
+    """The kinematic controller of a robot on a terrain, with its per-tick state."""
+
+    def __new__(
+        cls,
+        robot: Robot | None = None,
+        terrain: Terrain | None = None,
+        *,
+        start: tuple[float, float] = ...,
+        command: dict[str, Any] | None = None,
+    ) -> Controller: ...
+    def tick(self, command: dict[str, Any], dt: float) -> _Array: ...
+    @property
+    def time(self) -> float: ...
+    @property
+    def joints(self) -> _Array: ...
+    @property
+    def phases(self) -> tuple[str, ...]: ...
+    @property
+    def swing_progress(self) -> _Array: ...
+    @property
+    def twist(self) -> tuple[float, float, float]: ...
+    @property
+    def ik_errors(self) -> dict[str, str]: ...
