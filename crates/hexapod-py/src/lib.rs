@@ -5,15 +5,23 @@
 //! - [`errors`]: the exception hierarchy, the mapping of core errors, the panic guard;
 //! - [`convert`]: numpy arrays and leg names in, numpy arrays out;
 //! - [`robot`]: `Robot`, the immutable model;
-//! - [`kinematics`]: leg FK/IK, Jacobians and frames as `Robot` methods.
+//! - [`kinematics`]: leg FK/IK, Jacobians and frames as `Robot` methods;
+//! - [`controller`]: `Controller`, the kinematic controller tick by tick;
+//! - [`dynamics`]: constrained torques (eq (53)) and touchdown as `Robot` methods;
+//! - [`terrain`]: `Terrain` and its types (h(x, y), gradient, normal, heightmaps);
+//! - [`terrain_fit`]: `TerrainFit` and `FitReport` (Q_ter, eqs (19)-(34)).
 //!
 //! Entry points run inside [`errors::guard`], so a Rust panic reaches Python as
 //! `hexapod.InternalError`; batched computations release the GIL.
 
+mod controller;
 mod convert;
+mod dynamics;
 mod errors;
 mod kinematics;
 mod robot;
+mod terrain;
+mod terrain_fit;
 
 use pyo3::prelude::*;
 
@@ -23,5 +31,8 @@ fn _hexapod(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     errors::register(m)?;
     robot::register(m)?;
+    terrain::register(m)?;
+    terrain_fit::register(m)?;
+    controller::register(m)?;
     Ok(())
 }

@@ -3,7 +3,10 @@
 # One section per area, in the order of src/lib.rs; keep each in step with its Rust file.
 
 from os import PathLike
-from typing import ClassVar, Final, Literal, final
+from collections.abc import Iterable, Mapping
+from typing import Any, ClassVar, Final, Literal, final, overload
+
+from typing_extensions import disjoint_base
 
 import numpy as np
 import numpy.typing as npt
@@ -17,11 +20,24 @@ __all__ = [
     "SingularError",
     "NonFiniteError",
     "ModelError",
+    "TerrainError",
+    "DynamicsError",
+    "ControllerError",
     "InternalError",
     "_debug_panic",
     "Robot",
     "LEGS",
     "JOINTS",
+    "Terrain",
+    "Flat",
+    "Ramp",
+    "Sine",
+    "Steps",
+    "Boxes",
+    "HeightGrid",
+    "TerrainFit",
+    "FitReport",
+    "Controller",
 ]
 
 __version__: Final[str]
@@ -78,6 +94,44 @@ class NonFiniteError(IkError):
 
 class ModelError(HexapodError, ValueError):
     """A robot description (URDF, stance) was rejected."""
+
+class TerrainError(HexapodError, ValueError):
+    """A terrain parameter or heightmap file was rejected."""
+
+    parameter: str | None
+    """The offending parameter's name, or None."""
+    value: float | None
+    """Its value, or None."""
+    path: str | None
+    """The heightmap file, or None."""
+
+class DynamicsError(HexapodError, ValueError):
+    """The dynamic model cannot evaluate eq (53) for this state or stance."""
+
+    kind: str
+    """As in the CLI's JSON: "non_finite", "too_few_stance_legs", "degenerate_support", ..."""
+    # The numbers of the failure, present for the kinds named.
+    field: str
+    """non_finite, overflow: the state field ("joints.qd", ...)."""
+    index: int
+    """non_finite: the index in that field."""
+    value: float
+    """non_finite: the offending value."""
+    stance_legs: int
+    """too_few_stance_legs: how many legs were in stance."""
+    pivot: float
+    """degenerate_support: the relative pivot of A_c^T A_c."""
+    tolerance: float
+    """degenerate_support: the pivot tolerance."""
+    leg: str
+    """singular_leg: the leg."""
+    det: float
+    """singular_leg: |det B_c,l| (m^3)."""
+    rot_y: float
+    """gimbal_lock: the body pitch (rad)."""
+
+class ControllerError(HexapodError, ValueError):
+    """The controller rejected a tick or its setup (time step, command, start, stance)."""
 
 class InternalError(RuntimeError):
     """A bug in hexapod: the native code panicked."""
@@ -149,3 +203,217 @@ class Robot:
     def leg_frames(self, leg: _Leg, joints: npt.ArrayLike) -> _Array: ...
     def fk(self, joints: npt.ArrayLike) -> _Array: ...
     def ik(self, feet: npt.ArrayLike, *, errors: _OnError = "raise") -> _Array: ...
+
+    # --- dynamics (src/dynamics.rs) -------------------------------------------------------
+
+    def torques(
+        self,
+        body_q: npt.ArrayLike,
+        body_qd: npt.ArrayLike,
+        body_qdd: npt.ArrayLike,
+        q: npt.ArrayLike,
+        qd: npt.ArrayLike,
+        qdd: npt.ArrayLike,
+        stance: Iterable[bool | np.bool_],
+    ) -> dict[str, _Array]: ...
+    def touchdown(
+        self,
+        body_q: npt.ArrayLike,
+        body_qd: npt.ArrayLike,
+        body_qdd: npt.ArrayLike,
+        q: npt.ArrayLike,
+        qd: npt.ArrayLike,
+        qdd: npt.ArrayLike,
+        stance: Iterable[bool | np.bool_],
+        leg: _Leg,
+    ) -> dict[str, _Array]: ...
+
+# --- terrain (src/terrain.rs) -----------------------------------------------------------
+
+_RowOrder = Literal["first_row_max_y", "first_row_min_y"]
+
+@disjoint_base
+class Terrain:
+    """A terrain: the ground height h(x, y) over the world plane (z up), in metres."""
+
+    @overload
+    def height(self, x: float, y: float) -> float: ...
+    @overload
+    def height(self, x: npt.ArrayLike, y: npt.ArrayLike) -> float | _Array: ...
+    def gradient(self, x: npt.ArrayLike, y: npt.ArrayLike) -> _Array: ...
+    def normal(self, x: npt.ArrayLike, y: npt.ArrayLike) -> _Array: ...
+
+@final
+class Flat(Terrain):
+    """Flat ground at ``height`` (m)."""
+
+    def __new__(cls, height: float = 0.0) -> Flat: ...
+
+@final
+class Ramp(Terrain):
+    """Flat at ``base`` up to a start line, then rising at ``angle`` along ``direction``."""
+
+    def __new__(
+        cls,
+        angle: float,
+        start: tuple[float, float] = ...,
+        direction: float = 0.0,
+        base: float = 0.0,
+    ) -> Ramp: ...
+
+@final
+class Sine(Terrain):
+    """h = A·(sin(x/λ) + cos(y/λ)), the paper's Fig. 6 terrain."""
+
+    def __new__(cls, amplitude: float = 0.05, wavelength: float = 0.1) -> Sine: ...
+
+@final
+class Steps(Terrain):
+    """A staircase of ``count`` risers of ``rise`` and treads of ``run`` (m)."""
+
+    def __new__(
+        cls,
+        rise: float,
+        run: float,
+        count: int,
+        start: tuple[float, float] = ...,
+        direction: float = 0.0,
+        base: float = 0.0,
+    ) -> Steps: ...
+
+@final
+class Boxes(Terrain):
+    """Rectangular blocks (or pits) on a base plane at ``base`` (m)."""
+
+    def __new__(cls, blocks: Iterable[Mapping[str, Any]], base: float = 0.0) -> Boxes: ...
+
+@final
+class HeightGrid(Terrain):
+    """Heights on a regular grid (rows along y, columns along x), interpolated bilinearly."""
+
+    def __new__(
+        cls, heights: npt.ArrayLike, resolution: float, origin: tuple[float, float] = ...
+    ) -> HeightGrid: ...
+    @staticmethod
+    def from_csv(
+        path: str | PathLike[str],
+        resolution: float,
+        *,
+        origin: tuple[float, float] = ...,
+        height_scale: float = 1.0,
+        height_offset: float = 0.0,
+        row_order: _RowOrder = "first_row_max_y",
+    ) -> HeightGrid: ...
+    @staticmethod
+    def from_png(
+        path: str | PathLike[str],
+        resolution: float,
+        *,
+        origin: tuple[float, float] = ...,
+        height_scale: float = 1.0,
+        height_offset: float = 0.0,
+        row_order: _RowOrder = "first_row_max_y",
+    ) -> HeightGrid: ...
+    @property
+    def heights(self) -> _Array: ...
+    @property
+    def resolution(self) -> float: ...
+    @property
+    def origin(self) -> tuple[float, float]: ...
+
+# --- terrain fit (src/terrain_fit.rs) ---------------------------------------------------
+
+_FitMode = Literal["full", "height_only", "off"]
+_Solver = Literal["fast", "paper"]
+
+@final
+class FitReport:
+    """The result of one TerrainFit.solve: the Q_ter to use and how the solve went."""
+
+    @property
+    def dz(self) -> float: ...
+    @property
+    def alpha(self) -> float: ...
+    @property
+    def beta(self) -> float: ...
+    @property
+    def pose(self) -> tuple[float, float, float]: ...
+    @property
+    def solved(self) -> tuple[float, float, float]: ...
+    @property
+    def q_ter(self) -> _Array: ...
+    @property
+    def tilt(self) -> float: ...
+    @property
+    def iterations(self) -> int: ...
+    @property
+    def cost(self) -> float: ...
+    @property
+    def start_cost(self) -> float: ...
+    @property
+    def status(self) -> Literal["converged", "max_iterations", "non_finite", "cost_increased"]: ...
+    @property
+    def converged(self) -> bool: ...
+
+@final
+class TerrainFit:
+    """The terrain fit of a robot: Q_ter (dz, alpha, beta) over a terrain, warm-started."""
+
+    def __new__(
+        cls,
+        robot: Robot | None = None,
+        *,
+        mode: _FitMode = "full",
+        solver: _Solver = "fast",
+        params: dict[str, float | int | bool] | None = None,
+    ) -> TerrainFit: ...
+    def solve(self, terrain: Terrain, x: float, y: float, yaw: float, height: float) -> FitReport: ...
+    def solve_path(self, terrain: Terrain, poses: npt.ArrayLike) -> dict[str, _Array]: ...
+    def cost(
+        self,
+        terrain: Terrain,
+        x: float,
+        y: float,
+        yaw: float,
+        height: float,
+        dz: float,
+        alpha: float,
+        beta: float,
+    ) -> float: ...
+    def reset(self, dz: float = 0.0, alpha: float = 0.0, beta: float = 0.0) -> None: ...
+    @property
+    def pose(self) -> tuple[float, float, float]: ...
+    @property
+    def mode(self) -> _FitMode: ...
+    @mode.setter
+    def mode(self, mode: _FitMode) -> None: ...
+    @property
+    def solver(self) -> _Solver: ...
+
+# --- controller (src/controller.rs) -----------------------------------------------------
+
+@final
+class Controller:
+    """The kinematic controller of a robot on a terrain, with its per-tick state."""
+
+    def __new__(
+        cls,
+        robot: Robot | None = None,
+        terrain: Terrain | None = None,
+        *,
+        start: tuple[float, float] = ...,
+        command: dict[str, Any] | None = None,
+    ) -> Controller: ...
+    def tick(self, command: dict[str, Any], dt: float) -> _Array: ...
+    @property
+    def time(self) -> float: ...
+    @property
+    def joints(self) -> _Array: ...
+    @property
+    def phases(self) -> tuple[str, ...]: ...
+    @property
+    def swing_progress(self) -> _Array: ...
+    @property
+    def twist(self) -> tuple[float, float, float]: ...
+    @property
+    def ik_errors(self) -> dict[str, str]: ...
