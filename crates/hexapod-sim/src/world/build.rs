@@ -38,18 +38,43 @@ pub fn mass_properties(inertial: &Inertial) -> MassProperties {
     MassProperties::with_inertia_matrix(to_rapier(&inertial.com), inertial.mass as f32, m)
 }
 
-/// A dynamic rigid body at `pose` with the link's inertia, never sleeping.
+/// A dynamic rigid body for a link at `pose` with the link's inertia, never sleeping. The
+/// rigid body's own frame sits at `offset` (m, link frame) from the link frame, the inertia
+/// is re-expressed about it.
 pub fn link_body(
     world: &mut PhysicsWorld,
     pose: &Isometry3<f64>,
     inertial: &Inertial,
+    offset: &Vector3<f64>,
 ) -> RigidBodyHandle {
+    let shifted = Inertial {
+        com: inertial.com - offset,
+        ..*inertial
+    };
     let rb = RigidBodyBuilder::dynamic()
-        .pose(pose_to_rapier(pose))
-        .additional_mass_properties(mass_properties(inertial))
+        .pose(pose_to_rapier(
+            &(pose * Isometry3::translation(offset.x, offset.y, offset.z)),
+        ))
+        .additional_mass_properties(mass_properties(&shifted))
         .can_sleep(false)
         .build();
     world.bodies.insert(rb)
+}
+
+/// Where a link's rigid body frame sits in the link frame (m): at the centre of mass for the
+/// coxa, the root of its leg's multibody, at the link frame for the others.
+///
+/// Rapier 0.36.1 integrates a multibody's free root by adding its generalised linear
+/// velocity, which its dynamics treat as the velocity of the root's centre of mass, to the
+/// root's frame origin (`MultibodyJoint::integrate`, no `shift23` on the root). With the
+/// coxa's CoM 40 mm out, every step moved the whole leg by ω × r·h (~15 mm/s while the coxa
+/// swings): stance feet slid backwards. A root frame at its CoM makes that lever arm zero.
+/// Child links are exact whatever their CoM (the recursion carries `shift02`/`shift23`).
+pub fn body_offset(leg: &LegModel, joint: Joint) -> Vector3<f64> {
+    match joint {
+        Joint::Coxa => leg.links[Joint::Coxa.index()].com,
+        _ => Vector3::zeros(),
+    }
 }
 
 /// The local joint axis of `joint` in its child link frame: +z for the coxa (eq 38), +y for
@@ -68,8 +93,15 @@ fn x_to(axis: &Vector3<f64>) -> UnitQuaternion<f64> {
 
 /// The revolute joint of `joint` of `leg`: frame 1 at the link origin in the parent
 /// (mount yawed by ε for the coxa, (l_c, 0, 0) and (l_f, 0, 0) for the femur and tibia),
-/// frame 2 at the child origin, free about the joint axis, limited as the model says.
-pub fn revolute(leg: &LegModel, joint: Joint) -> GenericJoint {
+/// frame 2 at the child origin, free about the joint axis, limited as the model says. Both
+/// frames are expressed in the rigid bodies' frames, which sit `parent_offset` and
+/// `child_offset` (m) from their link frames ([`body_offset`]).
+pub fn revolute(
+    leg: &LegModel,
+    joint: Joint,
+    parent_offset: &Vector3<f64>,
+    child_offset: &Vector3<f64>,
+) -> GenericJoint {
     let origin = match joint {
         Joint::Coxa => Isometry3::from_parts(
             leg.mount.into(),
@@ -79,8 +111,10 @@ pub fn revolute(leg: &LegModel, joint: Joint) -> GenericJoint {
         Joint::Tibia => Isometry3::translation(leg.femur_length, 0.0, 0.0),
     };
     let align = x_to(&joint_axis(joint));
-    let frame1 = origin * Isometry3::from_parts(Vector3::zeros().into(), align);
-    let frame2 = Isometry3::from_parts(Vector3::zeros().into(), align);
+    let frame1 = Isometry3::from_parts((-parent_offset).into(), UnitQuaternion::identity())
+        * origin
+        * Isometry3::from_parts(Vector3::zeros().into(), align);
+    let frame2 = Isometry3::from_parts((-child_offset).into(), align);
     let limit = leg.limit(joint);
     GenericJointBuilder::new(JointAxesMask::LOCKED_REVOLUTE_AXES)
         .local_frame1(pose_to_rapier(&frame1))
@@ -108,13 +142,15 @@ pub fn robot_collider(
         .insert_with_parent(c, body, &mut world.bodies)
 }
 
-/// A capsule along the link x axis from `x0` to `x1` (m) of radius `r`.
-pub fn capsule_x(x0: f64, x1: f64, r: f64) -> ColliderBuilder {
+/// A capsule along the link x axis from `x0` to `x1` (m) of radius `r`, on a rigid body whose
+/// frame sits `offset` (m) from the link frame.
+pub fn capsule_x(x0: f64, x1: f64, r: f64, offset: &Vector3<f64>) -> ColliderBuilder {
     ColliderBuilder::capsule_from_endpoints(
         Vector::new(x0 as f32, 0.0, 0.0),
         Vector::new(x1.max(x0) as f32, 0.0, 0.0),
         r as f32,
     )
+    .translation(to_rapier(&-offset))
 }
 
 fn environment(builder: ColliderBuilder, config: &SimConfig) -> ColliderBuilder {

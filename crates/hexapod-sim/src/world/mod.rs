@@ -37,6 +37,9 @@ pub struct SimWorld {
     body: RigidBodyHandle,
     /// Coxa, femur, tibia bodies per leg.
     links: PerLeg<[RigidBodyHandle; 3]>,
+    /// Where each link's rigid-body frame sits in its link frame (m), see
+    /// `build::body_offset`.
+    body_offsets: PerLeg<[Vector3<f64>; 3]>,
     /// The coxa joints: impulse joints between the body and each leg's root.
     coxa_joints: PerLeg<ImpulseJointHandle>,
     /// Implicit damping currently set on each coxa joint's motor (N·m·s/rad).
@@ -55,6 +58,8 @@ pub struct SimWorld {
     /// Ground and obstacle colliders.
     environment: Vec<ColliderHandle>,
     tibia_lengths: PerLeg<f64>,
+    /// Foot sphere radius (m).
+    foot_radius: f64,
     total_mass: f64,
 }
 
@@ -77,7 +82,7 @@ impl SimWorld {
 
         let q0 = model.neutral_joints();
         let spawn = spawn_pose(model, config, scene, &q0);
-        let body = build::link_body(&mut physics, &spawn, model.body());
+        let body = build::link_body(&mut physics, &spawn, model.body(), &Vector3::zeros());
         let g = &config.geometry;
         let [hx, hy, hz] = g.body_half_extents;
         let body_collider = build::robot_collider(
@@ -90,6 +95,7 @@ impl SimWorld {
         let mut links = PerLeg([[body; 3]; 6]);
         let mut link_colliders = PerLeg([[body_collider; 3]; 6]);
         let mut foot_colliders = PerLeg([body_collider; 6]);
+        let mut body_offsets = PerLeg([[Vector3::zeros(); 3]; 6]);
         let mut coxa_joints = Vec::with_capacity(6);
         let mut leg_handles = Vec::with_capacity(6);
         for leg in LegId::ALL {
@@ -103,42 +109,37 @@ impl SimWorld {
             ];
             let radii = [g.coxa_radius, g.femur_radius, g.tibia_radius];
             let mut parent = body;
+            let mut parent_offset = Vector3::zeros();
             let mut handles = [None; 2];
             for joint in Joint::ALL {
                 let j = joint.index();
-                let child = build::link_body(&mut physics, &poses[j], &lm.links[j]);
+                let offset = build::body_offset(lm, joint);
+                body_offsets[leg][j] = offset;
+                let child = build::link_body(&mut physics, &poses[j], &lm.links[j], &offset);
                 link_colliders[leg][j] = build::robot_collider(
                     &mut physics,
                     child,
-                    build::capsule_x(0.0, lengths[j], radii[j]),
+                    build::capsule_x(0.0, lengths[j], radii[j], &offset),
                     config,
                 );
+                let revolute = build::revolute(lm, joint, &parent_offset, &offset);
                 if joint == Joint::Coxa {
-                    coxa_joints.push(physics.impulse_joints.insert(
-                        parent,
-                        child,
-                        build::revolute(lm, joint),
-                        true,
-                    ));
+                    coxa_joints.push(physics.impulse_joints.insert(parent, child, revolute, true));
                 } else {
-                    handles[j - 1] = physics.multibody_joints.insert(
-                        parent,
-                        child,
-                        build::revolute(lm, joint),
-                        true,
-                    );
+                    handles[j - 1] = physics
+                        .multibody_joints
+                        .insert(parent, child, revolute, true);
                 }
                 links[leg][j] = child;
                 parent = child;
+                parent_offset = offset;
             }
             leg_handles.push(handles);
             foot_colliders[leg] = build::robot_collider(
                 &mut physics,
                 parent,
-                ColliderBuilder::ball(g.foot_radius as f32).translation(Vector::new(
-                    lm.tibia_length as f32,
-                    0.0,
-                    0.0,
+                ColliderBuilder::ball(g.foot_radius as f32).translation(to_rapier(
+                    &(Vector3::new(lm.tibia_length, 0.0, 0.0) - parent_offset),
                 )),
                 config,
             );
@@ -177,6 +178,7 @@ impl SimWorld {
             steps: 0,
             body,
             links,
+            body_offsets,
             coxa_joints: PerLeg::from_fn(|l| coxa_joints[l.index()]),
             coxa_damping: PerLeg([f64::NAN; 6]),
             leg_multibodies: PerLeg::from_fn(|l| leg_multibodies[l.index()]),
@@ -188,6 +190,7 @@ impl SimWorld {
             foot_colliders,
             environment,
             tibia_lengths: model.legs().map(|l| l.tibia_length),
+            foot_radius: config.geometry.foot_radius,
             total_mass: model.total_mass(),
         };
         world.set_initial_state(&q0);
@@ -394,7 +397,11 @@ impl SimWorld {
         RobotPoses {
             body: pose_to_na(bodies[self.body].position()),
             legs: PerLeg::from_fn(|leg| {
-                let [c, f, t] = self.links[leg].map(|h| pose_to_na(bodies[h].position()));
+                let [c, f, t] = core::array::from_fn(|j| {
+                    let o = self.body_offsets[leg][j];
+                    pose_to_na(bodies[self.links[leg][j]].position())
+                        * Isometry3::translation(-o.x, -o.y, -o.z)
+                });
                 let foot = t * Isometry3::translation(self.tibia_lengths[leg], 0.0, 0.0);
                 [c, f, t, foot]
             }),
@@ -406,11 +413,17 @@ impl SimWorld {
         let poses = self.robot_poses();
         PerLeg::from_fn(|leg| {
             let (force, normal_force, in_contact) = self.contact_force(self.foot_colliders[leg]);
+            let tibia = &self.physics.bodies[self.links[leg][2]];
+            let centre = poses.legs[leg][3].translation.vector;
+            let omega = to_na(tibia.angvel());
+            let lowest = centre - Vector3::z() * self.foot_radius;
+            let com = to_na(tibia.center_of_mass());
             FootState {
-                position: poses.legs[leg][3].translation.vector,
+                position: centre,
                 in_contact,
                 force,
                 normal_force,
+                slip_velocity: to_na(tibia.linvel()) + omega.cross(&(lowest - com)),
             }
         })
     }
@@ -489,6 +502,10 @@ fn integration_parameters(config: &SimConfig) -> IntegrationParameters {
         num_internal_pgs_iterations: config.pgs_iterations,
         // Recycling keeps stale contacts for up to 5 cm of drift: wrong for small feet.
         contact_recycling: false,
+        // Friction also in the biased pass, the one whose velocities move the bodies:
+        // solved only in the relax pass it acts after the positions were integrated, and
+        // stance feet creep (flat walk: 2.7 instead of 9 mm/s mean sliding speed).
+        friction_in_bias_pass: true,
         ..IntegrationParameters::default()
     };
     let soft = SpringCoefficients::new(

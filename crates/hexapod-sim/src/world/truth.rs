@@ -85,6 +85,10 @@ pub struct FootState {
     pub force: Vector3<f64>,
     /// Sum of the normal-force magnitudes (N).
     pub normal_force: f64,
+    /// Velocity (m/s, world) of the foot sphere's material point at its lowest point, where
+    /// it touches flat ground: v_centre + ω_tibia × (−r·ẑ). Zero while the foot sticks,
+    /// including while it rolls; its horizontal part is the sliding speed.
+    pub slip_velocity: Vector3<f64>,
 }
 
 /// World poses of the robot's frames, for `/tf`.
