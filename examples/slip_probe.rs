@@ -55,8 +55,6 @@ impl Probe {
         let h = w.physics_dt();
         let poses = w.robot_poses();
         let feet = w.feet();
-        let w = ();
-        let _ = w;
         let tib: [Isometry3<f64>; 6] = core::array::from_fn(|l| poses.legs.0[l][3]);
         if let Some(last) = self.last {
             for leg in LegId::ALL {
@@ -185,8 +183,7 @@ fn main() {
     let stop = AtomicBool::new(false);
     let start = s.command.start;
     let mut probe = Some(probe);
-    // The run loop owns the platform; the probe flips to "walking" through a raw pointer-free
-    // trick: it counts only after the start time, which it reads from the world clock.
+    // The run loop owns the platform: the gate counts only from 0.5 s after the walk starts.
     let parts = RunParts {
         model: &built.model,
         controller,
