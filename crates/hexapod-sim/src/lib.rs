@@ -31,7 +31,10 @@
 //! joints exact, 8 DOF), and the coxa joint is an impulse joint between the body and that
 //! root (a 4:1 mass ratio, well conditioned for the iterative solver; it holds its anchor to
 //! ~0.1 mm under the standing load). All-impulse legs were measured too: with 1–2 substeps
-//! the chains sagged 7 mm, and at 4 substeps they cost as much as this layout.
+//! the chains sagged 7 mm, and at 4 substeps they cost as much as this layout. The coxa's
+//! rigid-body frame sits at its centre of mass: rapier 0.36.1 integrates a free multibody
+//! root's frame origin with its CoM velocity, which with the 40 mm CoM offset slid stance
+//! feet backwards ~20 mm/s while walking (`world::build::body_offset`).
 //!
 //! **Torque-driven joints.** The servo model's torque is applied each step as an exact
 //! generalised force (the torque pair ±τ·axis on child and parent); rapier's position motor
@@ -47,6 +50,7 @@
 //! are off (collision groups, joint contacts disabled). Solver: 1 substep and 8 PGS sweeps
 //! per 1 ms step (sweeps are cheap; substeps rebuild the mass matrices): with 1 sweep feet
 //! creep ~0.2 mm/s on flat ground and ~5 mm/s on a 5° ramp, with 8 about 0.01–0.02 mm/s.
+//! Friction is solved in the biased pass too (the one whose velocities move the bodies).
 //!
 //! **Body height.** The paper's kinematics put the foot endpoint on the ground; the foot
 //! sphere puts it one radius above, so the body stands at `Stance::body_height` +
