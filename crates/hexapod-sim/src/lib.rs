@@ -50,7 +50,8 @@
 //! are off (collision groups, joint contacts disabled). Solver: 1 substep and 8 PGS sweeps
 //! per 1 ms step (sweeps are cheap; substeps rebuild the mass matrices): with 1 sweep feet
 //! creep ~0.2 mm/s on flat ground and ~5 mm/s on a 5° ramp, with 8 about 0.01–0.02 mm/s.
-//! Friction is solved in the biased pass too (the one whose velocities move the bodies).
+//! Friction is solved in the relax pass only (rapier's default): solving it in the biased pass
+//! too lowers walking creep a little but makes a standing robot creep (see `world`).
 //!
 //! **Body height.** The paper's kinematics put the foot endpoint on the ground; the foot
 //! sphere puts it one radius above, so the body stands at `Stance::body_height` +

@@ -505,7 +505,7 @@ fn integration_parameters(config: &SimConfig) -> IntegrationParameters {
         // Friction also in the biased pass, the one whose velocities move the bodies:
         // solved only in the relax pass it acts after the positions were integrated, and
         // stance feet creep (flat walk: 2.7 instead of 9 mm/s mean sliding speed).
-        friction_in_bias_pass: true,
+        friction_in_bias_pass: false,
         ..IntegrationParameters::default()
     };
     let soft = SpringCoefficients::new(
