@@ -1,10 +1,8 @@
 //! Acceptance: walking on flat ground covers the commanded distance within 10 %, with stance
 //! feet that stick (the simulator's friction holds them).
 
-use hexapod::core::Controller;
-use hexapod::core::ControllerConfig;
 use hexapod::core::Vector3;
-use hexapod::runtime::{RunParts, run};
+use hexapod::runtime::run;
 use hexapod::scenario::Scenario;
 use hexapod_sim::SimPlatform;
 use std::path::Path;
@@ -27,11 +25,6 @@ fn flat_walk_covers_the_commanded_distance_with_sticking_feet() {
     let built = short_flat_walk().build().expect("builds");
     let s = &built.scenario;
     let platform = SimPlatform::new(&built.model, &built.sim, &built.scene).expect("sim");
-    let controller = Controller::new(ControllerConfig {
-        start: [built.sim.spawn.x, built.sim.spawn.y],
-        ..ControllerConfig::default()
-    })
-    .expect("controller");
     // Per leg: the foot position and time 2 ticks into the current contact, and the latest.
     let mut first: [Option<(Vector3<f64>, f64)>; 6] = [None; 6];
     let mut last: [Option<(Vector3<f64>, f64)>; 6] = [None; 6];
@@ -51,19 +44,7 @@ fn flat_walk_covers_the_commanded_distance_with_sticking_feet() {
     };
     let stop = AtomicBool::new(false);
     let out = run(
-        RunParts {
-            model: &built.model,
-            controller,
-            fit: built.fit.clone(),
-            believed: &built.believed,
-            walk: built.walk,
-            start: s.command.start,
-            stop: s.command.stop,
-            duration: s.duration,
-            control_rate: s.controller.control_rate,
-            platform,
-            recorder: None,
-        },
+        built.run_parts(platform, None).expect("controller"),
         &stop,
         |v| {
             let Some(t) = v.truth else { return };

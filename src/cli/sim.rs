@@ -2,10 +2,10 @@
 
 use super::CliError;
 use crate::recorder::{ObstacleMarker, Recorder};
-use crate::runtime::{self, RunParts, TickView};
+use crate::runtime::{self, TickView};
 use crate::scenario::{BuiltScenario, Scenario};
 use clap::Args;
-use hexapod_core::{Controller, ControllerConfig, Isometry3, Terrain, UnitQuaternion, Vector3};
+use hexapod_core::{Isometry3, Terrain, UnitQuaternion, Vector3};
 use hexapod_sim::SimPlatform;
 use serde_json::json;
 use std::collections::BTreeMap;
@@ -61,11 +61,6 @@ pub fn simulate(
     let s = &built.scenario;
     let platform = SimPlatform::new(&built.model, &built.sim, &built.scene)
         .map_err(|e| CliError::new("sim", e.to_string()))?;
-    let controller = Controller::new(ControllerConfig {
-        start: [built.sim.spawn.x, built.sim.spawn.y],
-        ..ControllerConfig::default()
-    })
-    .map_err(|e| CliError::new("controller", e.to_string()))?;
     let metadata = BTreeMap::from([
         ("scenario".to_owned(), s.name.clone()),
         ("scenario_file".to_owned(), s.source.display().to_string()),
@@ -99,24 +94,10 @@ pub fn simulate(
             })
             .collect(),
     );
-    runtime::run(
-        RunParts {
-            model: &built.model,
-            controller,
-            fit: built.fit.clone(),
-            believed: &built.believed,
-            walk: built.walk,
-            start: s.command.start,
-            stop: s.command.stop,
-            duration: s.duration,
-            control_rate: s.controller.control_rate,
-            platform,
-            recorder: Some(recorder),
-        },
-        stop,
-        observe,
-    )
-    .map_err(|e| CliError::new("run", e.to_string()))
+    let parts = built
+        .run_parts(platform, Some(recorder))
+        .map_err(|e| CliError::new("controller", e.to_string()))?;
+    runtime::run(parts, stop, observe).map_err(|e| CliError::new("run", e.to_string()))
 }
 
 /// Runs `hexapod sim`.

@@ -2,9 +2,14 @@
 //! controller's terrain belief, the terrain fit and the command.
 
 use super::{FitSolverSpec, Scenario, ScenarioError};
+use crate::recorder::Recorder;
+use crate::runtime::RunParts;
 use hexapod_core::terrain::{TerrainDesc, TerrainModel};
 use hexapod_core::terrain_fit::{FitMode, PaperParams, Solver, TerrainFit};
-use hexapod_core::{BodyPose, Command, HexapodModel, Terrain, Twist, Vector2};
+use hexapod_core::{
+    BodyPose, Command, Controller, ControllerConfig, ControllerError, HexapodModel, Terrain, Twist,
+    Vector2,
+};
 use hexapod_sim::{Ground, Obstacle, Rect, Scene, SimConfig};
 use std::path::Path;
 
@@ -188,6 +193,45 @@ impl Scenario {
             believed,
             fit,
             walk,
+        })
+    }
+}
+
+impl BuiltScenario {
+    /// The controller, starting where the simulator spawns the robot.
+    ///
+    /// # Errors
+    /// [`ControllerError`] for an invalid start or limits.
+    pub fn controller(&self) -> Result<Controller, ControllerError> {
+        Controller::new(ControllerConfig {
+            start: [self.sim.spawn.x, self.sim.spawn.y],
+            ..ControllerConfig::default()
+        })
+    }
+
+    /// Everything the run loop needs to run this scenario on `platform`, logging to
+    /// `recorder` if given.
+    ///
+    /// # Errors
+    /// As [`BuiltScenario::controller`].
+    pub fn run_parts<P>(
+        &self,
+        platform: P,
+        recorder: Option<Recorder>,
+    ) -> Result<RunParts<'_, P>, ControllerError> {
+        let s = &self.scenario;
+        Ok(RunParts {
+            model: &self.model,
+            controller: self.controller()?,
+            fit: self.fit.clone(),
+            believed: &self.believed,
+            walk: self.walk,
+            start: s.command.start,
+            stop: s.command.stop,
+            duration: s.duration,
+            control_rate: s.controller.control_rate,
+            platform,
+            recorder,
         })
     }
 }
