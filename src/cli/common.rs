@@ -2,6 +2,9 @@
 
 use super::CliError;
 use hexapod_core::HexapodModel;
+use serde::Deserialize;
+use serde_json::Value;
+use std::io::BufRead;
 use std::path::Path;
 
 /// The robot model: from `urdf` if given, else the built-in PhantomX Mark II.
@@ -38,4 +41,36 @@ pub fn parse_vec3(what: &str, s: &str) -> Result<[f64; 3], CliError> {
             })?;
     }
     Ok(out)
+}
+
+/// Batch mode: runs `f` on every JSON line of stdin (blank lines skipped) and prints one JSON
+/// line per input line, the result or the error object.
+///
+/// # Errors
+/// A `batch` error counting the failed lines, after all lines were answered; stdin I/O errors.
+pub fn json_lines<L: for<'de> Deserialize<'de>>(
+    mut f: impl FnMut(L) -> Result<Value, CliError>,
+) -> Result<(), CliError> {
+    let mut failed = 0usize;
+    for (n, line) in std::io::stdin().lock().lines().enumerate() {
+        let line = line?;
+        if line.trim().is_empty() {
+            continue;
+        }
+        let out = serde_json::from_str::<L>(&line)
+            .map_err(|e| CliError::invalid(format!("line {}: {e}", n + 1)))
+            .and_then(&mut f);
+        match out {
+            Ok(v) => println!("{v}"),
+            Err(e) => {
+                failed += 1;
+                println!("{}", e.to_json());
+            }
+        }
+    }
+    if failed > 0 {
+        Err(CliError::new("batch", format!("{failed} line(s) failed")))
+    } else {
+        Ok(())
+    }
 }

@@ -7,7 +7,6 @@ use hexapod_core::dynamics::{DynamicsData, DynamicsError, DynamicsModel, Motion,
 use hexapod_core::{LegId, PerLeg};
 use nalgebra::SVector;
 use serde_json::{Map, Value, json};
-use std::io::BufRead;
 use std::path::PathBuf;
 
 /// Dynamics subcommands.
@@ -164,28 +163,7 @@ pub fn run(cmd: DynamicsCommand) -> Result<(), CliError> {
     let model = DynamicsModel::new(&robot);
     let mut data = DynamicsData::new(&model);
     if a.batch {
-        let mut failed = 0usize;
-        for (n, line) in std::io::stdin().lock().lines().enumerate() {
-            let line = line?;
-            if line.trim().is_empty() {
-                continue;
-            }
-            let out = serde_json::from_str::<Value>(&line)
-                .map_err(|e| CliError::invalid(format!("line {}: {e}", n + 1)))
-                .and_then(|doc| torques_json(&model, &mut data, &doc));
-            match out {
-                Ok(v) => println!("{v}"),
-                Err(e) => {
-                    failed += 1;
-                    println!("{}", e.to_json());
-                }
-            }
-        }
-        return if failed > 0 {
-            Err(CliError::new("batch", format!("{failed} line(s) failed")))
-        } else {
-            Ok(())
-        };
+        return common::json_lines(|doc: Value| torques_json(&model, &mut data, &doc));
     }
     let Some(path) = a.state else {
         return Err(CliError::invalid("--state is required without --batch"));

@@ -5,7 +5,6 @@ use clap::{Args, Subcommand};
 use hexapod_core::{HexapodModel, IkError, JointAngles, LegId, Vector3};
 use serde::Deserialize;
 use serde_json::{Value, json};
-use std::io::BufRead;
 use std::path::PathBuf;
 
 /// Leg kinematics subcommands.
@@ -135,34 +134,6 @@ fn ik_json(model: &HexapodModel, leg: LegId, foot: [f64; 3]) -> Result<Value, Cl
     Ok(json!({"leg": leg.name(), "foot": foot, "joints": q.to_array()}))
 }
 
-/// Runs `f` on every JSON line of stdin, printing one JSON line each.
-fn batch<L: for<'de> Deserialize<'de>>(
-    f: impl Fn(L) -> Result<Value, CliError>,
-) -> Result<(), CliError> {
-    let mut failed = 0usize;
-    for (n, line) in std::io::stdin().lock().lines().enumerate() {
-        let line = line?;
-        if line.trim().is_empty() {
-            continue;
-        }
-        let out = serde_json::from_str::<L>(&line)
-            .map_err(|e| CliError::invalid(format!("line {}: {e}", n + 1)))
-            .and_then(&f);
-        match out {
-            Ok(v) => println!("{v}"),
-            Err(e) => {
-                failed += 1;
-                println!("{}", e.to_json());
-            }
-        }
-    }
-    if failed > 0 {
-        Err(CliError::new("batch", format!("{failed} line(s) failed")))
-    } else {
-        Ok(())
-    }
-}
-
 /// Runs a kinematics subcommand.
 ///
 /// # Errors
@@ -172,7 +143,7 @@ pub fn run(cmd: KinematicsCommand) -> Result<(), CliError> {
         KinematicsCommand::Fk(a) => {
             let model = common::load_model(a.common.urdf.as_deref())?;
             if a.common.batch {
-                return batch(|l: FkLine| fk_json(&model, l.leg, l.joints));
+                return common::json_lines(|l: FkLine| fk_json(&model, l.leg, l.joints));
             }
             let (leg, joints) = (a.leg, a.joints.as_deref());
             let (Some(leg), Some(joints)) = (leg, joints) else {
@@ -199,7 +170,7 @@ pub fn run(cmd: KinematicsCommand) -> Result<(), CliError> {
         KinematicsCommand::Ik(a) => {
             let model = common::load_model(a.common.urdf.as_deref())?;
             if a.common.batch {
-                return batch(|l: IkLine| ik_json(&model, l.leg, l.foot));
+                return common::json_lines(|l: IkLine| ik_json(&model, l.leg, l.foot));
             }
             let (Some(leg), Some(foot)) = (a.leg, a.foot.as_deref()) else {
                 return Err(CliError::invalid("--leg and --foot are required"));
