@@ -194,6 +194,7 @@ fn main() {
         stop: s.command.stop,
         duration: s.duration,
         control_rate: s.controller.control_rate,
+        drift: built.drift,
         platform: WalkGate {
             probe: probe.take().unwrap(),
             start: start + 0.5,

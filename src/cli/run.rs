@@ -424,6 +424,7 @@ pub fn run_hardware(
                 .duration
                 .map_or(FOREVER, |d| STAND_TICKS / run.control_rate + d + settle),
             control_rate: run.control_rate,
+            drift: runtime::OdometryDrift::default(),
             platform: Metered::new(dxl),
             recorder: Some(recorder),
         },

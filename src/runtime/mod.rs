@@ -6,10 +6,12 @@
 //! → metrics and log. The control rate is the loop's; the simulator integrates its physics
 //! at its own rate inside `advance`.
 
+mod drift;
 mod metrics;
 mod run_loop;
 mod truth;
 
+pub use drift::{DriftOffset, DriftedTerrain, OdometryDrift};
 pub use metrics::{Metrics, MetricsReport};
 pub use run_loop::{RunError, RunOutcome, RunParts, TickView, q_ter_for, run};
 pub use truth::{Observe, Truth};

@@ -1,6 +1,6 @@
 //! The one run loop.
 
-use super::{Metrics, MetricsReport, Observe};
+use super::{DriftedTerrain, Metrics, MetricsReport, Observe, OdometryDrift};
 use crate::recorder::{Recorder, RecorderError, Snapshot};
 use hexapod_core::gait::{LegPhase, SwingPart};
 use hexapod_core::terrain_fit::{FitReport, TerrainFit, TrPose};
@@ -58,6 +58,8 @@ pub struct RunParts<'a, P> {
     pub duration: f64,
     /// Control rate (Hz).
     pub control_rate: f64,
+    /// The controller's odometry drift, applied to `believed` each tick (zero: none).
+    pub drift: OdometryDrift,
     /// The platform.
     pub platform: P,
     /// The log, if one is written.
@@ -154,9 +156,11 @@ where
         stop: stop_time,
         duration,
         control_rate,
+        drift,
         mut platform,
         mut recorder,
     } = parts;
+    let map = believed;
     let dt = 1.0 / control_rate;
     let stand = Command {
         twist: Twist::default(),
@@ -164,6 +168,7 @@ where
     };
     let [x0, y0] = controller.config().start;
     let start_frame = Isometry3::translation(x0, y0, model.stance().body_height);
+    let believed = &DriftedTerrain::at(map, &drift, 0.0);
     let (q_ter0, _) = q_ter_for(&mut fit, believed, &start_frame, model.stance().body_height);
     let mut data = controller
         .init(model, &stand, &q_ter0, believed)
@@ -194,6 +199,7 @@ where
                 fault = Some(reason);
                 break;
             }
+            let believed = &DriftedTerrain::at(map, &drift, time);
             let walking = time >= start && stop_time.is_none_or(|s| time < s);
             let command = if walking { &walk } else { &stand };
             let (q_ter, report) = q_ter_for(

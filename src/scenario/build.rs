@@ -1,9 +1,10 @@
 //! Turning a [`Scenario`] into the parts of a run: the model, the physics scene, the
 //! controller's terrain belief, the terrain fit and the command.
 
+use super::conditions::Conditions;
 use super::{FitSolverSpec, Scenario, ScenarioError};
 use crate::recorder::Recorder;
-use crate::runtime::RunParts;
+use crate::runtime::{OdometryDrift, RunParts};
 use hexapod_core::terrain::{TerrainDesc, TerrainModel};
 use hexapod_core::terrain_fit::{FitMode, PaperParams, Solver, TerrainFit};
 use hexapod_core::{
@@ -83,6 +84,10 @@ pub struct BuiltScenario {
     pub fit: TerrainFit,
     /// The walking command (active between `command.start` and `command.stop`).
     pub walk: Command,
+    /// The adverse conditions of this run (the scenario's seed drawn).
+    pub conditions: Conditions,
+    /// The controller's odometry drift (applied to its terrain by the run loop).
+    pub drift: OdometryDrift,
 }
 
 fn terrain_error(s: &Scenario, field: &'static str, e: impl std::fmt::Display) -> ScenarioError {
@@ -133,6 +138,7 @@ impl Scenario {
                 (model, text)
             }
         };
+        let conditions = self.conditions.draw(self.seed);
         let terrain = build_terrain(self, "terrain", &self.terrain, &dir)?;
         let ground = match &self.terrain {
             TerrainDesc::Flat(f) => Ground::flat(f.height),
@@ -143,21 +149,34 @@ impl Scenario {
                     .map_err(|e| terrain_error(self, "ground", e))?
             }
         };
-        let believed_base = match &self.controller.terrain {
-            Some(desc) => build_terrain(self, "controller.terrain", desc, &dir)?,
-            None => terrain.clone(),
-        };
+        let believed_base = self.believed_terrain(&terrain, &conditions, &dir)?;
+        let [sx, sy] = conditions.obstacle_shift;
+        let obstacles: Vec<Obstacle> = self
+            .obstacles
+            .iter()
+            .map(|o| Obstacle {
+                center: [o.center[0] + sx, o.center[1] + sy, o.center[2]],
+                ..*o
+            })
+            .collect();
         // The controller plans the foot frame, the centre of the simulated foot sphere, which
         // rests one radius above the ground it touches.
         let believed = ControllerTerrain {
             base: believed_base,
-            offset: self.controller.terrain_offset + self.sim.geometry.foot_radius,
-            obstacles: self
-                .obstacles
+            offset: self.controller.terrain_offset
+                + conditions.terrain_offset
+                + self.sim.geometry.foot_radius,
+            obstacles: obstacles
                 .iter()
                 .filter(|o| !o.hidden_from_controller)
                 .copied()
                 .collect(),
+        };
+        let drift = OdometryDrift {
+            velocity: conditions.drift_velocity,
+            yaw_rate: conditions.drift_yaw_rate,
+            pivot: [self.sim.spawn.x, self.sim.spawn.y],
+            since: self.command.start,
         };
         let solver = match self.controller.solver {
             FitSolverSpec::Fast => Solver::default(),
@@ -185,15 +204,50 @@ impl Scenario {
             model,
             urdf,
             terrain,
-            scene: Scene {
-                ground,
-                obstacles: self.obstacles.clone(),
-            },
+            scene: Scene { ground, obstacles },
             sim,
             believed,
             fit,
             walk,
+            conditions,
+            drift,
         })
+    }
+
+    /// The terrain the controller believes: `controller.terrain` or the real one, with the
+    /// ramp errors of `conditions` applied (the believed terrain must then be a ramp).
+    fn believed_terrain(
+        &self,
+        real: &TerrainModel,
+        conditions: &Conditions,
+        dir: &Path,
+    ) -> Result<TerrainModel, ScenarioError> {
+        let (desc, field) = match &self.controller.terrain {
+            Some(desc) => (desc, "controller.terrain"),
+            None => (&self.terrain, "terrain"),
+        };
+        if !self.conditions.needs_ramp() {
+            return match &self.controller.terrain {
+                Some(desc) => build_terrain(self, "controller.terrain", desc, dir),
+                None => Ok(real.clone()),
+            };
+        }
+        let TerrainDesc::Ramp(ramp) = desc else {
+            return Err(ScenarioError::Invalid {
+                path: self.source.clone(),
+                field: "conditions.ramp_start_error".to_owned(),
+                value: format!("{field} = {desc:?}"),
+                reason: "ramp errors need a ramp as the believed terrain \
+                         (controller.terrain, or terrain when that is absent)"
+                    .to_owned(),
+            });
+        };
+        let mut ramp = *ramp;
+        let (s, c) = ramp.direction.sin_cos();
+        ramp.start[0] += conditions.ramp_start_error * c;
+        ramp.start[1] += conditions.ramp_start_error * s;
+        ramp.angle += conditions.ramp_angle_error;
+        build_terrain(self, "controller.terrain", &TerrainDesc::Ramp(ramp), dir)
     }
 }
 
@@ -230,6 +284,7 @@ impl BuiltScenario {
             stop: s.command.stop,
             duration: s.duration,
             control_rate: s.controller.control_rate,
+            drift: self.drift,
             platform,
             recorder,
         })

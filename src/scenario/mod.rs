@@ -19,6 +19,7 @@
 //! type = "flat"
 //!
 //! [controller]
+//! mode = "stock"           # stock (open loop, NUKE-like) or closed_loop (Algorithm 1)
 //! control_rate = 50.0      # Hz
 //! terrain_fit = "full"     # full (eq 19), height_only (eq 58) or off
 //! # terrain = { type = "flat" }   # what the controller believes, if not the real terrain
@@ -31,13 +32,22 @@
 //!
 //! [sim]                    # hexapod_sim::SimConfig (physics_rate, contact, servo, ...)
 //! physics_rate = 1000.0
+//!
+//! [conditions]             # odometry drift and terrain mismodelling (see `conditions`)
+//! drift_velocity = [0.0, 0.0]   # m/s, estimated minus true body position per second
+//! drift_yaw_rate = 0.0          # rad/s
+//! [conditions.random]      # per-seed draws, e.g. the drift direction or obstacle position
+//! drift_speed = [0.0, 0.002]
+//! drift_heading = [-3.1416, 3.1416]
 //! ```
 
 mod build;
+pub mod conditions;
 mod spec;
 
 pub use build::{BuiltScenario, ControllerTerrain};
-pub use spec::{CommandSpec, ControllerSpec, FitSolverSpec, GroundSpec, Scenario};
+pub use conditions::{Conditions, ConditionsSpec};
+pub use spec::{CommandSpec, ControllerMode, ControllerSpec, FitSolverSpec, GroundSpec, Scenario};
 
 use std::path::{Path, PathBuf};
 

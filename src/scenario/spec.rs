@@ -1,6 +1,7 @@
 //! The scenario file's fields.
 
 use super::ScenarioError;
+use super::conditions::ConditionsSpec;
 use hexapod_core::gait::GaitKind;
 use hexapod_core::terrain::{FlatDesc, TerrainDesc};
 use hexapod_core::terrain_fit::FitMode;
@@ -43,6 +44,10 @@ pub struct Scenario {
     /// Simulator settings (physics rate, contacts, servo parameters, spawn).
     #[serde(default)]
     pub sim: SimConfig,
+    /// The paper's adverse conditions: odometry drift and terrain mismodelling, fixed or
+    /// drawn per seed (see [`super::conditions`]).
+    #[serde(default)]
+    pub conditions: ConditionsSpec,
     /// The file this was read from.
     #[serde(skip)]
     pub source: PathBuf,
@@ -123,10 +128,48 @@ pub enum FitSolverSpec {
     Paper,
 }
 
+/// Which controller drives the legs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum ControllerMode {
+    /// The stock open-loop controller (NUKE-like): feet go to the planned endpoints.
+    #[default]
+    Stock,
+    /// The closed loop of the paper's Algorithm 1: lowering legs stop at sensed touchdown
+    /// and keep lowering until they find the ground.
+    ClosedLoop,
+}
+
+impl ControllerMode {
+    /// The name used in scenario files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            ControllerMode::Stock => "stock",
+            ControllerMode::ClosedLoop => "closed_loop",
+        }
+    }
+}
+
+impl std::str::FromStr for ControllerMode {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "stock" => Ok(ControllerMode::Stock),
+            "closed_loop" => Ok(ControllerMode::ClosedLoop),
+            other => Err(format!(
+                "unknown controller `{other}`: expected `stock` or `closed_loop`"
+            )),
+        }
+    }
+}
+
 /// Controller options.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ControllerSpec {
+    /// Which controller: `stock` (open loop, the default) or `closed_loop` (Algorithm 1).
+    #[serde(default)]
+    pub mode: ControllerMode,
     /// Control rate (Hz).
     #[serde(default = "rate")]
     pub control_rate: f64,
@@ -155,6 +198,7 @@ fn full() -> FitMode {
 impl Default for ControllerSpec {
     fn default() -> Self {
         ControllerSpec {
+            mode: ControllerMode::default(),
             control_rate: rate(),
             terrain_fit: full(),
             solver: FitSolverSpec::default(),
@@ -267,6 +311,9 @@ impl Scenario {
                 self.controller.control_rate,
                 "must divide sim.physics_rate",
             ));
+        }
+        if let Some((field, value, reason)) = self.conditions.check() {
+            return Err(self.invalid(&field, value, reason));
         }
         for (k, o) in self.obstacles.iter().enumerate() {
             o.validate().map_err(|e| ScenarioError::Invalid {
