@@ -7,6 +7,7 @@
 //! the `hexapod` CLI.
 
 pub mod cli;
+pub mod experiment;
 pub mod recorder;
 pub mod runtime;
 pub mod scenario;

@@ -7,6 +7,7 @@ pub mod common;
 pub mod dxl;
 pub mod dynamics;
 mod error;
+pub mod experiment;
 pub mod gait;
 pub mod kinematics;
 pub mod plot;
@@ -52,6 +53,9 @@ pub enum Command {
     /// Walk the kinematic controller over a terrain and write joint and foot trajectories
     /// (paper eqs 8-18).
     Gait(gait::GaitArgs),
+    /// The paper's experiments (§V): stock vs closed loop over seeds, docs/results.md.
+    #[command(subcommand)]
+    Experiment(experiment::ExperimentCommand),
 }
 
 /// Runs a parsed command line.
@@ -68,5 +72,6 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Dynamics(cmd) => dynamics::run(cmd),
         Command::TerrainFit(cmd) => terrain_fit::run(cmd),
         Command::Gait(args) => gait::run(args),
+        Command::Experiment(cmd) => experiment::run(cmd),
     }
 }

@@ -122,3 +122,99 @@ impl Series {
         root.present().map_err(|e| e.to_string())
     }
 }
+
+/// One curve of a [`Panel`]: a legend label, a colour and (x, y) points.
+#[derive(Debug, Clone)]
+pub struct Line {
+    /// Legend label.
+    pub label: String,
+    /// Colour.
+    pub color: RGBColor,
+    /// Points (x, y), in drawing units (the caller converts to mm, deg, ...).
+    pub points: Vec<(f64, f64)>,
+}
+
+/// One chart of a stacked figure.
+#[derive(Debug, Clone, Default)]
+pub struct Panel {
+    /// Caption.
+    pub title: String,
+    /// x-axis description with its unit.
+    pub x_desc: String,
+    /// y-axis description with its unit.
+    pub y_desc: String,
+    /// The curves.
+    pub lines: Vec<Line>,
+    /// x positions of dashed vertical markers (e.g. the ramp's start line).
+    pub markers: Vec<f64>,
+}
+
+impl Panel {
+    /// The (x, y) bounds of the curves and markers, padded by 5 % (1 unit if flat).
+    fn bounds(&self) -> ((f64, f64), (f64, f64)) {
+        let pts = self.lines.iter().flat_map(|l| l.points.iter());
+        let finite = |v: &f64| v.is_finite();
+        let xs = pts
+            .clone()
+            .map(|p| p.0)
+            .chain(self.markers.iter().copied())
+            .filter(finite);
+        let ys = pts.map(|p| p.1).filter(finite);
+        let range = |it: &mut dyn Iterator<Item = f64>| {
+            let (lo, hi) = it.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                (a.min(v), b.max(v))
+            });
+            if !lo.is_finite() {
+                return (0.0, 1.0);
+            }
+            let pad = if hi > lo { 0.05 * (hi - lo) } else { 1.0 };
+            (lo - pad, hi + pad)
+        };
+        (range(&mut xs.into_iter()), range(&mut ys.into_iter()))
+    }
+}
+
+/// Writes `panels` stacked vertically into one SVG of width 900 px, `height` px per panel.
+///
+/// # Errors
+/// The drawing backend's error as text.
+pub fn plot_panels(path: &Path, panels: &[Panel], height: u32) -> Result<(), String> {
+    let n = panels.len().max(1);
+    let root = SVGBackend::new(path, (900, height * n as u32)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| e.to_string())?;
+    for (area, panel) in root.split_evenly((n, 1)).iter().zip(panels) {
+        let ((x0, x1), (y0, y1)) = panel.bounds();
+        let mut c = ChartBuilder::on(area)
+            .caption(&panel.title, ("sans-serif", 18))
+            .margin(10)
+            .x_label_area_size(35)
+            .y_label_area_size(55)
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .map_err(|e| e.to_string())?;
+        c.configure_mesh()
+            .x_desc(panel.x_desc.as_str())
+            .y_desc(panel.y_desc.as_str())
+            .draw()
+            .map_err(|e| e.to_string())?;
+        for &m in &panel.markers {
+            let dashes = (0..40).map(|k| {
+                let f = |k: f64| y0 + (y1 - y0) * k / 40.0;
+                PathElement::new(vec![(m, f(k as f64)), (m, f(k as f64 + 0.5))], BLACK)
+            });
+            c.draw_series(dashes).map_err(|e| e.to_string())?;
+        }
+        for line in &panel.lines {
+            let color = line.color;
+            c.draw_series(LineSeries::new(line.points.iter().copied(), color))
+                .map_err(|e| e.to_string())?
+                .label(line.label.as_str())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
+        }
+        c.configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()
+            .map_err(|e| e.to_string())?;
+    }
+    root.present().map_err(|e| e.to_string())
+}

@@ -1,0 +1,105 @@
+//! `hexapod experiment paper`: the paper's §V experiments (obstacle course, ramp climb) with
+//! the stock and the closed-loop controller over N seeds, plus the torque validation of
+//! Fig. 12, written to `docs/results.md` with its figures.
+
+use super::CliError;
+use super::sim::scenario_path;
+use crate::experiment::{self, Experiment, PaperConfig};
+use crate::scenario::Scenario;
+use clap::{Args, Subcommand};
+use serde_json::json;
+use std::path::PathBuf;
+
+/// `experiment` subcommands.
+#[derive(Debug, Subcommand)]
+pub enum ExperimentCommand {
+    /// Obstacle course and ramp climb, stock vs closed loop, over N seeds; writes
+    /// `<out>/results.md` and `<out>/results/*.svg`.
+    Paper(PaperArgs),
+}
+
+/// `experiment paper` arguments.
+#[derive(Debug, Args)]
+pub struct PaperArgs {
+    /// Seeds 1..=N of every experiment.
+    #[arg(long, default_value_t = 10)]
+    pub seeds: u64,
+    /// Directory of the report.
+    #[arg(long, default_value = "docs")]
+    pub out: PathBuf,
+    /// Worker threads (0: one per core); the results do not depend on it.
+    #[arg(long, default_value_t = 0)]
+    pub threads: usize,
+    /// Shortens every run to this simulated time (s) (a quick look; not the paper's runs).
+    #[arg(long)]
+    pub duration: Option<f64>,
+    /// Obstacle-course scenario (file or name in `scenarios/`).
+    #[arg(long, default_value = "paper_obstacle")]
+    pub obstacle: String,
+    /// Ramp-climb scenario.
+    #[arg(long, default_value = "paper_ramp")]
+    pub ramp: String,
+    /// Flat-walk scenario of the torque validation.
+    #[arg(long, default_value = "flat_walk")]
+    pub walk: String,
+    /// Print the numbers as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+fn load(arg: &str) -> Result<Scenario, CliError> {
+    Scenario::load(scenario_path(arg)).map_err(|e| CliError::new("scenario", e.to_string()))
+}
+
+/// The experiment configuration of `args`.
+///
+/// # Errors
+/// An unreadable scenario or zero seeds.
+pub fn config(args: &PaperArgs) -> Result<PaperConfig, CliError> {
+    if args.seeds == 0 {
+        return Err(CliError::invalid("--seeds 0: at least one seed"));
+    }
+    Ok(PaperConfig {
+        experiments: vec![
+            Experiment {
+                name: "obstacle".to_owned(),
+                title: "Obstacle course with an unmodelled block (§V-A, Fig. 14)".to_owned(),
+                scenario: load(&args.obstacle)?,
+            },
+            Experiment {
+                name: "ramp".to_owned(),
+                title: "Ramp climb with the body kept horizontal (§V-B, Fig. 15, eq 58)".to_owned(),
+                scenario: load(&args.ramp)?,
+            },
+        ],
+        walk: load(&args.walk)?,
+        seeds: (1..=args.seeds).collect(),
+        threads: args.threads,
+        duration: args.duration,
+    })
+}
+
+/// Runs `hexapod experiment`.
+///
+/// # Errors
+/// A scenario, run or file error.
+pub fn run(cmd: ExperimentCommand) -> Result<(), CliError> {
+    let ExperimentCommand::Paper(args) = cmd;
+    let config = config(&args)?;
+    let results = experiment::run_paper(&config)
+        .map_err(|e| CliError::new("experiment", e.to_string()))?;
+    let files = experiment::report::write(&results, &config, &args.out)
+        .map_err(|e| CliError::new("io", e))?;
+    if args.json {
+        let report = json!({
+            "results": results,
+            "markdown": files.markdown.display().to_string(),
+            "figures": files.figures.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
+        });
+        println!("{report}");
+    } else {
+        print!("{}", experiment::report::markdown(&results, &config));
+        println!("\nwrote {}", files.markdown.display());
+    }
+    Ok(())
+}

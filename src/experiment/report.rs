@@ -1,0 +1,403 @@
+//! `docs/results.md` and its figures: the metrics tables per experiment and controller, the
+//! per-seed tables, the femur traces (Fig. 16), the body inclination through the ramp
+//! interface (Fig. 8) and model vs simulated torques (Fig. 12).
+
+use super::{MODES, PaperConfig, PaperResults, RunRecord, Stat};
+use crate::cli::plot::{Line, Panel, plot_panels};
+use crate::scenario::ControllerMode;
+use hexapod_core::LegId;
+use hexapod_core::terrain::TerrainDesc;
+use plotters::style::RGBColor;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// Stock controller colour (the paper's blue).
+const STOCK: RGBColor = RGBColor(31, 119, 180);
+/// Closed-loop colour (the paper's red).
+const CLOSED: RGBColor = RGBColor(214, 39, 40);
+
+/// The files a report consists of.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReportFiles {
+    /// The Markdown report.
+    pub markdown: PathBuf,
+    /// The figures (SVG).
+    pub figures: Vec<PathBuf>,
+}
+
+/// Figure file names, relative to the report's directory.
+const FIG16: &str = "results/fig16_femur.svg";
+const FIG8: &str = "results/fig8_ramp_inclination.svg";
+const FIG12: &str = "results/fig12_torques.svg";
+
+fn color(mode: ControllerMode) -> RGBColor {
+    match mode {
+        ControllerMode::Stock => STOCK,
+        ControllerMode::ClosedLoop => CLOSED,
+    }
+}
+
+fn label(mode: ControllerMode) -> &'static str {
+    match mode {
+        ControllerMode::Stock => "stock (open loop)",
+        ControllerMode::ClosedLoop => "closed loop (Algorithm 1)",
+    }
+}
+
+/// The run of experiment `name` with `mode` and the first seed (the one the figures show).
+fn figure_run<'a>(
+    results: &'a PaperResults,
+    name: &str,
+    mode: ControllerMode,
+) -> Option<&'a RunRecord> {
+    let e = results.experiments.iter().position(|(n, _)| n == name)?;
+    let seed = *results.seeds.first()?;
+    results
+        .runs
+        .iter()
+        .find(|r| r.experiment == e && r.mode == mode && r.seed == seed)
+}
+
+/// Start line x of a ramp terrain along world x (m), if the scenario has one.
+fn ramp_start(config: &PaperConfig, name: &str) -> Option<f64> {
+    let e = config.experiments.iter().find(|e| e.name == name)?;
+    match &e.scenario.terrain {
+        TerrainDesc::Ramp(r) => Some(r.start[0]),
+        _ => None,
+    }
+}
+
+fn femur_figure(results: &PaperResults) -> Vec<Panel> {
+    [LegId::RF, LegId::RM]
+        .into_iter()
+        .map(|leg| Panel {
+            title: format!(
+                "obstacle course, seed {}: {} femur angle",
+                results.seeds.first().copied().unwrap_or(0),
+                leg.name().to_uppercase()
+            ),
+            x_desc: "t (s)".to_owned(),
+            y_desc: "femur angle (deg)".to_owned(),
+            lines: MODES
+                .iter()
+                .filter_map(|&mode| {
+                    let r = figure_run(results, "obstacle", mode)?;
+                    Some(Line {
+                        label: label(mode).to_owned(),
+                        color: color(mode),
+                        points: r
+                            .trace
+                            .time
+                            .iter()
+                            .zip(&r.trace.femur)
+                            .map(|(t, f)| (*t, f[leg.index()].to_degrees()))
+                            .collect(),
+                    })
+                })
+                .collect(),
+            markers: Vec::new(),
+        })
+        .collect()
+}
+
+fn ramp_figure(results: &PaperResults, marker: Option<f64>) -> Vec<Panel> {
+    let angle = |name: &'static str, pick: fn(&super::RunTrace, usize) -> f64| Panel {
+        title: format!(
+            "ramp climb, seed {}: body {name} through the interface (dashed: ramp start)",
+            results.seeds.first().copied().unwrap_or(0)
+        ),
+        x_desc: "true body x (mm)".to_owned(),
+        y_desc: format!("{name} (deg)"),
+        lines: MODES
+            .iter()
+            .filter_map(|&mode| {
+                let r = figure_run(results, "ramp", mode)?;
+                Some(Line {
+                    label: label(mode).to_owned(),
+                    color: color(mode),
+                    points: (0..r.trace.time.len())
+                        .map(|k| (r.trace.body_x[k] * 1e3, pick(&r.trace, k).to_degrees()))
+                        .collect(),
+                })
+            })
+            .collect(),
+        markers: marker.map(|x| x * 1e3).into_iter().collect(),
+    };
+    vec![
+        angle("pitch", |t, k| t.pitch[k]),
+        angle("roll", |t, k| t.roll[k]),
+        angle("tilt", |t, k| t.tilt[k]),
+    ]
+}
+
+fn torque_figure(results: &PaperResults) -> Vec<Panel> {
+    let c = &results.torque;
+    ["coxa", "femur", "tibia"]
+        .iter()
+        .enumerate()
+        .map(|(j, joint)| Panel {
+            title: format!(
+                "flat walk: right-front {joint} torque (RMS error {:.3} N·m)",
+                c.rms_error[j]
+            ),
+            x_desc: "t (s)".to_owned(),
+            y_desc: "torque (N·m)".to_owned(),
+            lines: vec![
+                Line {
+                    label: "simulated (servo output)".to_owned(),
+                    color: STOCK,
+                    points: c.time.iter().zip(&c.sim).map(|(t, s)| (*t, s[j])).collect(),
+                },
+                Line {
+                    label: "dynamic model (53)".to_owned(),
+                    color: CLOSED,
+                    points: c.time.iter().zip(&c.model).map(|(t, m)| (*t, m[j])).collect(),
+                },
+            ],
+            markers: Vec::new(),
+        })
+        .collect()
+}
+
+/// Writes `results.md` and the figures under `dir`.
+///
+/// # Errors
+/// A message naming the file that could not be written.
+pub fn write(results: &PaperResults, config: &PaperConfig, dir: &Path) -> Result<ReportFiles, String> {
+    std::fs::create_dir_all(dir.join("results")).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let figures = [
+        (FIG16, femur_figure(results)),
+        (FIG8, ramp_figure(results, ramp_start(config, "ramp"))),
+        (FIG12, torque_figure(results)),
+    ];
+    let mut paths = Vec::new();
+    for (name, panels) in &figures {
+        let path = dir.join(name);
+        plot_panels(&path, panels, 280).map_err(|e| format!("{}: {e}", path.display()))?;
+        paths.push(path);
+    }
+    let markdown = dir.join("results.md");
+    std::fs::write(&markdown, self::markdown(results, config))
+        .map_err(|e| format!("{}: {e}", markdown.display()))?;
+    Ok(ReportFiles {
+        markdown,
+        figures: paths,
+    })
+}
+
+fn deg(v: f64) -> f64 {
+    v.to_degrees()
+}
+
+/// One summary row: the metric's mean and worst for both controllers.
+fn row(out: &mut String, name: &str, stats: [Stat; 2], scale: f64, digits: usize) {
+    let _ = writeln!(
+        out,
+        "| {name} | {:.digits$} | {:.digits$} | {:.digits$} | {:.digits$} |",
+        stats[0].mean * scale,
+        stats[0].worst * scale,
+        stats[1].mean * scale,
+        stats[1].worst * scale,
+    );
+}
+
+/// The Markdown text of the report.
+pub fn markdown(results: &PaperResults, config: &PaperConfig) -> String {
+    let mut out = String::new();
+    let seeds = &results.seeds;
+    let _ = writeln!(
+        out,
+        "# Results: the paper's experiments in simulation\n\n\
+         Generated by `hexapod experiment paper --seeds {n}` (seeds {first}..={last}); do not \
+         edit by hand. Each experiment runs with the stock open-loop controller (NUKE-like, \
+         feet go to the planned endpoints) and with the closed loop of Algorithm 1 (§IV: \
+         lowering legs stop at sensed touchdown, keep lowering until they find the ground). \
+         The seed draws the adverse conditions of the run (odometry drift, obstacle position; \
+         `[conditions]` in the scenario) and the servo load noise, so every seed is a different \
+         run; both controllers see the same conditions for a seed. Simulator: rapier, 1 kHz \
+         physics, AX-12A servo model, 50 Hz control (`hexapod-sim`).\n",
+        n = seeds.len(),
+        first = seeds.first().copied().unwrap_or(0),
+        last = seeds.last().copied().unwrap_or(0),
+    );
+    let _ = writeln!(
+        out,
+        "Metrics (`hexapod::runtime::Metrics`, from the simulator's truth): **falls** (tilt over \
+         30° or body contact), **tilt** of the body z axis from vertical (max and RMS over the \
+         run), **hanging legs** (a touchdown after which the foot is not on the ground one tick \
+         into its push), **oversteps** (swings in which the foot is pushed more than 5 mm into \
+         the ground), touchdowns, planar **distance** travelled and commanded. Per run; mean \
+         and worst over the seeds (worst: largest, smallest for distances).\n"
+    );
+    for (e, (name, title)) in results.experiments.iter().enumerate() {
+        let spec = config.experiments.iter().find(|x| &x.name == name);
+        let _ = writeln!(out, "## {title}\n");
+        if let Some(x) = spec {
+            let s = &x.scenario;
+            let _ = writeln!(
+                out,
+                "Scenario `{}` ({}): {:.0} s, {} gait at {:.0} mm/s, terrain fit `{:?}`.\n",
+                s.name,
+                s.description,
+                config.duration.unwrap_or(s.duration),
+                s.command.gait.name(),
+                s.command.vx * 1e3,
+                s.controller.terrain_fit,
+            );
+        }
+        let sums: Vec<_> = MODES
+            .iter()
+            .filter_map(|m| {
+                results
+                    .summaries
+                    .iter()
+                    .find(|s| s.experiment == e && s.mode == *m)
+            })
+            .collect();
+        if let [st, cl] = sums[..] {
+            let _ = writeln!(
+                out,
+                "| metric (per run) | stock mean | stock worst | closed loop mean | closed loop worst |\n\
+                 |---|---|---|---|---|"
+            );
+            row(&mut out, "falls", [st.falls, cl.falls], 1.0, 1);
+            row(&mut out, "tilt max (deg)", [st.tilt_max, cl.tilt_max], deg(1.0), 2);
+            row(&mut out, "tilt RMS (deg)", [st.tilt_rms, cl.tilt_rms], deg(1.0), 2);
+            row(&mut out, "hanging legs", [st.hanging_legs, cl.hanging_legs], 1.0, 1);
+            row(&mut out, "oversteps", [st.oversteps, cl.oversteps], 1.0, 1);
+            row(&mut out, "touchdowns", [st.touchdowns, cl.touchdowns], 1.0, 1);
+            row(&mut out, "distance travelled (mm)", [st.distance, cl.distance], 1e3, 1);
+            row(
+                &mut out,
+                "distance commanded (mm)",
+                [st.commanded_distance, cl.commanded_distance],
+                1e3,
+                1,
+            );
+            row(
+                &mut out,
+                "travelled / commanded",
+                [st.distance_ratio, cl.distance_ratio],
+                1.0,
+                3,
+            );
+            out.push('\n');
+        }
+        let _ = writeln!(
+            out,
+            "Per seed (drift: speed of the estimate error in mm/s and its heading in degrees; \
+             yaw drift in deg/s; obstacle shift in mm):\n\n\
+             | seed | drift | yaw drift | obstacle shift | controller | falls | tilt max (deg) | \
+             tilt RMS (deg) | hanging legs | oversteps | touchdowns | distance (mm) | \
+             travelled / commanded |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+        );
+        for r in results.runs.iter().filter(|r| r.experiment == e) {
+            let c = &r.conditions;
+            let m = &r.metrics;
+            let v = c.drift_velocity;
+            let _ = writeln!(
+                out,
+                "| {} | {:.2} @ {:.0}° | {:.3} | ({:.0}, {:.0}) | {} | {} | {:.2} | {:.2} | {} | {} | {} | {:.1} | {:.3} |",
+                r.seed,
+                v[0].hypot(v[1]) * 1e3,
+                v[1].atan2(v[0]).to_degrees(),
+                c.drift_yaw_rate.to_degrees(),
+                c.obstacle_shift[0] * 1e3,
+                c.obstacle_shift[1] * 1e3,
+                r.mode.name(),
+                m.falls,
+                deg(m.tilt_max),
+                deg(r.tilt_rms),
+                m.hanging_legs,
+                m.oversteps,
+                m.touchdowns,
+                m.distance * 1e3,
+                m.distance_ratio,
+            );
+        }
+        out.push('\n');
+    }
+    let t = &results.torque;
+    let _ = writeln!(
+        out,
+        "## Model vs simulated torques (§III-B, Fig. 12)\n\n\
+         Flat walk (`{}`, stock controller, seed {}): the dynamic model's (53) torques for the \
+         controller's stance set, evaluated each tick for the measured state, against the \
+         simulated servos' output torque at the same instant, right-front leg, {} samples from \
+         the walk command on.\n\n\
+         | joint | RMS error (N·m) | RMS simulated torque (N·m) | correlation |\n|---|---|---|---|",
+        config.walk.name, config.walk.seed, t.samples
+    );
+    for (j, joint) in ["coxa", "femur", "tibia"].iter().enumerate() {
+        let _ = writeln!(
+            out,
+            "| RF {joint} | {:.3} | {:.3} | {:.2} |",
+            t.rms_error[j], t.sim_rms[j], t.correlation[j]
+        );
+    }
+    out.push('\n');
+    let _ = writeln!(
+        out,
+        "## Figures\n\n\
+         Right-front and right-middle femur angle on the obstacle course, stock (blue) vs closed \
+         loop (red), first seed (the paper's Fig. 16):\n\n![Fig. 16]({FIG16})\n\n\
+         Body inclination through the ramp interface, stock vs closed loop, first seed (the \
+         paper's Fig. 8 and §V-B):\n\n![Fig. 8]({FIG8})\n\n\
+         Model vs simulated torques of the right-front leg during the flat walk (the paper's \
+         Fig. 12):\n\n![Fig. 12]({FIG12})\n"
+    );
+    out.push_str(&acceptance(results));
+    out
+}
+
+/// The issue's acceptance checks, computed from the runs.
+fn acceptance(results: &PaperResults) -> String {
+    let mut out = String::from("## Acceptance (issue 7)\n\n");
+    for (e, (_, title)) in results.experiments.iter().enumerate() {
+        let runs = |mode| {
+            results
+                .runs
+                .iter()
+                .filter(move |r| r.experiment == e && r.mode == mode)
+        };
+        let closed_falls: u32 = runs(ControllerMode::ClosedLoop).map(|r| r.metrics.falls).sum();
+        let stock_worst = runs(ControllerMode::Stock)
+            .map(|r| r.metrics.tilt_max)
+            .fold(0.0, f64::max);
+        let closed_worst = runs(ControllerMode::ClosedLoop)
+            .map(|r| r.metrics.tilt_max)
+            .fold(0.0, f64::max);
+        let lower_each = results.seeds.iter().all(|&seed| {
+            let pick = |mode| {
+                runs(mode)
+                    .find(|r| r.seed == seed)
+                    .map_or(f64::NAN, |r| r.metrics.tilt_max)
+            };
+            pick(ControllerMode::ClosedLoop) < pick(ControllerMode::Stock)
+        });
+        let stock_over: u32 = runs(ControllerMode::Stock).map(|r| r.metrics.oversteps).sum();
+        let stock_hang: u32 = runs(ControllerMode::Stock)
+            .map(|r| r.metrics.hanging_legs)
+            .sum();
+        let closed_over: u32 = runs(ControllerMode::ClosedLoop)
+            .map(|r| r.metrics.oversteps)
+            .sum();
+        let closed_hang: u32 = runs(ControllerMode::ClosedLoop)
+            .map(|r| r.metrics.hanging_legs)
+            .sum();
+        let yes = |b: bool| if b { "yes" } else { "**no**" };
+        let _ = writeln!(
+            out,
+            "- {title}: closed-loop falls over all seeds: {closed_falls} (zero: {}); worst max \
+             tilt stock {:.2}° vs closed loop {:.2}° (lower: {}); closed loop lower than stock \
+             in every seed: {}; stock failure modes over all seeds: {stock_over} oversteps, \
+             {stock_hang} hanging legs (closed loop: {closed_over}, {closed_hang}).",
+            yes(closed_falls == 0),
+            deg(stock_worst),
+            deg(closed_worst),
+            yes(closed_worst < stock_worst),
+            yes(lower_each),
+        );
+    }
+    out
+}

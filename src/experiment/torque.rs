@@ -1,0 +1,123 @@
+//! Dynamic model validation (paper §III-B, Fig. 12): the model's (53) torques against the
+//! simulated servo torques of the right-front leg during a flat walk.
+
+use super::RunTrace;
+use serde::Serialize;
+
+/// Model vs simulated torques of the right-front leg (coxa, femur, tibia), paired at the
+/// same instant: the model evaluated for the state measured at the start of a control tick,
+/// the simulator's servo output torque at that instant.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct TorqueComparison {
+    /// Sample times (s), from the walk command's start on.
+    #[serde(skip)]
+    pub time: Vec<f64>,
+    /// Model torques (N·m).
+    #[serde(skip)]
+    pub model: Vec<[f64; 3]>,
+    /// Simulated torques (N·m).
+    #[serde(skip)]
+    pub sim: Vec<[f64; 3]>,
+    /// Samples compared.
+    pub samples: usize,
+    /// RMS of model minus simulated torque per joint (N·m).
+    pub rms_error: [f64; 3],
+    /// RMS of the simulated torque per joint (N·m), the scale of the error.
+    pub sim_rms: [f64; 3],
+    /// Correlation coefficient of model and simulated torque per joint.
+    pub correlation: [f64; 3],
+}
+
+impl TorqueComparison {
+    /// The comparison over the ticks of `trace` from `start` (s) on that have both torques.
+    ///
+    /// # Errors
+    /// A message if no tick has both (the controller computed no model torques).
+    pub fn from_trace(trace: &RunTrace, start: f64) -> Result<TorqueComparison, String> {
+        let mut c = TorqueComparison::default();
+        for ((t, m), s) in trace
+            .time
+            .iter()
+            .zip(&trace.rf_model_torque)
+            .zip(&trace.rf_sim_torque)
+        {
+            if let (true, Some(m), Some(s)) = (*t >= start, m, s) {
+                c.time.push(*t);
+                c.model.push(*m);
+                c.sim.push(*s);
+            }
+        }
+        c.samples = c.time.len();
+        if c.samples < 2 {
+            return Err(format!(
+                "torque walk: {} ticks with model and simulated torques after t = {start} s \
+                 (does the controller compute model torques?)",
+                c.samples
+            ));
+        }
+        let n = c.samples as f64;
+        for j in 0..3 {
+            let m: Vec<f64> = c.model.iter().map(|v| v[j]).collect();
+            let s: Vec<f64> = c.sim.iter().map(|v| v[j]).collect();
+            let err: f64 = m.iter().zip(&s).map(|(a, b)| (a - b).powi(2)).sum();
+            c.rms_error[j] = (err / n).sqrt();
+            c.sim_rms[j] = (s.iter().map(|v| v * v).sum::<f64>() / n).sqrt();
+            c.correlation[j] = correlation(&m, &s);
+        }
+        Ok(c)
+    }
+}
+
+/// Pearson's correlation coefficient of two equally long series (0 if either is constant).
+fn correlation(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len() as f64;
+    let (ma, mb) = (a.iter().sum::<f64>() / n, b.iter().sum::<f64>() / n);
+    let (mut sab, mut saa, mut sbb) = (0.0, 0.0, 0.0);
+    for (x, y) in a.iter().zip(b) {
+        sab += (x - ma) * (y - mb);
+        saa += (x - ma).powi(2);
+        sbb += (y - mb).powi(2);
+    }
+    if saa > 0.0 && sbb > 0.0 {
+        sab / (saa * sbb).sqrt()
+    } else {
+        0.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rms_error_and_correlation_of_known_series() {
+        let n = 100;
+        let mut trace = RunTrace::default();
+        for k in 0..n {
+            let t = k as f64 * 0.02;
+            let s = (t * 3.0).sin();
+            trace.time.push(t);
+            // Model = sim + 0.1 on every joint; the first sample is before the start.
+            trace.rf_sim_torque.push(Some([s, 2.0 * s, -s]));
+            trace.rf_model_torque.push(Some([s + 0.1, 2.0 * s + 0.1, -s + 0.1]));
+        }
+        trace.rf_model_torque[5] = None;
+        let c = TorqueComparison::from_trace(&trace, 0.01).unwrap();
+        assert_eq!(c.samples, n - 2);
+        for j in 0..3 {
+            assert!((c.rms_error[j] - 0.1).abs() < 1e-12);
+            assert!((c.correlation[j] - 1.0).abs() < 1e-12);
+        }
+        assert!(c.sim_rms[1] > 1.9 * c.sim_rms[0]);
+    }
+
+    #[test]
+    fn no_model_torques_is_an_error() {
+        let mut trace = RunTrace::default();
+        trace.time = vec![1.0, 2.0, 3.0];
+        trace.rf_sim_torque = vec![Some([0.0; 3]); 3];
+        trace.rf_model_torque = vec![None; 3];
+        let e = TorqueComparison::from_trace(&trace, 0.0).unwrap_err();
+        assert!(e.contains("model torques"), "{e}");
+    }
+}

@@ -1,0 +1,81 @@
+//! The time series of one run that the figures and the tilt RMS need.
+
+use crate::runtime::TickView;
+use hexapod_core::{LegId, Vector3};
+
+/// Per-tick series of one run (ticks with ground truth only).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct RunTrace {
+    /// Run time at the end of the tick (s).
+    pub time: Vec<f64>,
+    /// True body x (m, world).
+    pub body_x: Vec<f64>,
+    /// True body roll (rad).
+    pub roll: Vec<f64>,
+    /// True body pitch (rad).
+    pub pitch: Vec<f64>,
+    /// True tilt of the body z axis from vertical (rad).
+    pub tilt: Vec<f64>,
+    /// Measured femur angle φ of each leg (rad), leg order LF..RR.
+    pub femur: Vec<[f64; 6]>,
+    /// The dynamic model's (53) torques of the right-front leg's coxa, femur, tibia (N·m)
+    /// for the state measured at the start of the tick, if the controller computed them.
+    pub rf_model_torque: Vec<Option<[f64; 3]>>,
+    /// The simulated servo torques of the same joints at the same instant (N·m, platform
+    /// truth), if known.
+    pub rf_sim_torque: Vec<Option<[f64; 3]>>,
+}
+
+impl RunTrace {
+    /// RMS of the tilt over the run (rad); 0 for an empty trace.
+    pub fn tilt_rms(&self) -> f64 {
+        if self.tilt.is_empty() {
+            return 0.0;
+        }
+        (self.tilt.iter().map(|t| t * t).sum::<f64>() / self.tilt.len() as f64).sqrt()
+    }
+}
+
+/// Builds a [`RunTrace`] from the run loop's tick views.
+#[derive(Debug, Default)]
+pub struct TraceRecorder {
+    trace: RunTrace,
+    /// The simulated RF torques after the previous tick: the state the next tick measures.
+    last_torque: Option<[f64; 3]>,
+}
+
+fn rf(v: &[f64; 18]) -> [f64; 3] {
+    let i = 3 * LegId::RF.index();
+    [v[i], v[i + 1], v[i + 2]]
+}
+
+impl TraceRecorder {
+    /// Appends one tick.
+    pub fn push(&mut self, v: &TickView<'_>) {
+        let Some(t) = v.truth else { return };
+        let tr = &mut self.trace;
+        let (roll, pitch, _) = t.body.rotation.euler_angles();
+        let up = t.body.rotation * Vector3::z();
+        tr.time.push(v.time);
+        tr.body_x.push(t.body.translation.vector.x);
+        tr.roll.push(roll);
+        tr.pitch.push(pitch);
+        tr.tilt.push(up.z.clamp(-1.0, 1.0).acos());
+        tr.femur
+            .push(std::array::from_fn(|leg| v.feedback.position[3 * leg + 1]));
+        tr.rf_model_torque.push(model_torque_rf(v));
+        tr.rf_sim_torque.push(self.last_torque);
+        self.last_torque = Some(rf(&t.motor_torque));
+    }
+
+    /// The trace.
+    pub fn finish(self) -> RunTrace {
+        self.trace
+    }
+}
+
+/// The model's RF torques of the tick.
+fn model_torque_rf(v: &TickView<'_>) -> Option<[f64; 3]> {
+    let _ = v;
+    None
+}
