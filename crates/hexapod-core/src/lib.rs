@@ -39,6 +39,7 @@ pub mod model;
 pub mod platform;
 pub mod terrain;
 pub mod terrain_fit;
+pub mod touchdown;
 
 pub use command::{BodyPose, Command, CommandLimits, Twist};
 pub use controller::{Controller, ControllerConfig, ControllerData, ControllerError, TickInput};

@@ -58,6 +58,7 @@ impl Run {
         let controller = Controller::new(ControllerConfig {
             limits,
             start: [0.03, -0.02],
+            touchdown: None,
         })
         .unwrap();
         let data = controller

@@ -1,11 +1,14 @@
 //! The controller's per-tick data: all state between ticks, preallocated.
 
 use crate::command::{BodyPose, CommandState, Saturation, Twist};
+use crate::dynamics::{ConstrainedTorques, DynamicsData};
 use crate::gait::{GaitEngine, GaitMode, LegPhase};
 use crate::kinematics::IkError;
 use crate::leg::{JointAngles, LegId, PerLeg};
 use crate::locomotion::Locomotion;
 use crate::platform::JointTargets;
+use crate::touchdown::{LegTouchdown, TouchdownCounts};
+use nalgebra::Vector6;
 
 /// Everything that changes from tick to tick (the *Data* of the Model/Data split). Built by
 /// [`super::Controller::init`].
@@ -18,6 +21,18 @@ pub struct ControllerData {
     pub(super) joints: PerLeg<JointAngles>,
     pub(super) ik_errors: PerLeg<Option<IkError>>,
     pub(super) targets: JointTargets,
+    /// The dynamic model's workspace for the estimated state (Algorithm 1, line 1).
+    pub(super) dynamics: DynamicsData,
+    /// (53) for the believed stance set, if the last tick's feedback allowed it.
+    pub(super) model_torques: Option<ConstrainedTorques>,
+    /// X_b of the previous tick, for the body rate.
+    pub(super) body_prev: Vector6<f64>,
+    /// The closed loop's per-leg state (stays at its default with the stock controller).
+    pub(super) touchdown: PerLeg<LegTouchdown>,
+    /// The closed loop's event counts.
+    pub(super) counts: TouchdownCounts,
+    /// True if the last tick's gait waited for a searching leg.
+    pub(super) waiting: bool,
 }
 
 impl ControllerData {
@@ -81,6 +96,34 @@ impl ControllerData {
     /// True if any leg's IK failed in the last tick.
     pub fn any_ik_error(&self) -> bool {
         self.ik_errors.0.iter().any(Option::is_some)
+    }
+
+    /// The dynamic model's torques (53) at the last tick's estimated state (measured joints,
+    /// the controller's body pose) for the stance set the controller believes in (stance legs
+    /// and legs the closed loop holds on the ground): τ (N·m, leg-major) and the
+    /// minimum-norm contact forces (N, world). Computed with the stock controller too;
+    /// `None` when the feedback had an invalid joint or the stance set is degenerate (fewer
+    /// than three legs, collinear feet).
+    pub fn model_torques(&self) -> Option<&ConstrainedTorques> {
+        self.model_torques.as_ref()
+    }
+
+    /// The closed loop's state of `leg` (Algorithm 1): contact state and last evidence.
+    /// Always [`crate::touchdown::FootContact::Stance`]/`Swing`-free defaults with the stock
+    /// controller.
+    pub fn touchdown(&self, leg: LegId) -> &LegTouchdown {
+        &self.touchdown[leg]
+    }
+
+    /// The closed loop's event counts since the start.
+    pub fn touchdown_counts(&self) -> &TouchdownCounts {
+        &self.counts
+    }
+
+    /// True if in the last tick the gait waited for a leg lowering below its planned
+    /// touchdown (Algorithm 1, line 14).
+    pub fn waiting(&self) -> bool {
+        self.waiting
     }
 
     /// The joint targets of the last tick.

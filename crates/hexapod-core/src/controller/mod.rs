@@ -11,19 +11,23 @@
 //! last valid joint targets and reports the error in [`ControllerData::ik_error`]; the tick
 //! still succeeds.
 
+mod closed_loop;
 mod data;
 
 pub use data::ControllerData;
 
+use crate::command::Twist;
 use crate::command::{Command, CommandError, CommandLimits, CommandState};
-use crate::gait::GaitEngine;
+use crate::dynamics::{DynamicsData, DynamicsModel};
+use crate::gait::{GaitEngine, LegEvents};
 use crate::kinematics::IkError;
 use crate::leg::LegId;
 use crate::locomotion::{ChainInput, Locomotion, gait_increment};
 use crate::model::HexapodModel;
 use crate::platform::{Feedback, JointTargets};
 use crate::terrain::Terrain;
-use nalgebra::Isometry3;
+use crate::touchdown::{TouchdownConfig, TouchdownConfigError};
+use nalgebra::{Isometry3, Vector6};
 
 /// Why a tick (or the initialisation) was refused. A refused tick leaves the data unchanged.
 #[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
@@ -54,6 +58,9 @@ pub enum ControllerError {
     /// A foot of the initial stance is not reachable.
     #[error("initial stance: {0}")]
     InitialStance(IkError),
+    /// A closed-loop setting is out of range.
+    #[error(transparent)]
+    Touchdown(#[from] TouchdownConfigError),
 }
 
 /// Immutable controller settings.
@@ -64,13 +71,18 @@ pub struct ControllerConfig {
     /// Starting position SP_x, SP_y in the world (m), eq (1); SP_z is the stance body
     /// height (terrain elevation is Q_ter's business).
     pub start: [f64; 2],
+    /// The closed loop of §IV (Algorithm 1): `Some` senses touchdown from the servos' load;
+    /// `None` is the stock open-loop (NUKE-like) controller, whose feet land where planned.
+    pub touchdown: Option<TouchdownConfig>,
 }
 
 impl Default for ControllerConfig {
+    /// Default limits, start at the origin, stock (open-loop) touchdown.
     fn default() -> Self {
         ControllerConfig {
             limits: CommandLimits::default(),
             start: [0.0, 0.0],
+            touchdown: None,
         }
     }
 }
@@ -80,9 +92,9 @@ impl Default for ControllerConfig {
 pub struct TickInput<'a, T: Terrain + ?Sized> {
     /// The operator command.
     pub command: &'a Command,
-    /// The platform's measurement at the start of the tick. The kinematic controller does
-    /// not read it yet; the closed loop of Algorithm 1 will (load and position in the
-    /// lowering part of swing).
+    /// The platform's measurement at the start of the tick: joint positions and rates build
+    /// the dynamic model's state (both controllers, for [`ControllerData::model_torques`]);
+    /// the closed loop compares the load with the model (Algorithm 1).
     pub feedback: &'a Feedback,
     /// Q_ter,i of eq (8): the terrain-compensation transform (identity on flat ground).
     pub q_ter: &'a Isometry3<f64>,
@@ -102,9 +114,13 @@ impl Controller {
     /// A controller with `config`.
     ///
     /// # Errors
-    /// [`ControllerError::Command`] for a bad limit, [`ControllerError::StartPosition`].
+    /// [`ControllerError::Command`] for a bad limit, [`ControllerError::StartPosition`],
+    /// [`ControllerError::Touchdown`] for a bad closed-loop setting.
     pub fn new(config: ControllerConfig) -> Result<Controller, ControllerError> {
         config.limits.validate()?;
+        if let Some(t) = &config.touchdown {
+            t.validate()?;
+        }
         let [x, y] = config.start;
         if !(x.is_finite() && y.is_finite()) {
             return Err(ControllerError::StartPosition { x, y });
@@ -142,7 +158,16 @@ impl Controller {
             position: joints.to_array(),
             ..JointTargets::default()
         };
+        let t_gb = chain.t_gb();
+        let (rx, ry, rz) = t_gb.rotation.euler_angles();
+        let p = t_gb.translation.vector;
         Ok(ControllerData {
+            dynamics: DynamicsData::new(&DynamicsModel::new(model)),
+            model_torques: None,
+            body_prev: Vector6::new(p.x, p.y, p.z, rx, ry, rz),
+            touchdown: Default::default(),
+            counts: Default::default(),
+            waiting: false,
             time: 0.0,
             command: CommandState {
                 lift_height: command.lift_height,
@@ -192,14 +217,27 @@ impl Controller {
         data.command
             .update(input.command, &self.config.limits, push_time, dt)?;
         let twist = data.command.twist;
-        let events = data.gait.advance(
-            dt,
-            !twist.is_zero(),
-            &input.command.gait,
-            data.command.lift_height,
-        );
+        closed_loop::estimate(model, data, input.feedback, dt);
+        data.waiting = match &self.config.touchdown {
+            Some(config) => closed_loop::sense(config, model, data, input.feedback, dt),
+            None => false,
+        };
+        // While a leg searches for the ground below its planned touchdown, the gait and the
+        // body wait (Algorithm 1: legs "reach ground and stop right on before moving to the
+        // push phase").
+        let (events, increment) = if data.waiting {
+            (LegEvents::default(), gait_increment(&Twist::default(), dt))
+        } else {
+            let events = data.gait.advance(
+                dt,
+                !twist.is_zero(),
+                &input.command.gait,
+                data.command.lift_height,
+            );
+            (events, gait_increment(&twist, dt))
+        };
         data.chain.step(&ChainInput {
-            increment: gait_increment(&twist, dt),
+            increment,
             twist,
             q_ter: input.q_ter,
             pose: &data.command.pose,

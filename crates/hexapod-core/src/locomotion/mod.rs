@@ -9,4 +9,4 @@ mod planar;
 mod state;
 
 pub use planar::{PlanarDisplacement, gait_increment, swing_displacement};
-pub use state::{ChainInput, Locomotion};
+pub use state::{ChainInput, FootMode, Locomotion};

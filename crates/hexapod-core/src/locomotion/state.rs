@@ -30,6 +30,21 @@ pub struct ChainInput<'a, T: Terrain + ?Sized> {
     pub terrain: &'a T,
 }
 
+/// How the chain places a swinging foot: as planned by (16)-(17), or as the closed loop of
+/// Algorithm 1 overrides it.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum FootMode {
+    /// The swing trajectory of (16)-(17).
+    #[default]
+    Planned,
+    /// Stopped at this world point (m), where contact was sensed (Algorithm 1, lines 9-11):
+    /// the foot stays there, as a pushing foot does, until the gait lands it.
+    Held(Point3<f64>),
+    /// At the planned touchdown point lowered by this much (m, ≥ 0) along world −z
+    /// (Algorithm 1, line 14).
+    Lowered(f64),
+}
+
 /// T_tr, T_gb and the endpoints of the six legs (part of the controller's per-tick `Data`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Locomotion {
@@ -42,6 +57,8 @@ pub struct Locomotion {
     push_time: PerLeg<f64>,
     /// The model's neutral endpoints x_neu, y_neu, z_neu of eq (16) (body frame, m), cached.
     neutral: PerLeg<Vector3<f64>>,
+    /// Closed-loop overrides of the swing trajectory; reset at lift-off and touchdown.
+    modes: PerLeg<FootMode>,
 }
 
 impl Locomotion {
@@ -70,6 +87,7 @@ impl Locomotion {
             lift_off: PerLeg::from_fn(|leg| t_gb * Point3::from(feet[leg])),
             push_time: PerLeg([0.0; 6]),
             neutral: model.neutral_feet(),
+            modes: PerLeg([FootMode::Planned; 6]),
         }
     }
 
@@ -99,8 +117,31 @@ impl Locomotion {
         self.feet[leg] = foot;
     }
 
+    /// How the swing of `leg` is placed.
+    pub fn foot_mode(&self, leg: LegId) -> FootMode {
+        self.modes[leg]
+    }
+
+    /// Overrides the swing of `leg` from the next [`Locomotion::step`] on, until the leg
+    /// lifts off or lands (closed loop, Algorithm 1). A stance leg ignores it.
+    pub fn set_foot_mode(&mut self, leg: LegId, mode: FootMode) {
+        self.modes[leg] = mode;
+    }
+
+    /// The world point where the planned swing of `leg` ends (m): the touchdown target of
+    /// (16) on the terrain (17) with z_gait = 0, for the twist of `input` with no swing time
+    /// left.
+    pub fn planned_touchdown<T: Terrain + ?Sized>(
+        &self,
+        leg: LegId,
+        input: &ChainInput<'_, T>,
+    ) -> Point3<f64> {
+        self.swing_point(leg, input, 1.0, 0.0, 0.0)
+    }
+
     /// One tick of the chain: T_tr (9)-(12), T_gb (8), Q_body (14); pushing legs by (15),
-    /// swinging legs by (16)-(17), then (18).
+    /// swinging legs by (16)-(17), then (18). A swinging leg in a [`FootMode`] other than
+    /// `Planned` is placed as that mode says.
     pub fn step<T: Terrain + ?Sized>(&mut self, input: &ChainInput<'_, T>) {
         let t_gb_prev = self.t_gb;
         self.t_tr = chain::accumulate_gait(&self.t_tr, &chain::gait_step(&input.increment));
@@ -111,6 +152,23 @@ impl Locomotion {
             if input.events.lift_off[leg] {
                 self.lift_off[leg] = t_gb_prev * Point3::from(self.feet[leg]);
                 self.push_time[leg] = input.gait.push_time(leg);
+                self.modes[leg] = FootMode::Planned;
+            }
+            let landing = input.events.touchdown[leg].is_some();
+            let swinging = input.legs[leg].is_swing();
+            let overridden = match self.modes[leg] {
+                FootMode::Held(p) if swinging || landing => Some(p),
+                FootMode::Lowered(depth) if swinging || landing => {
+                    Some(self.planned_touchdown(leg, input) - Vector3::z() * depth)
+                }
+                _ => None,
+            };
+            if landing || !swinging {
+                self.modes[leg] = FootMode::Planned;
+            }
+            if let Some(p) = overridden {
+                self.feet[leg] = chain::world_to_body(&self.t_gb, &p);
+                continue;
             }
             self.feet[leg] = match (input.legs[leg], input.events.touchdown[leg]) {
                 (LegPhase::Stance, Some(since)) => {

@@ -1,0 +1,189 @@
+//! Algorithm 1 inside the controller tick: the model-torque estimate from the feedback and
+//! the per-leg touchdown logic of [`crate::touchdown`].
+
+use super::ControllerData;
+use crate::dynamics::{DynamicsModel, State};
+use crate::gait::LegPhase;
+use crate::leg::{LegId, PerLeg};
+use crate::locomotion::FootMode;
+use crate::math;
+use crate::model::HexapodModel;
+use crate::platform::Feedback;
+use crate::touchdown::{FootContact, TouchdownConfig, correspondence};
+use nalgebra::{Point3, Vector3, Vector6};
+
+/// X_b = [x, y, z, rot_x, rot_y, rot_z] of the controller's body pose T_gb (m, rad), with
+/// R = Rz(rot_z)·Ry(rot_y)·Rx(rot_x) as in (8).
+fn body_coordinates(data: &ControllerData) -> Vector6<f64> {
+    let t = data.chain.t_gb();
+    let (rx, ry, rz) = t.rotation.euler_angles();
+    let p = t.translation.vector;
+    Vector6::new(p.x, p.y, p.z, rx, ry, rz)
+}
+
+/// The legs the controller believes carry the body: stance legs and legs held on the
+/// ground by the closed loop (ip of (49)-(50)).
+fn stance_flags(data: &ControllerData) -> PerLeg<bool> {
+    PerLeg::from_fn(|leg| {
+        !data.gait.leg(leg).is_swing() || data.touchdown[leg].contact == FootContact::Held
+    })
+}
+
+/// True if all three joints of `leg` were read in this tick.
+fn leg_valid(feedback: &Feedback, leg: LegId) -> bool {
+    let i = 3 * leg.index();
+    feedback.valid[i..i + 3].iter().all(|&v| v)
+}
+
+/// Algorithm 1, line 1: τ_a, τ_b of (56)-(57) for the estimated state, and the model
+/// torques (53) for the believed stance set, stored in `data`. With any joint reading
+/// invalid the estimate is skipped (`model_torques` becomes `None`).
+pub(super) fn estimate(
+    model: &HexapodModel,
+    data: &mut ControllerData,
+    feedback: &Feedback,
+    dt: f64,
+) {
+    let body = body_coordinates(data);
+    let mut rate = (body - data.body_prev) / dt;
+    for k in 3..6 {
+        rate[k] = math::wrap_angle(body[k] - data.body_prev[k]) / dt;
+    }
+    data.body_prev = body;
+    if !feedback.valid.iter().all(|&v| v) {
+        data.model_torques = None;
+        return;
+    }
+    let mut state = State::default();
+    state.body.q = body;
+    state.body.qd = rate;
+    state.joints.q = feedback.position.into();
+    state.joints.qd = feedback.velocity.into();
+    let dynamics = DynamicsModel::new(model);
+    data.model_torques = match data.dynamics.update(&dynamics, &state) {
+        Ok(()) => data.dynamics.torques(&stance_flags(data)).ok(),
+        Err(_) => None,
+    };
+}
+
+/// Algorithm 1, lines 3-18, for every swinging leg, before the gait advances. Returns true
+/// if a leg is searching for the ground below its planned touchdown: the gait must then
+/// wait (not advance) in this tick.
+pub(super) fn sense(
+    config: &TouchdownConfig,
+    model: &HexapodModel,
+    data: &mut ControllerData,
+    feedback: &Feedback,
+    dt: f64,
+) -> bool {
+    let ip = stance_flags(data);
+    let have_model = data.model_torques.is_some();
+    let mut waiting = false;
+    for leg in LegId::ALL {
+        let swing = match data.gait.leg(leg) {
+            LegPhase::Stance => {
+                data.touchdown[leg] = Default::default();
+                continue;
+            }
+            LegPhase::Swing(s) => s,
+        };
+        let state = &mut data.touchdown[leg];
+        if state.contact == FootContact::Held {
+            continue;
+        }
+        if !have_model || !leg_valid(feedback, leg) || swing.progress() < config.start_progress {
+            state.contact = FootContact::Swing;
+            state.evidence = Default::default();
+            continue;
+        }
+        let i = 3 * leg.index();
+        let contact_torques = match data.dynamics.touchdown(&ip, leg) {
+            Ok(t) => t.tau.fixed_rows::<3>(i).into_owned(),
+            Err(_) => {
+                state.contact = FootContact::Swing;
+                continue;
+            }
+        };
+        let swing_torques = data.dynamics.tau_a().fixed_rows::<3>(i).into_owned();
+        let sensed = Vector3::from_column_slice(&feedback.load[i..i + 3]);
+        state.evidence = correspondence(&sensed, &swing_torques, &contact_torques, config);
+        if state.trigger.update(&state.evidence, config) {
+            match state.contact {
+                FootContact::Searching { depth } if depth > 0.0 => data.counts.late += 1,
+                FootContact::Searching { .. } => data.counts.on_time += 1,
+                _ => data.counts.early += 1,
+            }
+            hold(model, data, feedback, leg);
+            continue;
+        }
+        // Not in contact (yet). Searching below the planned touchdown, or about to reach it?
+        let depth = match state.contact {
+            FootContact::Searching { depth } => depth,
+            _ if swing.remaining() <= dt + 1e-9 => {
+                state.contact = FootContact::Searching { depth: 0.0 };
+                state.dwell = 0.0;
+                data.chain.set_foot_mode(leg, FootMode::Lowered(0.0));
+                waiting = true;
+                continue;
+            }
+            _ => {
+                state.contact = FootContact::Lowering;
+                continue;
+            }
+        };
+        state.dwell += dt;
+        let stopped = leg_stopped(config, data, feedback, leg);
+        let state = &mut data.touchdown[leg];
+        if !stopped && state.dwell < config.step_timeout {
+            waiting = true;
+            continue;
+        }
+        if !stopped {
+            data.counts.stalled += 1;
+            hold(model, data, feedback, leg);
+            continue;
+        }
+        let next = depth + config.step;
+        if next > config.max_depth + 1e-12 {
+            data.counts.not_found += 1;
+            hold(model, data, feedback, leg);
+            continue;
+        }
+        state.contact = FootContact::Searching { depth: next };
+        state.dwell = 0.0;
+        data.counts.steps += 1;
+        data.chain.set_foot_mode(leg, FootMode::Lowered(next));
+        waiting = true;
+    }
+    waiting
+}
+
+/// Algorithm 1, lines 9-11: stop `leg` where it is: its endpoint becomes FK (38)-(40) of the
+/// measured angles, placed in the world by the body pose the measurement belongs to.
+fn hold(model: &HexapodModel, data: &mut ControllerData, feedback: &Feedback, leg: LegId) {
+    let i = 3 * leg.index();
+    let q = crate::leg::JointAngles::new(
+        feedback.position[i],
+        feedback.position[i + 1],
+        feedback.position[i + 2],
+    );
+    let foot = model.leg_fk(leg, &q);
+    let world: Point3<f64> = data.chain.t_gb() * Point3::from(foot);
+    data.chain.set_foot_mode(leg, FootMode::Held(world));
+    data.touchdown[leg].contact = FootContact::Held;
+}
+
+/// Algorithm 1, line 13 (`is_motors_stop`): all three joints of `leg` slower than
+/// `stop_speed` and within `stop_error` of their last targets.
+fn leg_stopped(
+    config: &TouchdownConfig,
+    data: &ControllerData,
+    feedback: &Feedback,
+    leg: LegId,
+) -> bool {
+    let i = 3 * leg.index();
+    (i..i + 3).all(|k| {
+        feedback.velocity[k].abs() < config.stop_speed
+            && (feedback.position[k] - data.targets.position[k]).abs() < config.stop_error
+    })
+}

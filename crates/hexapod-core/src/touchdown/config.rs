@@ -1,0 +1,179 @@
+//! The settings of the touchdown detector and of the extended lowering of Algorithm 1.
+
+/// Settings of the closed loop of paper §IV (Algorithm 1). `ControllerConfig::touchdown =
+/// Some(..)` switches it on; `None` is the stock open-loop (NUKE-like) controller.
+///
+/// The defaults are for the PhantomX on AX-12A servos (Present Load: 10 bits of the 1.5 N·m
+/// stall torque, ROBOTIS calls it "inferred, not measured": dynamixel-ax12a.md §(b) and the
+/// unit table) at a 50 Hz control rate; the module documentation of [`super`] explains how
+/// each one enters the test and how to tune it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
+pub struct TouchdownConfig {
+    /// Standard deviation of the sensed-load noise per joint (N·m): reading noise and the
+    /// servo's load estimation error. Default 0.03 N·m (≈ 20 Present Load units).
+    pub load_noise: f64,
+    /// Relative error of the model torques (fraction of |τ|): unmodelled friction, gear
+    /// backlash, link inertia errors. Default 0.15.
+    pub model_error: f64,
+    /// Log-likelihood ratio (contact vs. swing) above which a tick counts as evidence of
+    /// contact (dimensionless). Default 4.0 (the contact hypothesis e² ≈ 7.4 times as likely).
+    pub enter: f64,
+    /// Hysteresis: the evidence count is reset only when the ratio falls below this
+    /// (dimensionless, ≤ `enter`). Default 0.0 (both hypotheses equally likely).
+    pub exit: f64,
+    /// Ticks of evidence needed to declare contact (≥ 1). Default 2.
+    pub confirm_ticks: u32,
+    /// Swing progress τ ∈ [0.5, 1] from which the test runs: the lowering part of the swing
+    /// (§IV: "both situations happen in the leg-lowering part of the swing phase only").
+    /// Default 0.5.
+    pub start_progress: f64,
+    /// How far a foot that reached its planned touchdown without contact is lowered at a
+    /// time (m): paper footnote 4, 1 cm. Default 0.010.
+    pub step: f64,
+    /// How far below its planned touchdown a foot may be lowered in all (m); a foot that
+    /// finds no ground there lands anyway and is reported as not found. Default 0.05.
+    pub max_depth: f64,
+    /// Joint speed below which a lowering leg counts as stopped (rad/s), Algorithm 1 line 13
+    /// `is_motors_stop`. Default 0.3 rad/s.
+    pub stop_speed: f64,
+    /// Joint position error (measured − commanded) below which a lowering leg has reached
+    /// its target (rad). Default 0.05 rad (about 17 AX-12A ticks).
+    pub stop_error: f64,
+    /// Longest wait at one search depth (s): a leg that has neither stopped nor sensed
+    /// contact by then is stalled against something and is taken as in contact. Default
+    /// 0.5 s.
+    pub step_timeout: f64,
+}
+
+impl Default for TouchdownConfig {
+    fn default() -> Self {
+        TouchdownConfig {
+            load_noise: 0.03,
+            model_error: 0.15,
+            enter: 4.0,
+            exit: 0.0,
+            confirm_ticks: 2,
+            start_progress: 0.5,
+            step: 0.010,
+            max_depth: 0.05,
+            stop_speed: 0.3,
+            stop_error: 0.05,
+            step_timeout: 0.5,
+        }
+    }
+}
+
+/// A [`TouchdownConfig`] field out of its range.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+#[error("touchdown.{field} = {value} must be {expected}")]
+pub struct TouchdownConfigError {
+    /// The field's name.
+    pub field: &'static str,
+    /// The value given.
+    pub value: f64,
+    /// The accepted range, in words.
+    pub expected: &'static str,
+}
+
+impl TouchdownConfig {
+    /// Checks every field.
+    ///
+    /// # Errors
+    /// [`TouchdownConfigError`] naming the first bad field.
+    pub fn validate(&self) -> Result<(), TouchdownConfigError> {
+        let check = |field, value: f64, ok: bool, expected| {
+            if ok && value.is_finite() {
+                Ok(())
+            } else {
+                Err(TouchdownConfigError {
+                    field,
+                    value,
+                    expected,
+                })
+            }
+        };
+        check(
+            "load_noise",
+            self.load_noise,
+            self.load_noise > 0.0,
+            "> 0 N·m",
+        )?;
+        check(
+            "model_error",
+            self.model_error,
+            self.model_error >= 0.0,
+            "≥ 0",
+        )?;
+        check("enter", self.enter, true, "finite")?;
+        check("exit", self.exit, self.exit <= self.enter, "≤ enter")?;
+        let ticks = f64::from(self.confirm_ticks);
+        check("confirm_ticks", ticks, self.confirm_ticks >= 1, "≥ 1")?;
+        let p = self.start_progress;
+        check("start_progress", p, (0.5..=1.0).contains(&p), "in [0.5, 1]")?;
+        check("step", self.step, self.step > 0.0, "> 0 m")?;
+        check("max_depth", self.max_depth, self.max_depth >= 0.0, "≥ 0 m")?;
+        check(
+            "stop_speed",
+            self.stop_speed,
+            self.stop_speed > 0.0,
+            "> 0 rad/s",
+        )?;
+        check(
+            "stop_error",
+            self.stop_error,
+            self.stop_error > 0.0,
+            "> 0 rad",
+        )?;
+        check(
+            "step_timeout",
+            self.step_timeout,
+            self.step_timeout > 0.0,
+            "> 0 s",
+        )?;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_valid_and_each_bad_field_is_named() {
+        assert_eq!(TouchdownConfig::default().validate(), Ok(()));
+        let bad = [
+            TouchdownConfig {
+                load_noise: 0.0,
+                ..Default::default()
+            },
+            TouchdownConfig {
+                exit: 5.0,
+                ..Default::default()
+            },
+            TouchdownConfig {
+                confirm_ticks: 0,
+                ..Default::default()
+            },
+            TouchdownConfig {
+                start_progress: 0.2,
+                ..Default::default()
+            },
+            TouchdownConfig {
+                step: f64::NAN,
+                ..Default::default()
+            },
+        ];
+        let fields: [&str; 5] = [
+            "load_noise",
+            "exit",
+            "confirm_ticks",
+            "start_progress",
+            "step",
+        ];
+        for (c, f) in bad.iter().zip(fields) {
+            assert_eq!(c.validate().unwrap_err().field, f);
+        }
+    }
+}

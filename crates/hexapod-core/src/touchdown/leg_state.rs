@@ -1,0 +1,59 @@
+//! What the closed loop knows about each foot, tick by tick (part of the controller's data).
+
+use super::{ContactTrigger, Evidence};
+
+/// The closed loop's view of one leg.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum FootContact {
+    /// Foot down and pushing (or standing): the gait engine's stance.
+    #[default]
+    Stance,
+    /// Swinging, before the tested part of the swing (or the leg's feedback is invalid:
+    /// it then lands open loop, where planned).
+    Swing,
+    /// In the lowering part of the swing, testing every tick for contact (Algorithm 1,
+    /// lines 5-8).
+    Lowering,
+    /// Contact sensed before the swing ended: the leg is stopped and its endpoint re-read
+    /// by FK from the measured angles (lines 9-12); it waits there, fixed in the world,
+    /// for the push.
+    Held,
+    /// The planned touchdown was reached without contact: the leg is being lowered in
+    /// steps (line 14) and the gait waits. `depth` is how far below the planned touchdown
+    /// the endpoint now is (m).
+    Searching {
+        /// Lowering below the planned touchdown (m).
+        depth: f64,
+    },
+}
+
+/// One leg's state in the closed loop.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LegTouchdown {
+    /// Where the leg is in Algorithm 1.
+    pub contact: FootContact,
+    /// The last tick's evidence (zero when the leg is not tested).
+    pub evidence: Evidence,
+    /// The evidence accumulator.
+    pub(crate) trigger: ContactTrigger,
+    /// Time spent at the current search depth (s).
+    pub(crate) dwell: f64,
+}
+
+/// Event counts of the closed loop since the controller started.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct TouchdownCounts {
+    /// Contacts sensed before the planned touchdown (the overstepping case of §IV).
+    pub early: u32,
+    /// Contacts sensed while lowering below the planned touchdown (the hanging case).
+    pub late: u32,
+    /// Contacts sensed at the planned touchdown, without lowering.
+    pub on_time: u32,
+    /// Lowering steps taken (Algorithm 1, line 14).
+    pub steps: u32,
+    /// Searches that reached `max_depth` without contact: the leg landed anyway.
+    pub not_found: u32,
+    /// Searches that stalled (the leg neither stopped nor sensed contact within the step
+    /// timeout) and were taken as contact.
+    pub stalled: u32,
+}
