@@ -3,7 +3,7 @@
 use super::CliError;
 use crate::recorder::{ObstacleMarker, Recorder};
 use crate::runtime::{self, TickView};
-use crate::scenario::{BuiltScenario, Scenario};
+use crate::scenario::{BuiltScenario, ControllerMode, Scenario};
 use clap::Args;
 use hexapod_core::{Isometry3, Terrain, UnitQuaternion, Vector3};
 use hexapod_sim::SimPlatform;
@@ -27,6 +27,10 @@ pub struct SimArgs {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+    /// The controller, overriding the scenario's `controller.mode`: `stock` or
+    /// `closed_loop`.
+    #[arg(long, value_name = "MODE")]
+    pub controller: Option<ControllerMode>,
 }
 
 /// Resolves a scenario argument: an existing path, or `scenarios/<name>.toml`.
@@ -106,7 +110,10 @@ pub fn simulate(
 /// An unreadable or invalid scenario, or a failing run.
 pub fn run(args: SimArgs) -> Result<(), CliError> {
     let path = scenario_path(&args.scenario);
-    let scenario = Scenario::load(&path).map_err(scenario_error)?;
+    let mut scenario = Scenario::load(&path).map_err(scenario_error)?;
+    if let Some(mode) = args.controller {
+        scenario.controller.mode = mode;
+    }
     let built = scenario.build().map_err(scenario_error)?;
     let out = args
         .out
@@ -148,6 +155,7 @@ pub fn run(args: SimArgs) -> Result<(), CliError> {
     let report = json!({
         "scenario": scenario.name,
         "seed": scenario.seed,
+        "controller": scenario.controller.mode.name(),
         "metrics": m,
         "log": log.display().to_string(),
         "plot": plot.display().to_string(),
@@ -158,8 +166,11 @@ pub fn run(args: SimArgs) -> Result<(), CliError> {
         println!("{report}");
     } else {
         println!(
-            "scenario {} ({}), seed {}",
-            scenario.name, scenario.description, scenario.seed
+            "scenario {} ({}), seed {}, {} controller",
+            scenario.name,
+            scenario.description,
+            scenario.seed,
+            scenario.controller.mode.name()
         );
         print!("{}", m.table());
         println!("log: {}\nplot: {}", log.display(), plot.display());

@@ -249,7 +249,7 @@ pub fn run_paper(config: &PaperConfig) -> Result<PaperResults, ExperimentError> 
                 config.walk.seed,
                 config.duration,
             )
-            .map(|(_, _, trace)| TorqueComparison::from_trace(&trace, config.walk.command.start)),
+            .and_then(|(_, _, trace)| TorqueComparison::from_trace(&trace, config.walk.command.start)),
         ),
     });
     let mut runs = Vec::with_capacity(jobs.len());
@@ -299,18 +299,16 @@ pub fn run_paper(config: &PaperConfig) -> Result<PaperResults, ExperimentError> 
         field: "walk",
         reason: "the torque walk did not run".to_owned(),
     })?;
-    let summaries = (0..config.experiments.len())
-        .flat_map(|e| {
-            let runs = &runs;
-            MODES.map(move |mode| {
-                let of: Vec<&RunRecord> = runs
-                    .iter()
-                    .filter(|r| r.experiment == e && r.mode == mode)
-                    .collect();
-                ExperimentSummary::of(e, mode, &of)
-            })
-        })
-        .collect();
+    let mut summaries = Vec::new();
+    for e in 0..config.experiments.len() {
+        for mode in MODES {
+            let of: Vec<&RunRecord> = runs
+                .iter()
+                .filter(|r| r.experiment == e && r.mode == mode)
+                .collect();
+            summaries.push(ExperimentSummary::of(e, mode, &of));
+        }
+    }
     Ok(PaperResults {
         experiments: config
             .experiments

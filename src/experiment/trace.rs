@@ -76,6 +76,7 @@ impl TraceRecorder {
 
 /// The model's RF torques of the tick.
 fn model_torque_rf(v: &TickView<'_>) -> Option<[f64; 3]> {
-    let _ = v;
-    None
+    let t = v.data.model_torques()?;
+    let i = 3 * LegId::RF.index();
+    Some([t.tau[i], t.tau[i + 1], t.tau[i + 2]])
 }

@@ -241,7 +241,7 @@ where
                     measured: feedback.position,
                     velocity: feedback.velocity,
                     sensed_torque: feedback.load,
-                    model_torque: None,
+                    model_torque: data.model_torques().map(|t| t.tau.into()),
                     phase,
                     swing,
                     lowering,

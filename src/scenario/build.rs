@@ -259,6 +259,7 @@ impl BuiltScenario {
     pub fn controller(&self) -> Result<Controller, ControllerError> {
         Controller::new(ControllerConfig {
             start: [self.sim.spawn.x, self.sim.spawn.y],
+            touchdown: self.scenario.controller.touchdown_config(),
             ..ControllerConfig::default()
         })
     }

@@ -5,8 +5,9 @@ use super::conditions::ConditionsSpec;
 use hexapod_core::gait::GaitKind;
 use hexapod_core::terrain::{FlatDesc, TerrainDesc};
 use hexapod_core::terrain_fit::FitMode;
+use hexapod_core::touchdown::TouchdownConfig;
 use hexapod_sim::{Obstacle, SimConfig};
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 
 /// A simulated run.
@@ -129,7 +130,7 @@ pub enum FitSolverSpec {
 }
 
 /// Which controller drives the legs.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum ControllerMode {
     /// The stock open-loop controller (NUKE-like): feet go to the planned endpoints.
@@ -186,6 +187,20 @@ pub struct ControllerSpec {
     /// Offset added to the believed terrain height (m): terrain mismodelling.
     #[serde(default)]
     pub terrain_offset: f64,
+    /// Settings of the closed loop (`[controller.touchdown]`, the fields of
+    /// [`TouchdownConfig`]); its defaults if absent. Used with `mode = "closed_loop"` only.
+    #[serde(default)]
+    pub touchdown: Option<TouchdownConfig>,
+}
+
+impl ControllerSpec {
+    /// The closed-loop settings the mode asks for: `None` for the stock controller.
+    pub fn touchdown_config(&self) -> Option<TouchdownConfig> {
+        match self.mode {
+            ControllerMode::Stock => None,
+            ControllerMode::ClosedLoop => Some(self.touchdown.unwrap_or_default()),
+        }
+    }
 }
 
 fn rate() -> f64 {
@@ -204,6 +219,7 @@ impl Default for ControllerSpec {
             solver: FitSolverSpec::default(),
             terrain: None,
             terrain_offset: 0.0,
+            touchdown: None,
         }
     }
 }
@@ -311,6 +327,11 @@ impl Scenario {
                 self.controller.control_rate,
                 "must divide sim.physics_rate",
             ));
+        }
+        if let Some(t) = &self.controller.touchdown {
+            t.validate().map_err(|e| {
+                self.invalid(&format!("controller.touchdown.{}", e.field), e.value, e.expected)
+            })?;
         }
         if let Some((field, value, reason)) = self.conditions.check() {
             return Err(self.invalid(&field, value, reason));
