@@ -45,7 +45,12 @@ fn controller_mode_and_touchdown_table_parse() {
     );
     let built = s.build().unwrap();
     assert_eq!(
-        built.controller().unwrap().config().touchdown.map(|t| t.step),
+        built
+            .controller()
+            .unwrap()
+            .config()
+            .touchdown
+            .map(|t| t.step),
         Some(0.005)
     );
     // Closed loop without a table: the defaults.
@@ -56,13 +61,19 @@ fn controller_mode_and_touchdown_table_parse() {
     );
     // The stock controller ignores a touchdown table (so --controller stock can override).
     let s = parse(&format!("{BASE}[controller.touchdown]\nstep = 0.005\n")).unwrap();
-    assert_eq!(s.build().unwrap().controller().unwrap().config().touchdown, None);
+    assert_eq!(
+        s.build().unwrap().controller().unwrap().config().touchdown,
+        None
+    );
 }
 
 #[test]
 fn bad_controller_and_condition_fields_are_named() {
     let e = parse(&format!("{BASE}[controller]\nmode = \"nuke\"\n")).unwrap_err();
-    assert!(e.to_string().contains("nuke") && e.to_string().contains("mode"), "{e}");
+    assert!(
+        e.to_string().contains("nuke") && e.to_string().contains("mode"),
+        "{e}"
+    );
     let e = parse(&format!("{BASE}[controller.touchdown]\nthreshold = 1.0\n")).unwrap_err();
     assert!(e.to_string().contains("threshold"), "{e}");
     let e = parse(&format!("{BASE}[conditions]\ndrift = 1.0\n")).unwrap_err();
@@ -112,7 +123,8 @@ fn conditions_move_the_believed_ramp_and_the_obstacles_exactly() {
     assert!((built.terrain.height(0.45, -0.3) - tan * 0.05).abs() < 1e-12);
     assert!((built.believed.height(0.45, -0.3) - (tan * 0.08 + r)).abs() < 1e-12);
     // The obstacle moved by the (degenerate) draw, in the physics and in the belief.
-    assert_eq!(built.scene.obstacles[0].center, [0.21, 0.08, 0.01]);
+    let c = built.scene.obstacles[0].center;
+    assert!((c[0] - 0.21).abs() < 1e-15 && (c[1] - 0.08).abs() < 1e-15 && c[2] == 0.01);
     assert!((built.believed.height(0.21, 0.08) - (0.02 + r)).abs() < 1e-12);
     assert!((built.believed.height(0.2, 0.1 + 0.03) - r).abs() < 1e-12);
     // Drift: from the walk start (1 s by default) at 4 mm/s forward, 2 mm/s right.
@@ -218,7 +230,11 @@ fn reduced_experiment_writes_finite_tables_and_plots_deterministically() {
     assert_eq!(files.figures.len(), 3);
     for f in &files.figures {
         let svg = std::fs::read_to_string(f).unwrap();
-        assert!(svg.starts_with("<svg") && svg.contains("<polyline"), "{}", f.display());
+        assert!(
+            svg.starts_with("<svg") && svg.contains("<polyline"),
+            "{}",
+            f.display()
+        );
         assert!(!svg.contains("NaN"), "{}", f.display());
     }
     // One thread, same numbers and the same report.
@@ -253,4 +269,36 @@ fn stock_controller_oversteps_onto_the_unmodelled_block() {
         "stock controller stepped onto the block without overstepping: {:?}",
         out.metrics
     );
+}
+
+fn hexapod(args: &[&str]) -> (bool, String, String) {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_hexapod"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn cli_rejects_zero_seeds_and_unknown_controllers() {
+    let (ok, out, _) = hexapod(&[
+        "experiment",
+        "paper",
+        "--seeds",
+        "0",
+        "--out",
+        "/nonexistent",
+    ]);
+    assert!(!ok);
+    assert!(
+        out.contains("invalid_input") && out.contains("--seeds"),
+        "{out}"
+    );
+    let (ok, _, err) = hexapod(&["sim", "flat_walk", "--controller", "nuke"]);
+    assert!(!ok);
+    assert!(err.contains("nuke") && err.contains("closed_loop"), "{err}");
 }

@@ -86,8 +86,8 @@ pub fn config(args: &PaperArgs) -> Result<PaperConfig, CliError> {
 pub fn run(cmd: ExperimentCommand) -> Result<(), CliError> {
     let ExperimentCommand::Paper(args) = cmd;
     let config = config(&args)?;
-    let results = experiment::run_paper(&config)
-        .map_err(|e| CliError::new("experiment", e.to_string()))?;
+    let results =
+        experiment::run_paper(&config).map_err(|e| CliError::new("experiment", e.to_string()))?;
     let files = experiment::report::write(&results, &config, &args.out)
         .map_err(|e| CliError::new("io", e))?;
     if args.json {

@@ -143,9 +143,7 @@ fn run_one(
     let built = s.build().map_err(|e| e.to_string())?;
     let platform =
         SimPlatform::new(&built.model, &built.sim, &built.scene).map_err(|e| e.to_string())?;
-    let parts = built
-        .run_parts(platform, None)
-        .map_err(|e| e.to_string())?;
+    let parts = built.run_parts(platform, None).map_err(|e| e.to_string())?;
     let stop = AtomicBool::new(false);
     let mut rec = TraceRecorder::default();
     let out = runtime::run(parts, &stop, |v| rec.push(v)).map_err(|e| e.to_string())?;
@@ -230,18 +228,18 @@ pub fn run_paper(config: &PaperConfig) -> Result<PaperResults, ExperimentError> 
     }
     // The torque walk runs alongside the experiments as one more job.
     enum Out {
-        Run(Result<(Conditions, MetricsReport, RunTrace), String>),
+        Run(Box<Result<(Conditions, MetricsReport, RunTrace), String>>),
         Walk(Result<TorqueComparison, String>),
     }
     let walk_job = jobs.len();
     let all: Vec<Option<&Job>> = jobs.iter().map(Some).chain([None]).collect();
     let outs = run_parallel(&all, config.threads, |job| match job {
-        Some(j) => Out::Run(run_one(
+        Some(j) => Out::Run(Box::new(run_one(
             &config.experiments[j.experiment].scenario,
             j.mode,
             j.seed,
             config.duration,
-        )),
+        ))),
         None => Out::Walk(
             run_one(
                 &config.walk,
@@ -249,7 +247,9 @@ pub fn run_paper(config: &PaperConfig) -> Result<PaperResults, ExperimentError> 
                 config.walk.seed,
                 config.duration,
             )
-            .and_then(|(_, _, trace)| TorqueComparison::from_trace(&trace, config.walk.command.start)),
+            .and_then(|(_, _, trace)| {
+                TorqueComparison::from_trace(&trace, config.walk.command.start)
+            }),
         ),
     });
     let mut runs = Vec::with_capacity(jobs.len());
@@ -277,7 +277,7 @@ pub fn run_paper(config: &PaperConfig) -> Result<PaperResults, ExperimentError> 
         };
         match out {
             Out::Run(r) => {
-                let (conditions, metrics, trace) = r.map_err(fail)?;
+                let (conditions, metrics, trace) = (*r).map_err(fail)?;
                 let j = &jobs[k];
                 runs.push(RunRecord {
                     experiment: j.experiment,

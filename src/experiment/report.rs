@@ -151,7 +151,12 @@ fn torque_figure(results: &PaperResults) -> Vec<Panel> {
                 Line {
                     label: "dynamic model (53)".to_owned(),
                     color: CLOSED,
-                    points: c.time.iter().zip(&c.model).map(|(t, m)| (*t, m[j])).collect(),
+                    points: c
+                        .time
+                        .iter()
+                        .zip(&c.model)
+                        .map(|(t, m)| (*t, m[j]))
+                        .collect(),
                 },
             ],
             markers: Vec::new(),
@@ -163,7 +168,11 @@ fn torque_figure(results: &PaperResults) -> Vec<Panel> {
 ///
 /// # Errors
 /// A message naming the file that could not be written.
-pub fn write(results: &PaperResults, config: &PaperConfig, dir: &Path) -> Result<ReportFiles, String> {
+pub fn write(
+    results: &PaperResults,
+    config: &PaperConfig,
+    dir: &Path,
+) -> Result<ReportFiles, String> {
     std::fs::create_dir_all(dir.join("results")).map_err(|e| format!("{}: {e}", dir.display()))?;
     let figures = [
         (FIG16, femur_figure(results)),
@@ -261,12 +270,42 @@ pub fn markdown(results: &PaperResults, config: &PaperConfig) -> String {
                  |---|---|---|---|---|"
             );
             row(&mut out, "falls", [st.falls, cl.falls], 1.0, 1);
-            row(&mut out, "tilt max (deg)", [st.tilt_max, cl.tilt_max], deg(1.0), 2);
-            row(&mut out, "tilt RMS (deg)", [st.tilt_rms, cl.tilt_rms], deg(1.0), 2);
-            row(&mut out, "hanging legs", [st.hanging_legs, cl.hanging_legs], 1.0, 1);
+            row(
+                &mut out,
+                "tilt max (deg)",
+                [st.tilt_max, cl.tilt_max],
+                deg(1.0),
+                2,
+            );
+            row(
+                &mut out,
+                "tilt RMS (deg)",
+                [st.tilt_rms, cl.tilt_rms],
+                deg(1.0),
+                2,
+            );
+            row(
+                &mut out,
+                "hanging legs",
+                [st.hanging_legs, cl.hanging_legs],
+                1.0,
+                1,
+            );
             row(&mut out, "oversteps", [st.oversteps, cl.oversteps], 1.0, 1);
-            row(&mut out, "touchdowns", [st.touchdowns, cl.touchdowns], 1.0, 1);
-            row(&mut out, "distance travelled (mm)", [st.distance, cl.distance], 1e3, 1);
+            row(
+                &mut out,
+                "touchdowns",
+                [st.touchdowns, cl.touchdowns],
+                1.0,
+                1,
+            );
+            row(
+                &mut out,
+                "distance travelled (mm)",
+                [st.distance, cl.distance],
+                1e3,
+                1,
+            );
             row(
                 &mut out,
                 "distance commanded (mm)",
@@ -324,7 +363,10 @@ pub fn markdown(results: &PaperResults, config: &PaperConfig) -> String {
          Flat walk (`{}`, stock controller, seed {}): the dynamic model's (53) torques for the \
          controller's stance set, evaluated each tick for the measured state, against the \
          simulated servos' output torque at the same instant, right-front leg, {} samples from \
-         the walk command on.\n\n\
+         the walk command on. (53) resolves the statically indeterminate stance with \
+         minimum-norm contact forces, without friction; the simulated feet also carry friction \
+         forces, which change the stance torques, the tibia's most (its lever arm is the leg's \
+         height; `tests/standing_torque.rs`).\n\n\
          | joint | RMS error (N·m) | RMS simulated torque (N·m) | correlation |\n|---|---|---|---|",
         config.walk.name, config.walk.seed, t.samples
     );
@@ -360,7 +402,9 @@ fn acceptance(results: &PaperResults) -> String {
                 .iter()
                 .filter(move |r| r.experiment == e && r.mode == mode)
         };
-        let closed_falls: u32 = runs(ControllerMode::ClosedLoop).map(|r| r.metrics.falls).sum();
+        let closed_falls: u32 = runs(ControllerMode::ClosedLoop)
+            .map(|r| r.metrics.falls)
+            .sum();
         let stock_worst = runs(ControllerMode::Stock)
             .map(|r| r.metrics.tilt_max)
             .fold(0.0, f64::max);
@@ -375,7 +419,9 @@ fn acceptance(results: &PaperResults) -> String {
             };
             pick(ControllerMode::ClosedLoop) < pick(ControllerMode::Stock)
         });
-        let stock_over: u32 = runs(ControllerMode::Stock).map(|r| r.metrics.oversteps).sum();
+        let stock_over: u32 = runs(ControllerMode::Stock)
+            .map(|r| r.metrics.oversteps)
+            .sum();
         let stock_hang: u32 = runs(ControllerMode::Stock)
             .map(|r| r.metrics.hanging_legs)
             .sum();

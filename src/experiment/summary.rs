@@ -96,7 +96,13 @@ mod tests {
     #[test]
     fn mean_and_worst_by_direction() {
         let s = Stat::of([1.0, 4.0, 1.0], Aggregate::Max);
-        assert_eq!(s, Stat { mean: 2.0, worst: 4.0 });
+        assert_eq!(
+            s,
+            Stat {
+                mean: 2.0,
+                worst: 4.0
+            }
+        );
         let s = Stat::of([0.9, 0.5, 1.0], Aggregate::Min);
         assert!((s.mean - 0.8).abs() < 1e-15 && s.worst == 0.5);
         assert_eq!(Stat::of([], Aggregate::Max), Stat::default());

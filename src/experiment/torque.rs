@@ -99,7 +99,9 @@ mod tests {
             trace.time.push(t);
             // Model = sim + 0.1 on every joint; the first sample is before the start.
             trace.rf_sim_torque.push(Some([s, 2.0 * s, -s]));
-            trace.rf_model_torque.push(Some([s + 0.1, 2.0 * s + 0.1, -s + 0.1]));
+            trace
+                .rf_model_torque
+                .push(Some([s + 0.1, 2.0 * s + 0.1, -s + 0.1]));
         }
         trace.rf_model_torque[5] = None;
         let c = TorqueComparison::from_trace(&trace, 0.01).unwrap();
@@ -113,10 +115,12 @@ mod tests {
 
     #[test]
     fn no_model_torques_is_an_error() {
-        let mut trace = RunTrace::default();
-        trace.time = vec![1.0, 2.0, 3.0];
-        trace.rf_sim_torque = vec![Some([0.0; 3]); 3];
-        trace.rf_model_torque = vec![None; 3];
+        let trace = RunTrace {
+            time: vec![1.0, 2.0, 3.0],
+            rf_sim_torque: vec![Some([0.0; 3]); 3],
+            rf_model_torque: vec![None; 3],
+            ..RunTrace::default()
+        };
         let e = TorqueComparison::from_trace(&trace, 0.0).unwrap_err();
         assert!(e.contains("model torques"), "{e}");
     }

@@ -227,7 +227,11 @@ mod tests {
         }
         seen.sort_by(f64::total_cmp);
         seen.dedup();
-        assert_eq!(seen.len(), 50, "every seed draws a different obstacle shift");
+        assert_eq!(
+            seen.len(),
+            50,
+            "every seed draws a different obstacle shift"
+        );
     }
 
     #[test]

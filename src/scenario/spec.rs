@@ -330,7 +330,11 @@ impl Scenario {
         }
         if let Some(t) = &self.controller.touchdown {
             t.validate().map_err(|e| {
-                self.invalid(&format!("controller.touchdown.{}", e.field), e.value, e.expected)
+                self.invalid(
+                    &format!("controller.touchdown.{}", e.field),
+                    e.value,
+                    e.expected,
+                )
             })?;
         }
         if let Some((field, value, reason)) = self.conditions.check() {
