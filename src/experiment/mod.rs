@@ -18,6 +18,7 @@ pub use trace::{RunTrace, TraceRecorder};
 
 use crate::runtime::{self, MetricsReport};
 use crate::scenario::{Conditions, ControllerMode, Scenario, ScenarioError};
+use hexapod_core::touchdown::TouchdownCounts;
 use hexapod_sim::SimPlatform;
 use serde::Serialize;
 use std::sync::Mutex;
@@ -83,6 +84,37 @@ pub struct PaperConfig {
     pub duration: Option<f64>,
 }
 
+/// The closed loop's event counts of a run (`hexapod_core::touchdown::TouchdownCounts`), all
+/// zero with the stock controller.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
+pub struct TouchdownTally {
+    /// Contacts sensed before the planned touchdown (overstepping averted).
+    pub early: u32,
+    /// Contacts sensed while lowering below the planned touchdown (hanging averted).
+    pub late: u32,
+    /// Contacts sensed at the planned touchdown.
+    pub on_time: u32,
+    /// Lowering steps taken (Algorithm 1, line 14).
+    pub steps: u32,
+    /// Searches that reached the depth limit without contact.
+    pub not_found: u32,
+    /// Searches that stalled and were taken as contact.
+    pub stalled: u32,
+}
+
+impl From<&TouchdownCounts> for TouchdownTally {
+    fn from(c: &TouchdownCounts) -> Self {
+        TouchdownTally {
+            early: c.early,
+            late: c.late,
+            on_time: c.on_time,
+            steps: c.steps,
+            not_found: c.not_found,
+            stalled: c.stalled,
+        }
+    }
+}
+
 /// One run of one experiment.
 #[derive(Debug, Clone, Serialize)]
 pub struct RunRecord {
@@ -98,6 +130,8 @@ pub struct RunRecord {
     pub metrics: MetricsReport,
     /// RMS tilt of the body z axis from vertical over the run (rad).
     pub tilt_rms: f64,
+    /// The closed loop's events.
+    pub touchdown: TouchdownTally,
     /// The time series for the figures.
     #[serde(skip)]
     pub trace: RunTrace,
@@ -121,6 +155,9 @@ pub struct PaperResults {
 /// The two controllers, in report order.
 pub const MODES: [ControllerMode; 2] = [ControllerMode::Stock, ControllerMode::ClosedLoop];
 
+/// What one run yields.
+type RunOut = (Conditions, MetricsReport, TouchdownTally, RunTrace);
+
 struct Job {
     experiment: usize,
     mode: ControllerMode,
@@ -133,7 +170,7 @@ fn run_one(
     mode: ControllerMode,
     seed: u64,
     duration: Option<f64>,
-) -> Result<(Conditions, MetricsReport, RunTrace), String> {
+) -> Result<RunOut, String> {
     let mut s = scenario.clone();
     s.seed = seed;
     s.controller.mode = mode;
@@ -147,7 +184,8 @@ fn run_one(
     let stop = AtomicBool::new(false);
     let mut rec = TraceRecorder::default();
     let out = runtime::run(parts, &stop, |v| rec.push(v)).map_err(|e| e.to_string())?;
-    Ok((built.conditions, out.metrics, rec.finish()))
+    let tally = TouchdownTally::from(out.data.touchdown_counts());
+    Ok((built.conditions, out.metrics, tally, rec.finish()))
 }
 
 /// Runs `jobs` on `threads` workers; result k belongs to job k whatever the scheduling.
@@ -228,7 +266,7 @@ pub fn run_paper(config: &PaperConfig) -> Result<PaperResults, ExperimentError> 
     }
     // The torque walk runs alongside the experiments as one more job.
     enum Out {
-        Run(Box<Result<(Conditions, MetricsReport, RunTrace), String>>),
+        Run(Box<Result<RunOut, String>>),
         Walk(Result<TorqueComparison, String>),
     }
     let walk_job = jobs.len();
@@ -247,7 +285,7 @@ pub fn run_paper(config: &PaperConfig) -> Result<PaperResults, ExperimentError> 
                 config.walk.seed,
                 config.duration,
             )
-            .and_then(|(_, _, trace)| {
+            .and_then(|(_, _, _, trace)| {
                 TorqueComparison::from_trace(&trace, config.walk.command.start)
             }),
         ),
@@ -277,7 +315,7 @@ pub fn run_paper(config: &PaperConfig) -> Result<PaperResults, ExperimentError> 
         };
         match out {
             Out::Run(r) => {
-                let (conditions, metrics, trace) = (*r).map_err(fail)?;
+                let (conditions, metrics, touchdown, trace) = (*r).map_err(fail)?;
                 let j = &jobs[k];
                 runs.push(RunRecord {
                     experiment: j.experiment,
@@ -286,6 +324,7 @@ pub fn run_paper(config: &PaperConfig) -> Result<PaperResults, ExperimentError> 
                     conditions,
                     tilt_rms: trace.tilt_rms(),
                     metrics,
+                    touchdown,
                     trace,
                 });
             }

@@ -325,10 +325,12 @@ pub fn markdown(results: &PaperResults, config: &PaperConfig) -> String {
         let _ = writeln!(
             out,
             "Per seed (drift: speed of the estimate error in mm/s and its heading in degrees; \
-             yaw drift in deg/s; obstacle shift in mm):\n\n\
+             yaw drift in deg/s; obstacle shift in mm; the last three columns are the closed \
+             loop's touchdown events, zero for stock):\n\n\
              | seed | drift | yaw drift | obstacle shift | controller | falls | tilt max (deg) | \
              tilt RMS (deg) | hanging legs | oversteps | touchdowns | distance (mm) | \
-             travelled / commanded |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+             travelled / commanded | sensed early / on time / late | lowering steps | \
+             not found / stalled |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
         );
         for r in results.runs.iter().filter(|r| r.experiment == e) {
             let c = &r.conditions;
@@ -336,7 +338,7 @@ pub fn markdown(results: &PaperResults, config: &PaperConfig) -> String {
             let v = c.drift_velocity;
             let _ = writeln!(
                 out,
-                "| {} | {:.2} @ {:.0}° | {:.3} | ({:.0}, {:.0}) | {} | {} | {:.2} | {:.2} | {} | {} | {} | {:.1} | {:.3} |",
+                "| {} | {:.2} @ {:.0}° | {:.3} | ({:.0}, {:.0}) | {} | {} | {:.2} | {:.2} | {} | {} | {} | {:.1} | {:.3} | {} / {} / {} | {} | {} / {} |",
                 r.seed,
                 v[0].hypot(v[1]) * 1e3,
                 v[1].atan2(v[0]).to_degrees(),
@@ -352,6 +354,12 @@ pub fn markdown(results: &PaperResults, config: &PaperConfig) -> String {
                 m.touchdowns,
                 m.distance * 1e3,
                 m.distance_ratio,
+                r.touchdown.early,
+                r.touchdown.on_time,
+                r.touchdown.late,
+                r.touchdown.steps,
+                r.touchdown.not_found,
+                r.touchdown.stalled,
             );
         }
         out.push('\n');
