@@ -302,3 +302,41 @@ fn cli_rejects_zero_seeds_and_unknown_controllers() {
     assert!(!ok);
     assert!(err.contains("nuke") && err.contains("closed_loop"), "{err}");
 }
+
+#[test]
+fn the_run_loop_plans_on_the_drifted_terrain() {
+    // Standing still on flat ground, the controller believes a ramp starting 0.3 m ahead.
+    // With the estimate drifting forward at 0.2 m/s it believes itself on the ramp after
+    // 1.5 s, and the height-only fit (58) raises the planned body accordingly.
+    let text = |drift: f64| {
+        format!(
+            "name = \"t\"\nduration = 2.0\n[command]\nstart = 0.0\n\
+             [controller]\nterrain_fit = \"height_only\"\n\
+             terrain = {{ type = \"ramp\", angle = 0.2, start = [0.3, 0.0], direction = 0.0 }}\n\
+             [conditions]\ndrift_velocity = [{drift}, 0.0]\n"
+        )
+    };
+    let planned_height = |drift: f64| {
+        let built = parse(&text(drift)).unwrap().build().unwrap();
+        let platform = SimPlatform::new(&built.model, &built.sim, &built.scene).unwrap();
+        let stop = AtomicBool::new(false);
+        let out = run(built.run_parts(platform, None).unwrap(), &stop, |_| {}).unwrap();
+        out.data.locomotion().t_gb().translation.vector.z
+    };
+    let still = planned_height(0.0);
+    let drifted = planned_height(0.2);
+    // The last tick plans at t = 1.98 s: the estimate is 0.396 m ahead, the body centre
+    // 0.096 m up the believed ramp (19.5 mm high there). The height-only fit (58) puts SP_z
+    // over the terrain under the feet, which span the start line: the rise is that height
+    // within the spread of the feet (rear ones before the line, front ones 44 mm up).
+    let rise = drifted - still;
+    let centre = 0.2f64.tan() * 0.096;
+    assert!(
+        (still - 0.108).abs() < 1e-9,
+        "without drift the believed ground under the robot is flat: {still}"
+    );
+    assert!(
+        (0.8 * centre..1.3 * centre).contains(&rise),
+        "planned body rose {rise} m"
+    );
+}

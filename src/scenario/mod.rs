@@ -25,6 +25,9 @@
 //! # terrain = { type = "flat" }   # what the controller believes, if not the real terrain
 //! # terrain_offset = 0.0          # m, added to the believed terrain (mismodelling)
 //!
+//! [controller.touchdown]   # closed-loop settings (hexapod_core::touchdown::TouchdownConfig);
+//! step = 0.01              # its defaults if absent; ignored by the stock controller
+//!
 //! [[obstacles]]            # boxes in the physics; hidden ones are unknown to the controller
 //! center = [0.4, 0.0, 0.015]
 //! size = [0.1, 0.3, 0.03]
