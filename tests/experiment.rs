@@ -149,8 +149,7 @@ fn the_seed_draws_the_paper_conditions_within_their_ranges() {
         let b = s.build().unwrap();
         let c = b.conditions;
         assert!(c.obstacle_shift[0].abs() <= 0.03 && c.obstacle_shift[1].abs() <= 0.04);
-        assert!(c.drift_velocity[0].hypot(c.drift_velocity[1]) <= 0.003 + 1e-12);
-        assert!(c.drift_yaw_rate.abs() <= 0.005);
+        assert_eq!((c.drift_velocity, c.drift_yaw_rate), ([0.0, 0.0], 0.0));
         assert!((b.scene.obstacles[0].center[0] - 0.41 - c.obstacle_shift[0]).abs() < 1e-12);
         shifts.push(c.obstacle_shift);
     }
