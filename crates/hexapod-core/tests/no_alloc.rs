@@ -4,6 +4,7 @@
 
 use hexapod_core::command::CommandLimits;
 use hexapod_core::terrain::Flat;
+use hexapod_core::touchdown::TouchdownConfig;
 use hexapod_core::{
     Command, Controller, ControllerConfig, Feedback, GaitKind, HexapodModel, Isometry3, TickInput,
     Twist,
@@ -41,13 +42,22 @@ static GLOBAL: Counting = Counting;
 
 #[test]
 fn the_control_tick_does_not_allocate() {
-    let model = HexapodModel::phantomx();
     let limits = CommandLimits {
         max_body_offset: hexapod_core::Vector3::new(0.03, 0.03, 0.3),
         ..CommandLimits::default()
     };
+    // Stock, and closed loop (Algorithm 1) with feedback whose loads never show contact:
+    // every lowering leg searches to the depth limit.
+    for touchdown in [None, Some(TouchdownConfig::default())] {
+        run_without_allocating(limits, touchdown);
+    }
+}
+
+fn run_without_allocating(limits: CommandLimits, touchdown: Option<TouchdownConfig>) {
+    let model = HexapodModel::phantomx();
     let controller = Controller::new(ControllerConfig {
         limits,
+        touchdown,
         ..ControllerConfig::default()
     })
     .unwrap();
@@ -60,7 +70,10 @@ fn the_control_tick_does_not_allocate() {
             &terrain,
         )
         .unwrap();
-    let feedback = Feedback::default();
+    let mut feedback = Feedback {
+        valid: [true; 18],
+        ..Feedback::default()
+    };
     let q_ter = Isometry3::identity();
     let commands = [
         (GaitKind::Tripod, Twist::new(0.05, 0.01, 0.2), 0.0),
@@ -86,6 +99,7 @@ fn the_control_tick_does_not_allocate() {
                 dt: 0.005,
             };
             let ticked = controller.tick(&model, &mut data, &input);
+            feedback.position = data.targets().position;
             ik_failures += usize::from(data.any_ik_error());
             if ticked.is_err() {
                 COUNTING.with(|c| c.set(false));
@@ -97,4 +111,8 @@ fn the_control_tick_does_not_allocate() {
     let after = ALLOCATIONS.load(Ordering::SeqCst);
     assert_eq!(after - before, 0, "allocations during 3000 ticks");
     assert!(ik_failures > 0, "the IK failure path was exercised");
+    if touchdown.is_some() {
+        let counts = data.touchdown_counts();
+        assert!(counts.steps > 0 && counts.not_found > 0, "{counts:?}");
+    }
 }

@@ -4,12 +4,12 @@
 use super::ControllerData;
 use crate::dynamics::{DynamicsModel, State};
 use crate::gait::LegPhase;
-use crate::leg::{LegId, PerLeg};
+use crate::leg::{JointAngles, LegId, PerLeg};
 use crate::locomotion::FootMode;
 use crate::math;
 use crate::model::HexapodModel;
 use crate::platform::Feedback;
-use crate::touchdown::{FootContact, TouchdownConfig, correspondence};
+use crate::touchdown::{FootContact, Hypotheses, TouchdownConfig, correspondence};
 use nalgebra::{Point3, Vector3, Vector6};
 
 /// X_b = [x, y, z, rot_x, rot_y, rot_z] of the controller's body pose T_gb (m, rad), with
@@ -59,6 +59,7 @@ pub(super) fn estimate(
     state.body.qd = rate;
     state.joints.q = feedback.position.into();
     state.joints.qd = feedback.velocity.into();
+
     let dynamics = DynamicsModel::new(model);
     data.model_torques = match data.dynamics.update(&dynamics, &state) {
         Ok(()) => data.dynamics.torques(&stance_flags(data)).ok(),
@@ -97,19 +98,27 @@ pub(super) fn sense(
             continue;
         }
         let i = 3 * leg.index();
-        let contact_torques = match data.dynamics.touchdown(&ip, leg) {
-            Ok(t) => t.tau.fixed_rows::<3>(i).into_owned(),
-            Err(_) => {
-                state.contact = FootContact::Swing;
-                continue;
-            }
+        let Ok(touchdown) = data.dynamics.touchdown(&ip, leg) else {
+            state.contact = FootContact::Swing;
+            continue;
         };
-        let swing_torques = data.dynamics.tau_a().fixed_rows::<3>(i).into_owned();
+        let q = measured_angles(feedback, leg);
+        let hypotheses = Hypotheses {
+            swing: data.dynamics.tau_a().fixed_rows::<3>(i).into_owned(),
+            contact: touchdown.tau.fixed_rows::<3>(i).into_owned(),
+            support: touchdown.contact_forces[leg].z,
+            jacobian: model.leg_jacobian(leg, &q),
+            up: data
+                .chain
+                .t_gb()
+                .rotation
+                .inverse_transform_vector(&Vector3::z()),
+        };
         let sensed = Vector3::from_column_slice(&feedback.load[i..i + 3]);
-        state.evidence = correspondence(&sensed, &swing_torques, &contact_torques, config);
+        state.evidence = correspondence(&sensed, &hypotheses, config);
         if state.trigger.update(&state.evidence, config) {
             match state.contact {
-                FootContact::Searching { depth } if depth > 0.0 => data.counts.late += 1,
+                FootContact::Searching { depth, .. } if depth > 0.0 => data.counts.late += 1,
                 FootContact::Searching { .. } => data.counts.on_time += 1,
                 _ => data.counts.early += 1,
             }
@@ -117,10 +126,13 @@ pub(super) fn sense(
             continue;
         }
         // Not in contact (yet). Searching below the planned touchdown, or about to reach it?
-        let depth = match state.contact {
-            FootContact::Searching { depth } => depth,
+        let (depth, target) = match state.contact {
+            FootContact::Searching { depth, target } => (depth, target),
             _ if swing.remaining() <= dt + 1e-9 => {
-                state.contact = FootContact::Searching { depth: 0.0 };
+                state.contact = FootContact::Searching {
+                    depth: 0.0,
+                    target: 0.0,
+                };
                 state.dwell = 0.0;
                 data.chain.set_foot_mode(leg, FootMode::Lowered(0.0));
                 waiting = true;
@@ -131,46 +143,101 @@ pub(super) fn sense(
                 continue;
             }
         };
+        waiting = true;
+        if depth < target {
+            // Ramping down to the current step's depth.
+            let depth = (depth + config.search_speed * dt).min(target);
+            state.contact = FootContact::Searching { depth, target };
+            data.chain.set_foot_mode(leg, FootMode::Lowered(depth));
+            continue;
+        }
         state.dwell += dt;
+        let dwell = state.dwell;
         let stopped = leg_stopped(config, data, feedback, leg);
-        let state = &mut data.touchdown[leg];
-        if !stopped && state.dwell < config.step_timeout {
-            waiting = true;
+        if !stopped && dwell < config.step_timeout {
             continue;
         }
         if !stopped {
             data.counts.stalled += 1;
             hold(model, data, feedback, leg);
+            waiting = false;
             continue;
         }
-        let next = depth + config.step;
+        let next = target + config.step;
         if next > config.max_depth + 1e-12 {
             data.counts.not_found += 1;
             hold(model, data, feedback, leg);
+            waiting = false;
             continue;
         }
-        state.contact = FootContact::Searching { depth: next };
+        let state = &mut data.touchdown[leg];
+        state.contact = FootContact::Searching {
+            depth,
+            target: next,
+        };
         state.dwell = 0.0;
         data.counts.steps += 1;
-        data.chain.set_foot_mode(leg, FootMode::Lowered(next));
-        waiting = true;
     }
     waiting
 }
 
-/// Algorithm 1, lines 9-11: stop `leg` where it is: its endpoint becomes FK (38)-(40) of the
-/// measured angles, placed in the world by the body pose the measurement belongs to.
+/// Algorithm 1, lines 9-11: stop `leg`. Its endpoint is re-read by FK (38)-(40) of the
+/// measured angles, placed in the world by the body pose the measurement belongs to: that
+/// is where the foot touched the ground ([`crate::touchdown::LegTouchdown::contact_point`]).
+/// The foot is then held fixed in the world at that horizontal position. Its goal height:
+/// a loaded servo sits behind its goal by the compliance deflection, so a goal at the
+/// measured height would unload the leg, and since every touchdown re-bases a foot the
+/// body would sink by that deflection step after step; a goal deeper than needed lifts the
+/// body instead. So the goal is the measured height lowered by the sag the stance legs
+/// show ([`stance_sag`]), but never below the goal the leg had when it was stopped
+/// ("stop_motors"); a contact at the planned touchdown (within half a lowering step) keeps
+/// its planned goal. Measured in the simulator (PhantomX, flat walk): holding at the
+/// measured height gave a 7 mm RMS body height error and growing; this rule 1.7 mm.
 fn hold(model: &HexapodModel, data: &mut ControllerData, feedback: &Feedback, leg: LegId) {
+    let foot = model.leg_fk(leg, &measured_angles(feedback, leg));
+    let measured: Point3<f64> = data.chain.t_gb() * Point3::from(foot);
+    let goal = data.chain.foot_world(leg).z;
+    let on_time = matches!(
+        data.touchdown[leg].contact,
+        FootContact::Searching { depth, .. } if depth == 0.0
+    );
+    let z = match stance_sag(model, data, feedback) {
+        Some(sag) if !on_time => goal.max(measured.z - sag),
+        _ => goal,
+    };
+    data.touchdown[leg].contact_point = Some(measured);
+    let held = Point3::new(measured.x, measured.y, z);
+    data.chain.set_foot_mode(leg, FootMode::Held(held));
+    data.touchdown[leg].contact = FootContact::Held;
+}
+
+/// How far the feet of the loaded stance legs sit above their goals (m, world z, mean over
+/// the stance legs with valid feedback): FK of the commanded minus FK of the measured
+/// angles. `None` without such a leg.
+fn stance_sag(model: &HexapodModel, data: &ControllerData, feedback: &Feedback) -> Option<f64> {
+    let r = data.chain.t_gb().rotation;
+    let mut sum = 0.0;
+    let mut n = 0.0;
+    for leg in LegId::ALL {
+        if data.gait.leg(leg).is_swing() || !leg_valid(feedback, leg) {
+            continue;
+        }
+        let goal = model.leg_fk(leg, &data.joints[leg]);
+        let actual = model.leg_fk(leg, &measured_angles(feedback, leg));
+        sum += (r * (actual - goal)).z;
+        n += 1.0;
+    }
+    (n > 0.0).then(|| sum / n)
+}
+
+/// The measured angles of `leg` (rad).
+fn measured_angles(feedback: &Feedback, leg: LegId) -> JointAngles {
     let i = 3 * leg.index();
-    let q = crate::leg::JointAngles::new(
+    JointAngles::new(
         feedback.position[i],
         feedback.position[i + 1],
         feedback.position[i + 2],
-    );
-    let foot = model.leg_fk(leg, &q);
-    let world: Point3<f64> = data.chain.t_gb() * Point3::from(foot);
-    data.chain.set_foot_mode(leg, FootMode::Held(world));
-    data.touchdown[leg].contact = FootContact::Held;
+    )
 }
 
 /// Algorithm 1, line 13 (`is_motors_stop`): all three joints of `leg` slower than

@@ -27,6 +27,7 @@ pub struct ControllerData {
     pub(super) model_torques: Option<ConstrainedTorques>,
     /// X_b of the previous tick, for the body rate.
     pub(super) body_prev: Vector6<f64>,
+
     /// The closed loop's per-leg state (stays at its default with the stock controller).
     pub(super) touchdown: PerLeg<LegTouchdown>,
     /// The closed loop's event counts.

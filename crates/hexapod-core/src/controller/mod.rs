@@ -165,6 +165,7 @@ impl Controller {
             dynamics: DynamicsData::new(&DynamicsModel::new(model)),
             model_torques: None,
             body_prev: Vector6::new(p.x, p.y, p.z, rx, ry, rz),
+
             touchdown: Default::default(),
             counts: Default::default(),
             waiting: false,

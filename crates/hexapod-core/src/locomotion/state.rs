@@ -189,7 +189,8 @@ impl Locomotion {
     /// touchdown: the touchdown target by eq (16) is the neutral endpoint displaced by the
     /// gait motion over t_rem plus half the push that follows (so, under a steady command,
     /// the push is centred on the neutral endpoint); the foot travels from its lift-off point to that target by
-    /// [`travel_profile`] and is lifted by `lift` · [`lift_profile`] above the terrain, eq (17).
+    /// [`travel_profile`] and is lifted by `lift` · [`lift_profile`] above the terrain, eq (17),
+    /// plus the lift-off point's own height above the terrain, faded out by the travel.
     fn swing_point<T: Terrain + ?Sized>(
         &self,
         leg: LegId,
@@ -208,7 +209,13 @@ impl Locomotion {
             &self.neutral[leg],
         );
         let start = self.lift_off[leg];
-        let p = start + (target - start) * travel_profile(tau);
-        chain::terrain_correction(&p, lift * lift_profile(tau), input.terrain)
+        let travel = travel_profile(tau);
+        let p = start + (target - start) * travel;
+        // A foot that lifts off away from the believed terrain (the closed loop stopped it on
+        // an unmodelled obstacle or lowered it into a dip) starts from where it stands: that
+        // offset fades out as the foot travels, so the touchdown target stays on the terrain.
+        let offset = start.z - input.terrain.height(start.x, start.y);
+        let z_gait = lift * lift_profile(tau) + offset * (1.0 - travel);
+        chain::terrain_correction(&p, z_gait, input.terrain)
     }
 }

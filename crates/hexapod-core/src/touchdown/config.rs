@@ -17,14 +17,11 @@ pub struct TouchdownConfig {
     /// Relative error of the model torques (fraction of |τ|): unmodelled friction, gear
     /// backlash, link inertia errors. Default 0.15.
     pub model_error: f64,
-    /// Log-likelihood ratio (contact vs. swing) above which a tick counts as evidence of
-    /// contact (dimensionless). Default 4.0 (the contact hypothesis e² ≈ 7.4 times as likely).
-    pub enter: f64,
-    /// Hysteresis: the evidence count is reset only when the ratio falls below this
-    /// (dimensionless, ≤ `enter`). Default 0.0 (both hypotheses equally likely).
-    pub exit: f64,
-    /// Ticks of evidence needed to declare contact (≥ 1). Default 2.
-    pub confirm_ticks: u32,
+    /// Alarm threshold h of the CUSUM of log-likelihood ratios (dimensionless, > 0):
+    /// contact is declared when S_k = max(0, S_(k−1) + llr_k) exceeds it. Default 8: a
+    /// single reading must be e⁸ ≈ 3000 times likelier under contact, or several readings
+    /// together.
+    pub threshold: f64,
     /// Swing progress τ ∈ [0.5, 1] from which the test runs: the lowering part of the swing
     /// (§IV: "both situations happen in the leg-lowering part of the swing phase only").
     /// Default 0.5.
@@ -32,6 +29,11 @@ pub struct TouchdownConfig {
     /// How far a foot that reached its planned touchdown without contact is lowered at a
     /// time (m): paper footnote 4, 1 cm. Default 0.010.
     pub step: f64,
+    /// Speed at which the endpoint moves down during one lowering step (m/s, > 0): the step
+    /// is a ramp, so that when contact is sensed the goal is at most a tick's travel below
+    /// the ground. Default 0.1 m/s (a 10 mm step in 0.1 s; an AX-12A femur at full speed
+    /// moves a PhantomX foot about 0.6 m/s).
+    pub search_speed: f64,
     /// How far below its planned touchdown a foot may be lowered in all (m); a foot that
     /// finds no ground there lands anyway and is reported as not found. Default 0.05.
     pub max_depth: f64,
@@ -52,11 +54,10 @@ impl Default for TouchdownConfig {
         TouchdownConfig {
             load_noise: 0.03,
             model_error: 0.15,
-            enter: 4.0,
-            exit: 0.0,
-            confirm_ticks: 2,
+            threshold: 8.0,
             start_progress: 0.5,
             step: 0.010,
+            search_speed: 0.05,
             max_depth: 0.05,
             stop_speed: 0.3,
             stop_error: 0.05,
@@ -106,13 +107,16 @@ impl TouchdownConfig {
             self.model_error >= 0.0,
             "≥ 0",
         )?;
-        check("enter", self.enter, true, "finite")?;
-        check("exit", self.exit, self.exit <= self.enter, "≤ enter")?;
-        let ticks = f64::from(self.confirm_ticks);
-        check("confirm_ticks", ticks, self.confirm_ticks >= 1, "≥ 1")?;
+        check("threshold", self.threshold, self.threshold > 0.0, "> 0")?;
         let p = self.start_progress;
         check("start_progress", p, (0.5..=1.0).contains(&p), "in [0.5, 1]")?;
         check("step", self.step, self.step > 0.0, "> 0 m")?;
+        check(
+            "search_speed",
+            self.search_speed,
+            self.search_speed > 0.0,
+            "> 0 m/s",
+        )?;
         check("max_depth", self.max_depth, self.max_depth >= 0.0, "≥ 0 m")?;
         check(
             "stop_speed",
@@ -149,11 +153,11 @@ mod tests {
                 ..Default::default()
             },
             TouchdownConfig {
-                exit: 5.0,
+                threshold: 0.0,
                 ..Default::default()
             },
             TouchdownConfig {
-                confirm_ticks: 0,
+                model_error: -0.1,
                 ..Default::default()
             },
             TouchdownConfig {
@@ -167,8 +171,8 @@ mod tests {
         ];
         let fields: [&str; 5] = [
             "load_noise",
-            "exit",
-            "confirm_ticks",
+            "threshold",
+            "model_error",
             "start_progress",
             "step",
         ];

@@ -2,7 +2,7 @@
 //! leg look like the model's "this leg has touched down" torques or like its swing torques?
 
 use super::TouchdownConfig;
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 /// The evidence one tick gives about one lowering leg.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -10,82 +10,108 @@ pub struct Evidence {
     /// Log-likelihood ratio ln p(τ_s | contact) − ln p(τ_s | swing) of the sensed torques τ_s
     /// under the two hypotheses (dimensionless): > 0 favours contact.
     pub llr: f64,
-    /// Least-squares estimate of the share of its contact load the leg carries: 0 for the
-    /// swing torques, 1 for the touchdown torques (dimensionless).
+    /// The supporting (world-vertical) force the sensed torques say the ground exerts on the
+    /// foot, as a fraction of the one the model predicts for the touchdown: 0 in the air,
+    /// 1 when the leg carries its predicted share (dimensionless).
     pub load_fraction: f64,
-    /// How far apart the hypotheses are in units of the noise, √(Δᵀ Σ⁻¹ Δ): below ~2 the
+    /// How far apart the hypotheses are in units of the noise, f_pred / σ_f: below ~2 the
     /// test cannot tell them apart (dimensionless).
     pub separation: f64,
 }
 
-/// The normalised-residual test between the two torque hypotheses of one leg (N·m, about
-/// each joint's +axis, coxa, femur, tibia):
+/// The two torque hypotheses of one lowering leg, from the dynamic model.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Hypotheses {
+    /// The leg in the air: its rows of τ_a (56) (N·m, coxa, femur, tibia).
+    pub swing: Vector3<f64>,
+    /// The leg touched down: its rows of (53) with ip_leg = 1 (Algorithm 1, lines 5-7)
+    /// (N·m).
+    pub contact: Vector3<f64>,
+    /// The supporting force (53) gives that leg's foot, along world +z (N).
+    pub support: f64,
+    /// The foot Jacobian ∂p/∂[θ, φ, ψ] at the measured angles (m/rad), in the frame in
+    /// which `up` is given.
+    pub jacobian: Matrix3<f64>,
+    /// World +z in the Jacobian's frame (unit vector): `Rᵀ ẑ` for a body-frame Jacobian.
+    pub up: Vector3<f64>,
+}
+
+/// The correspondence test of Algorithm 1 (line 8) for one leg: do the sensed torques
+/// `sensed` (N·m) say that the ground carries the foot as the model's touchdown predicts?
 ///
-/// - `swing`: the model torques with the leg in the air, the leg's rows of τ_a (56);
-/// - `contact`: the leg's rows of (53) with ip_leg = 1 (Algorithm 1, lines 5-7);
-/// - `sensed`: the servos' load τ_s.
+/// A foot force f (of the ground on the foot) changes the servo torques by −Jᵀ f (the
+/// stance-leg rows of (53)), so the residual r = τ_s − τ_swing estimates f̂ = −J⁻ᵀ r. The
+/// pseudo-inverse of (53) gives the minimum-norm forces; the real feet also carry friction,
+/// which the minimum-norm solution does not predict and which loads the tibia strongly (a
+/// standing PhantomX locks in ~1.4 N of inward friction per foot). The test therefore
+/// treats the tangential force as unknown and compares only the supporting component
+/// f̂_z = −(J⁻¹ ẑ)ᵀ r, against 0 (swing) and f_pred = `h.support` (contact).
 ///
 /// Noise model: per joint j, τ_s,j = τ_j + n_j with independent Gaussian n_j of variance
 /// σ_j² = σ_load² + (ε · max(|swing_j|, |contact_j|))², σ_load = `config.load_noise`,
-/// ε = `config.model_error`. With Δ = contact − swing, r = sensed − swing and W = Σ⁻¹:
+/// ε = `config.model_error`; so f̂_z has variance σ_f² = uᵀ Σ u with u = J⁻¹ ẑ. Then
 ///
-/// - llr = rᵀWΔ − ½ ΔᵀWΔ = ½ (‖r‖²_W − ‖r − Δ‖²_W), the log-likelihood ratio;
-/// - load_fraction = rᵀWΔ / ΔᵀWΔ; then llr = ΔᵀWΔ (load_fraction − ½), so llr > 0 exactly
-///   when the leg carries more than half the load the model predicts for it;
-/// - separation = √(ΔᵀWΔ).
-pub fn correspondence(
-    sensed: &Vector3<f64>,
-    swing: &Vector3<f64>,
-    contact: &Vector3<f64>,
-    config: &TouchdownConfig,
-) -> Evidence {
-    let mut s = 0.0;
-    let mut rwd = 0.0;
-    for j in 0..3 {
-        let scale = config.model_error * swing[j].abs().max(contact[j].abs());
-        let w = 1.0 / (config.load_noise * config.load_noise + scale * scale);
-        let d = contact[j] - swing[j];
-        s += w * d * d;
-        rwd += w * (sensed[j] - swing[j]) * d;
+/// - llr = (f̂_z f_pred − f_pred²/2) / σ_f², the log-likelihood ratio of the two hypotheses;
+/// - load_fraction = f̂_z / f_pred, and llr > 0 exactly when it exceeds ½;
+/// - separation = f_pred / σ_f.
+///
+/// A singular leg (J not invertible: stretched or folded), a non-positive predicted support
+/// or a non-finite reading give no evidence (all zero).
+pub fn correspondence(sensed: &Vector3<f64>, h: &Hypotheses, config: &TouchdownConfig) -> Evidence {
+    // Relative determinant: |det J| / ‖J‖³ is 1/…-scale for a well-conditioned leg and
+    // 0 at a kinematic singularity.
+    let norm = h.jacobian.norm();
+    let det = h.jacobian.determinant();
+    let well_conditioned = det.abs() > 1e-6 * norm * norm * norm;
+    if !well_conditioned {
+        return Evidence::default();
     }
-    if !(s > 0.0 && s.is_finite() && rwd.is_finite()) {
-        // Identical hypotheses (or a non-finite reading): no evidence either way.
+    let Some(u) = h.jacobian.lu().solve(&h.up) else {
+        return Evidence::default();
+    };
+    let mut var = 0.0;
+    let mut force = 0.0;
+    for j in 0..3 {
+        let scale = config.model_error * h.swing[j].abs().max(h.contact[j].abs());
+        var += u[j] * u[j] * (config.load_noise * config.load_noise + scale * scale);
+        force -= u[j] * (sensed[j] - h.swing[j]);
+    }
+    let f = h.support;
+    if !(f > 0.0 && var > 0.0 && var.is_finite() && force.is_finite()) {
         return Evidence::default();
     }
     Evidence {
-        llr: rwd - 0.5 * s,
-        load_fraction: rwd / s,
-        separation: crate::math::sqrt(s),
+        llr: (force * f - 0.5 * f * f) / var,
+        load_fraction: force / f,
+        separation: f / crate::math::sqrt(var),
     }
 }
 
-/// A Schmitt trigger on the log-likelihood ratio: evidence accumulates on ticks with
-/// llr > `enter`, is kept while `exit` ≤ llr ≤ `enter`, and resets when llr < `exit`; contact
-/// is declared after `confirm_ticks` ticks of evidence.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+/// Page's CUSUM test on the log-likelihood ratios of successive ticks: S_k = max(0,
+/// S_(k−1) + llr_k), contact declared when S_k > `threshold`. Evidence for contact
+/// accumulates, evidence against it drains the sum down to zero, so one noisy tick neither
+/// triggers nor resets the decision (the hysteresis of the test); a strong contact is
+/// declared in one tick, a weak one after several.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct ContactTrigger {
-    count: u32,
+    sum: f64,
 }
 
 impl ContactTrigger {
     /// Feeds one tick's evidence; true once contact is declared.
     pub fn update(&mut self, evidence: &Evidence, config: &TouchdownConfig) -> bool {
-        if evidence.llr > config.enter {
-            self.count = self.count.saturating_add(1);
-        } else if evidence.llr < config.exit {
-            self.count = 0;
-        }
-        self.count >= config.confirm_ticks
+        self.sum = (self.sum + evidence.llr).max(0.0);
+        self.sum > config.threshold
     }
 
-    /// Ticks of evidence so far.
-    pub fn count(&self) -> u32 {
-        self.count
+    /// The CUSUM statistic S_k (dimensionless).
+    pub fn sum(&self) -> f64 {
+        self.sum
     }
 
     /// Forgets the evidence (at lift-off).
     pub fn reset(&mut self) {
-        self.count = 0;
+        self.sum = 0.0;
     }
 }
 
@@ -97,58 +123,86 @@ mod tests {
         TouchdownConfig::default()
     }
 
+    /// A leg with a known Jacobian: torques of a foot force f are −Jᵀ f.
+    fn hypotheses(support: f64) -> Hypotheses {
+        let jacobian = Matrix3::new(0.0, 0.05, 0.13, 0.15, 0.0, 0.0, 0.0, -0.14, -0.02);
+        let swing = Vector3::new(0.01, -0.05, 0.002);
+        let f = Vector3::new(-1.0, 0.5, support);
+        Hypotheses {
+            swing,
+            contact: swing - jacobian.transpose() * f,
+            support,
+            jacobian,
+            up: Vector3::z(),
+        }
+    }
+
     #[test]
     fn the_hypotheses_themselves_give_the_extreme_fractions() {
-        let swing = Vector3::new(0.01, 0.05, 0.02);
-        let contact = Vector3::new(0.0, 0.45, -0.30);
+        let h = hypotheses(4.0);
         let c = config();
-        let at_swing = correspondence(&swing, &swing, &contact, &c);
-        let at_contact = correspondence(&contact, &swing, &contact, &c);
+        let at_swing = correspondence(&h.swing, &h, &c);
+        let at_contact = correspondence(&h.contact, &h, &c);
         assert!(at_swing.load_fraction.abs() < 1e-12);
         assert!((at_contact.load_fraction - 1.0).abs() < 1e-12);
         // Symmetric: the ratio at the contact torques is minus the ratio at the swing torques.
         assert!((at_contact.llr + at_swing.llr).abs() < 1e-9);
-        assert!(at_contact.llr > c.enter);
+        assert!(at_contact.llr > c.threshold);
         // Halfway is the decision boundary.
-        let half = (swing + contact) * 0.5;
-        assert!(correspondence(&half, &swing, &contact, &c).llr.abs() < 1e-9);
+        let half = (h.swing + h.contact) * 0.5;
+        assert!(correspondence(&half, &h, &c).llr.abs() < 1e-9);
+    }
+
+    #[test]
+    fn tangential_force_is_a_nuisance() {
+        // Any friction on top of the predicted support leaves the evidence unchanged.
+        let h = hypotheses(4.0);
+        let c = config();
+        let friction = Vector3::new(2.0, -1.5, 0.0);
+        let sensed = h.contact - h.jacobian.transpose() * friction;
+        let e = correspondence(&sensed, &h, &c);
+        assert!((e.load_fraction - 1.0).abs() < 1e-12);
+        // Twice the support: fraction 2.
+        let more = h.contact - h.jacobian.transpose() * Vector3::new(0.0, 0.0, 4.0);
+        assert!((correspondence(&more, &h, &c).load_fraction - 2.0).abs() < 1e-12);
     }
 
     #[test]
     fn the_ratio_is_the_gaussian_log_likelihood_ratio() {
         let c = config();
-        let swing: Vector3<f64> = Vector3::new(0.02, 0.1, 0.05);
-        let contact: Vector3<f64> = Vector3::new(-0.05, 0.4, -0.2);
-        let sensed = Vector3::new(0.01, 0.3, -0.1);
-        let log_p = |mean: &Vector3<f64>| -> f64 {
-            (0..3)
-                .map(|j| {
-                    let scale = c.model_error * swing[j].abs().max(contact[j].abs());
-                    let var = c.load_noise * c.load_noise + scale * scale;
-                    -0.5 * (sensed[j] - mean[j]).powi(2) / var
-                })
-                .sum()
-        };
-        let e = correspondence(&sensed, &swing, &contact, &c);
-        assert!((e.llr - (log_p(&contact) - log_p(&swing))).abs() < 1e-9);
-        assert!(e.separation > 2.0);
+        let h = hypotheses(3.0);
+        let sensed = h.swing + (h.contact - h.swing) * 0.8 + Vector3::new(0.01, -0.02, 0.005);
+        // f̂_z is Gaussian with mean f_z and variance uᵀΣu: the log-likelihoods directly.
+        let u = h.jacobian.try_inverse().unwrap() * Vector3::z();
+        let var: f64 = (0..3)
+            .map(|j| {
+                let scale: f64 = c.model_error * h.swing[j].abs().max(h.contact[j].abs());
+                u[j] * u[j] * (c.load_noise * c.load_noise + scale * scale)
+            })
+            .sum();
+        let fz = -u.dot(&(sensed - h.swing));
+        let log_p = |mean: f64| -0.5 * (fz - mean) * (fz - mean) / var;
+        let e = correspondence(&sensed, &h, &c);
+        assert!((e.llr - (log_p(3.0) - log_p(0.0))).abs() < 1e-9);
+        assert!((e.separation - 3.0 / var.sqrt()).abs() < 1e-9);
     }
 
     #[test]
-    fn identical_hypotheses_give_no_evidence() {
-        let v = Vector3::new(0.1, 0.2, 0.3);
-        let e = correspondence(&Vector3::new(1.0, 1.0, 1.0), &v, &v, &config());
-        assert_eq!(e, Evidence::default());
-        let nan = correspondence(&Vector3::new(f64::NAN, 0.0, 0.0), &v, &(v * 2.0), &config());
-        assert_eq!(nan, Evidence::default());
+    fn degenerate_cases_give_no_evidence() {
+        let c = config();
+        let mut h = hypotheses(0.0);
+        assert_eq!(correspondence(&h.contact, &h, &c), Evidence::default());
+        h.support = 4.0;
+        let nan = Vector3::new(f64::NAN, 0.0, 0.0);
+        assert_eq!(correspondence(&nan, &h, &c), Evidence::default());
+        h.jacobian = Matrix3::new(1.0, 2.0, 3.0, 2.0, 4.0, 6.0, 0.0, 0.0, 1.0);
+        assert_eq!(correspondence(&h.contact, &h, &c), Evidence::default());
     }
 
     #[test]
-    fn the_trigger_has_hysteresis() {
+    fn the_trigger_accumulates_and_drains() {
         let c = TouchdownConfig {
-            enter: 4.0,
-            exit: 0.0,
-            confirm_ticks: 3,
+            threshold: 8.0,
             ..config()
         };
         let e = |llr| Evidence {
@@ -156,14 +210,13 @@ mod tests {
             ..Evidence::default()
         };
         let mut t = ContactTrigger::default();
+        assert!(!t.update(&e(-20.0), &c));
+        assert_eq!(t.sum(), 0.0); // never below zero
         assert!(!t.update(&e(5.0), &c));
-        assert!(!t.update(&e(2.0), &c)); // between the thresholds: kept, not counted
-        assert_eq!(t.count(), 1);
-        assert!(!t.update(&e(5.0), &c));
-        assert!(t.update(&e(5.0), &c));
+        assert!(!t.update(&e(-2.0), &c)); // one tick against: drained, not reset
+        assert!((t.sum() - 3.0).abs() < 1e-15);
+        assert!(t.update(&e(5.5), &c)); // 8.5 > 8
         t.reset();
-        assert!(!t.update(&e(5.0), &c));
-        assert!(!t.update(&e(-1.0), &c)); // below exit: reset
-        assert_eq!(t.count(), 0);
+        assert!(t.update(&e(9.0), &c)); // a strong reading alone
     }
 }

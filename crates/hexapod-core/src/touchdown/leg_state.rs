@@ -1,6 +1,7 @@
 //! What the closed loop knows about each foot, tick by tick (part of the controller's data).
 
 use super::{ContactTrigger, Evidence};
+use nalgebra::Point3;
 
 /// The closed loop's view of one leg.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -19,11 +20,13 @@ pub enum FootContact {
     /// for the push.
     Held,
     /// The planned touchdown was reached without contact: the leg is being lowered in
-    /// steps (line 14) and the gait waits. `depth` is how far below the planned touchdown
-    /// the endpoint now is (m).
+    /// steps (line 14) and the gait waits.
     Searching {
-        /// Lowering below the planned touchdown (m).
+        /// How far below the planned touchdown the endpoint now is (m).
         depth: f64,
+        /// The depth of the current step (m): the endpoint ramps down to it, then waits for
+        /// the leg to stop.
+        target: f64,
     },
 }
 
@@ -34,6 +37,9 @@ pub struct LegTouchdown {
     pub contact: FootContact,
     /// The last tick's evidence (zero when the leg is not tested).
     pub evidence: Evidence,
+    /// Where contact was sensed in this swing: FK (38)-(40) of the measured angles, in the
+    /// world by the controller's body pose (m).
+    pub contact_point: Option<Point3<f64>>,
     /// The evidence accumulator.
     pub(crate) trigger: ContactTrigger,
     /// Time spent at the current search depth (s).

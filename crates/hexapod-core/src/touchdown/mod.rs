@@ -8,12 +8,11 @@
 //!    Q_body,i"), its rate by finite difference; τ_a, τ_b (56)-(57) by
 //!    [`crate::dynamics::DynamicsData::update`].
 //! 2. **Test** (lines 3-8), for every leg in the lowering part of its swing
-//!    (progress ≥ [`TouchdownConfig::start_progress`]): the hypothetical touchdown torques
-//!    τ(ip_leg = 1) of (53) ([`crate::dynamics::DynamicsData::touchdown`]) and the swing
-//!    torques τ_a are compared with the sensed load by [`correspondence`], a Gaussian
-//!    log-likelihood ratio between the two hypotheses; a [`ContactTrigger`] (Schmitt trigger
-//!    with [`TouchdownConfig::enter`] / [`TouchdownConfig::exit`] and
-//!    [`TouchdownConfig::confirm_ticks`]) turns it into a decision.
+//!    (progress ≥ [`TouchdownConfig::start_progress`]): the hypothetical touchdown of (53)
+//!    with ip_leg = 1 ([`crate::dynamics::DynamicsData::touchdown`]) and the swing torques
+//!    τ_a are the two hypotheses ([`Hypotheses`]); [`correspondence`] scores the sensed load
+//!    against them (a log-likelihood ratio) and a [`ContactTrigger`] (Page's CUSUM with
+//!    [`TouchdownConfig::threshold`]) turns the scores into a decision.
 //! 3. **Stop** (lines 9-12): on contact the leg's endpoint becomes FK of its measured angles
 //!    (38)-(40), placed in the world by T_gb; the foot stays at that world point (as a
 //!    pushing foot does) until the gait lands it, and the push starts from there. This is
@@ -32,24 +31,31 @@
 //! open loop, as the stock controller does.
 //!
 //! # The correspondence test and its parameters
-//! The paper leaves the "sensible correspondence" of line 8 open (reading notes). Here, per
-//! joint j of the lowering leg, the sensed load is modelled as the true torque plus Gaussian
-//! noise of variance σ_j² = σ_load² + (ε·|τ_j|)²: σ_load ([`TouchdownConfig::load_noise`])
-//! is the reading noise of Present Load, ε ([`TouchdownConfig::model_error`]) the relative
-//! error of the model (friction, backlash, inertia errors). The log-likelihood ratio of
-//! "touched down" against "in the air" is then llr = ΔᵀW(r − Δ/2) with Δ the difference of
-//! the two hypotheses' torques, r the sensed minus the swing torques and W = Σ⁻¹; it is
-//! positive exactly when the leg carries more than half the load the model predicts for it
-//! (see [`Evidence::load_fraction`]).
+//! The paper leaves the "sensible correspondence" of line 8 open (reading notes). A foot
+//! force f changes the servo torques of its leg by −Jᵀf, so the sensed torques minus the
+//! swing torques estimate the force the ground exerts on the foot. Its tangential part is
+//! friction, which the minimum-norm forces of (53) do not predict (in the simulator a
+//! standing PhantomX locks in ~1.4 N of inward friction per foot, enough to flip the sign
+//! of the tibia torque), so it is left free; the test compares the supporting (vertical)
+//! part with 0 (swing) and with the share (53) predicts (contact). Per joint j the sensed
+//! load is the true torque plus Gaussian noise of variance σ_j² = σ_load² + (ε·|τ_j|)²:
+//! σ_load ([`TouchdownConfig::load_noise`]) is the reading noise of Present Load, ε
+//! ([`TouchdownConfig::model_error`]) the relative error of the model (friction, backlash,
+//! inertia). The log-likelihood ratio llr of "touched down" against "in the air" is
+//! positive exactly when the foot carries more than half its predicted support
+//! ([`Evidence::load_fraction`]). CUSUM accumulates llr over ticks, floored at zero, and
+//! declares contact above the threshold h: a firm contact within one tick, a soft one over
+//! several, and a noisy tick neither triggers nor resets it.
 //!
-//! Tuning: log a walk on flat ground (the MCAP `/legs` topic carries the evidence) and look
-//! at llr during the lowering part. σ_load sets how strongly one reading counts: too small
-//! and the noise alone crosses `enter` (false touchdowns in mid-air), too large and contact
-//! is sensed late (feet pressed deeper into the ground). `enter` trades detection delay for
-//! false alarms; `exit` below `enter` keeps single noisy ticks from resetting the evidence;
-//! `confirm_ticks` × the control period is the shortest contact accepted. At 50 Hz the
-//! defaults sense a PhantomX foot within two ticks of it taking half its share of the body
-//! weight.
+//! Tuning: run `cargo run --release --example touchdown_probe -- <scenario> <leg>` (it prints
+//! llr, the load fraction and the separation of the hypotheses per tick) on flat ground.
+//! In the air llr should stay well below 0 and at touchdown jump above h. σ_load sets how
+//! strongly one reading counts: too small and noise alone climbs over h (false touchdowns
+//! in mid-air), too large and contact is declared late (feet pressed deeper, the gait
+//! waits longer). h trades the delay for false alarms (for independent ticks, ln of the
+//! mean time between false alarms in ticks is about h). A separation below ~2 means the
+//! leg cannot feel its share of the weight (a stretched leg): it is not decided by this
+//! leg's test but by the search depth limit.
 //!
 //! The model torques are those of point feet at the foot-frame origin; a spherical foot
 //! touches one radius lower. For the nearly vertical contact forces of a walking robot the
@@ -61,5 +67,5 @@ mod correspondence;
 mod leg_state;
 
 pub use config::{TouchdownConfig, TouchdownConfigError};
-pub use correspondence::{ContactTrigger, Evidence, correspondence};
+pub use correspondence::{ContactTrigger, Evidence, Hypotheses, correspondence};
 pub use leg_state::{FootContact, LegTouchdown, TouchdownCounts};

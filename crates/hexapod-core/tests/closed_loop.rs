@@ -1,0 +1,289 @@
+//! Algorithm 1 against a synthetic plant: joints track their targets exactly, except that a
+//! foot cannot go below the true ground; the sensed loads are the dynamic model's (53)
+//! torques for the feet that touch it. The controller believes the ground is flat at z = 0.
+//! The closed loop must stop a foot on ground that is higher than believed (overstep case)
+//! and lower a foot to ground that is lower (hanging case); the stock controller must do
+//! neither.
+
+use hexapod_core::dynamics::{DynamicsData, DynamicsModel, State};
+use hexapod_core::gait::LegPhase;
+use hexapod_core::terrain::{Block, Boxes, Flat};
+use hexapod_core::touchdown::{FootContact, TouchdownConfig};
+use hexapod_core::{
+    Command, Controller, ControllerConfig, ControllerData, Feedback, GaitKind, HexapodModel,
+    Isometry3, LegId, PerLeg, Point3, Terrain, TickInput, Twist, Vector3,
+};
+use nalgebra::Vector6;
+
+const DT: f64 = 0.02;
+
+/// The plant's reading after the targets of the last tick: each foot where its target
+/// puts it, or on the true ground if that is higher; loads from (53) with the touching feet.
+fn plant(model: &HexapodModel, data: &ControllerData, ground: &dyn Terrain) -> Feedback {
+    let t_gb = data.locomotion().t_gb();
+    let mut fb = Feedback {
+        valid: [true; 18],
+        ..Feedback::default()
+    };
+    let mut touching = PerLeg([false; 6]);
+    let mut q = *data.joints();
+    for leg in LegId::ALL {
+        let mut p = t_gb * Point3::from(model.leg_fk(leg, &q[leg]));
+        let h = ground.height(p.x, p.y);
+        if p.z <= h + 1e-9 {
+            touching[leg] = true;
+            p.z = h;
+            q[leg] = model
+                .leg_ik(leg, &t_gb.inverse_transform_point(&p).coords)
+                .unwrap();
+        }
+    }
+    fb.position = q.to_array();
+    let (rx, ry, rz) = t_gb.rotation.euler_angles();
+    let x = t_gb.translation.vector;
+    let dm = DynamicsModel::new(model);
+    let mut dyn_data = DynamicsData::new(&dm);
+    dyn_data
+        .update(
+            &dm,
+            &State::at_rest(Vector6::new(x.x, x.y, x.z, rx, ry, rz), &q),
+        )
+        .unwrap();
+    let tau = dyn_data
+        .torques(&touching)
+        .map_or(*dyn_data.tau_a(), |t| t.tau);
+    fb.load.copy_from_slice(tau.as_slice());
+    fb
+}
+
+struct Run {
+    data: ControllerData,
+    /// Lowest commanded world z of the watched leg's foot in the lowering half of its
+    /// swings (m).
+    lowest_goal: f64,
+    /// Lowest and highest goal z of the watched leg while the closed loop held it (m).
+    held: [f64; 2],
+    /// Ticks in which the gait waited.
+    waiting: u32,
+}
+
+/// Walks 3 s of tripod at 0.04 m/s on `ground`, believing it flat; watches `watch`'s goals
+/// in the lowering half of its swings while they are at least 15 mm past world x = `from`.
+fn walk(touchdown: Option<TouchdownConfig>, ground: &dyn Terrain, watch: LegId, from: f64) -> Run {
+    let seconds = 3.0;
+    let model = HexapodModel::phantomx();
+    let controller = Controller::new(ControllerConfig {
+        touchdown,
+        ..ControllerConfig::default()
+    })
+    .unwrap();
+    let flat = Flat::default();
+    let q_ter = Isometry3::identity();
+    let cmd = Command {
+        twist: Twist::new(0.04, 0.0, 0.0),
+        gait: GaitKind::Tripod.gait(),
+        ..Command::default()
+    };
+    let mut data = controller.init(&model, &cmd, &q_ter, &flat).unwrap();
+    let mut lowest_goal = f64::INFINITY;
+    let mut waiting = 0;
+    let mut held = [f64::INFINITY, f64::NEG_INFINITY];
+    for _ in 0..(seconds / DT).round() as usize {
+        let feedback = plant(&model, &data, ground);
+        controller
+            .tick(
+                &model,
+                &mut data,
+                &TickInput {
+                    command: &cmd,
+                    feedback: &feedback,
+                    q_ter: &q_ter,
+                    terrain: &flat,
+                    dt: DT,
+                },
+            )
+            .unwrap();
+        waiting += u32::from(data.waiting());
+        let p = data.locomotion().foot_world(watch);
+        if data.touchdown(watch).contact == FootContact::Held && p.x > from + 0.015 {
+            held = [held[0].min(p.z), held[1].max(p.z)];
+        }
+        let goal = data.locomotion().foot_world(watch);
+        if let LegPhase::Swing(s) = data.leg_phase(watch)
+            && s.progress() >= 0.5
+            && goal.x > from + 0.015
+        {
+            lowest_goal = lowest_goal.min(goal.z);
+        }
+    }
+    Run {
+        data,
+        lowest_goal,
+        held,
+        waiting,
+    }
+}
+
+fn body_height(run: &Run) -> f64 {
+    run.data.locomotion().t_gb().translation.vector.z
+}
+
+#[test]
+fn a_foot_stops_on_ground_higher_than_believed() {
+    // A 20 mm slab under the whole walk ahead of the right-front foot's start.
+    let model = HexapodModel::phantomx();
+    let rf = model.neutral_foot(LegId::RF);
+    let slab = Boxes::new(
+        0.0,
+        vec![Block {
+            center: [rf.x + 0.26, rf.y],
+            size: [0.5, 0.1],
+            yaw: 0.0,
+            top: 0.02,
+        }],
+    )
+    .unwrap();
+    let from = rf.x + 0.01;
+    let closed = walk(Some(TouchdownConfig::default()), &slab, LegId::RF, from);
+    let stock = walk(None, &slab, LegId::RF, from);
+    let counts = closed.data.touchdown_counts();
+    assert!(counts.early >= 1, "{counts:?}");
+    // Stopped on the slab: once contact was sensed the goal was the FK-measured contact point
+    // (this plant tracks exactly: no compliance sag), not the deeper planned touchdown.
+    let [lo, hi] = closed.held;
+    assert!(
+        (lo - 0.02).abs() < 1e-6 && (hi - 0.02).abs() < 1e-6,
+        "held at {lo}..{hi}"
+    );
+    let contact = closed.data.touchdown(LegId::RF).contact_point;
+    assert!(
+        contact.is_none_or(|p| (p.z - 0.02).abs() < 1e-6),
+        "{contact:?}"
+    );
+    // The stock controller drives the foot to the believed ground, 20 mm into the slab.
+    assert!(
+        stock.lowest_goal < 0.001,
+        "stock lowest goal {}",
+        stock.lowest_goal
+    );
+    assert_eq!(stock.data.touchdown_counts().early, 0);
+}
+
+#[test]
+fn a_foot_is_lowered_to_ground_lower_than_believed() {
+    // The ground is 25 mm lower everywhere the right-front foot can step after its first
+    // lift-off: a pit under its swing targets.
+    let model = HexapodModel::phantomx();
+    let rf = model.neutral_foot(LegId::RF);
+    let pit = Boxes::new(
+        0.0,
+        vec![Block {
+            center: [rf.x + 0.24, rf.y],
+            size: [0.52, 0.12],
+            yaw: 0.0,
+            top: -0.025,
+        }],
+    )
+    .unwrap();
+    let config = TouchdownConfig::default();
+    let from = rf.x - 0.02;
+    let closed = walk(Some(config), &pit, LegId::RF, from);
+    let counts = closed.data.touchdown_counts();
+    // Three 10 mm steps reach the pit floor; the gait waited meanwhile.
+    assert!(counts.late >= 1 && counts.steps >= 3, "{counts:?}");
+    assert!(closed.waiting > 0);
+    assert!(
+        closed.lowest_goal < -0.025 + 1e-3,
+        "lowest goal {}",
+        closed.lowest_goal
+    );
+    assert!(closed.lowest_goal > -0.025 - config.search_speed * DT - 1e-3);
+    // Where the leg was stopped, the foot is on the pit floor.
+    let stock = walk(None, &pit, LegId::RF, from);
+    assert!(
+        stock.lowest_goal > -1e-9,
+        "stock never lowers below the believed ground"
+    );
+    assert_eq!(*stock.data.touchdown_counts(), Default::default());
+    // The body stays where planned in both.
+    assert!((body_height(&closed) - body_height(&stock)).abs() < 1e-9);
+}
+
+#[test]
+fn ground_out_of_reach_ends_the_search_at_the_depth_limit() {
+    let model = HexapodModel::phantomx();
+    let rf = model.neutral_foot(LegId::RF);
+    let cliff = Boxes::new(
+        0.0,
+        vec![Block {
+            center: [rf.x + 0.24, rf.y],
+            size: [0.52, 0.12],
+            yaw: 0.0,
+            top: -0.5,
+        }],
+    )
+    .unwrap();
+    let config = TouchdownConfig {
+        max_depth: 0.03,
+        ..TouchdownConfig::default()
+    };
+    let run = walk(Some(config), &cliff, LegId::RF, rf.x - 0.02);
+    let counts = run.data.touchdown_counts();
+    assert!(counts.not_found >= 1, "{counts:?}");
+    assert!(run.lowest_goal > -0.03 - 1e-9 && run.lowest_goal < -0.03 + 1e-3);
+    // The gait went on: the leg swung again after giving up.
+    assert!(run.data.gait().phase().is_finite());
+}
+
+#[test]
+fn on_flat_ground_every_touchdown_is_sensed_where_planned() {
+    let run = walk(
+        Some(TouchdownConfig::default()),
+        &Flat::default(),
+        LegId::RF,
+        3.0,
+    );
+    let counts = run.data.touchdown_counts();
+    assert_eq!(counts.early, 0, "{counts:?}");
+    assert_eq!(counts.late, 0, "{counts:?}");
+    assert!(counts.on_time >= 12, "{counts:?}");
+    assert!(run.lowest_goal > -1e-9);
+    for leg in LegId::ALL {
+        if let LegPhase::Stance = run.data.leg_phase(leg) {
+            assert_eq!(run.data.touchdown(leg).contact, FootContact::Stance);
+        }
+    }
+    assert!(run.data.model_torques().is_some());
+}
+
+#[test]
+fn invalid_feedback_lands_open_loop() {
+    let model = HexapodModel::phantomx();
+    let controller = Controller::new(ControllerConfig {
+        touchdown: Some(TouchdownConfig::default()),
+        ..ControllerConfig::default()
+    })
+    .unwrap();
+    let flat = Flat::default();
+    let q_ter = Isometry3::identity();
+    let cmd = Command {
+        twist: Twist::new(0.04, 0.0, 0.0),
+        ..Command::default()
+    };
+    let mut data = controller.init(&model, &cmd, &q_ter, &flat).unwrap();
+    let feedback = Feedback::default(); // nothing valid
+    for _ in 0..150 {
+        let input = TickInput {
+            command: &cmd,
+            feedback: &feedback,
+            q_ter: &q_ter,
+            terrain: &flat,
+            dt: DT,
+        };
+        controller.tick(&model, &mut data, &input).unwrap();
+        assert!(!data.waiting());
+    }
+    assert!(data.model_torques().is_none());
+    assert_eq!(*data.touchdown_counts(), Default::default());
+    let _ = Vector3::<f64>::zeros();
+}

@@ -1,0 +1,90 @@
+//! Prints, per control tick of a scenario, one leg's closed-loop state (Algorithm 1): swing
+//! progress, contact state, evidence, sensed and model torques, and the simulator's contact
+//! truth; then the metrics and the closed loop's event counts. A tool to tune
+//! `TouchdownConfig`.
+//! `cargo run --release --example touchdown_probe -- scenarios/flat_walk.toml rf closed`
+
+use hexapod::core::touchdown::TouchdownConfig;
+use hexapod::core::{Controller, ControllerConfig, LegId};
+use hexapod::runtime;
+use hexapod::scenario::Scenario;
+use hexapod_sim::SimPlatform;
+use std::sync::atomic::AtomicBool;
+
+fn main() {
+    let mut args = std::env::args().skip(1);
+    let path = args
+        .next()
+        .unwrap_or_else(|| "scenarios/flat_walk.toml".to_owned());
+    let leg: LegId = args
+        .next()
+        .as_deref()
+        .unwrap_or("rf")
+        .parse()
+        .expect("leg name");
+    let closed = args.next().as_deref() != Some("stock");
+    let built = Scenario::load(&path)
+        .and_then(|s| s.build())
+        .expect("scenario");
+    let platform = SimPlatform::new(&built.model, &built.sim, &built.scene).expect("sim");
+    let mut parts = built.run_parts(platform, None).expect("parts");
+    parts.controller = Controller::new(ControllerConfig {
+        touchdown: closed.then(|| {
+            // Tuning overrides: TD_THRESHOLD, TD_LOAD_NOISE, TD_SEARCH_SPEED.
+            let env = |k: &str, d: f64| {
+                std::env::var(k)
+                    .ok()
+                    .and_then(|v| v.parse().ok())
+                    .unwrap_or(d)
+            };
+            let d = TouchdownConfig::default();
+            TouchdownConfig {
+                threshold: env("TD_THRESHOLD", d.threshold),
+                load_noise: env("TD_LOAD_NOISE", d.load_noise),
+                search_speed: env("TD_SEARCH_SPEED", d.search_speed),
+                ..d
+            }
+        }),
+        ..*parts.controller.config()
+    })
+    .expect("controller");
+    let i = leg.index();
+    println!(
+        "t progress state llr frac sep | sensed φ ψ | model φ ψ | contact waiting | ground offset, true − planned body z (mm)"
+    );
+    let out = runtime::run(parts, &AtomicBool::new(false), |v| {
+        let Some(t) = v.truth else { return };
+        let td = v.data.touchdown(leg);
+        let progress = match v.data.leg_phase(leg) {
+            hexapod::core::gait::LegPhase::Swing(s) => s.progress(),
+            hexapod::core::gait::LegPhase::Stance => -1.0,
+        };
+        let model = v
+            .data
+            .model_torques()
+            .map_or([f64::NAN; 2], |m| [m.tau[3 * i + 1], m.tau[3 * i + 2]]);
+        println!(
+            "{:5.2} {:5.2} {:?} {:7.2} {:5.2} {:5.1} | {:6.3} {:6.3} | {:6.3} {:6.3} | {} {} | {:6.1} {:6.1}",
+            v.time,
+            progress,
+            td.contact,
+            td.evidence.llr,
+            td.evidence.load_fraction,
+            td.evidence.separation,
+            v.feedback.load[3 * i + 1],
+            v.feedback.load[3 * i + 2],
+            model[0],
+            model[1],
+            u8::from(t.contact[i]),
+            u8::from(v.data.waiting()),
+            0.0,
+            (t.body.translation.vector.z - v.data.locomotion().t_gb().translation.vector.z) * 1e3,
+        );
+    })
+    .expect("run");
+    println!("{}", out.metrics.table());
+    println!("{:?}", out.data.touchdown_counts());
+    let planned = out.data.locomotion().t_gb().translation.vector;
+    let truth = out.platform.world().body_pose().isometry.translation.vector;
+    println!("body planned {planned:?}\nbody true    {truth:?}");
+}
