@@ -33,12 +33,12 @@ fn controller_mode_and_touchdown_table_parse() {
     assert_eq!(s.controller.mode, ControllerMode::Stock);
     assert_eq!(s.controller.touchdown_config(), None);
     let s = parse(&format!(
-        "{BASE}[controller]\nmode = \"closed_loop\"\n[controller.touchdown]\nstep = 0.005\nenter = 6.0\n"
+        "{BASE}[controller]\nmode = \"closed_loop\"\n[controller.touchdown]\nstep = 0.005\nthreshold = 6.0\n"
     ))
     .unwrap();
     assert_eq!(s.controller.mode, ControllerMode::ClosedLoop);
     let t = s.controller.touchdown_config().unwrap();
-    assert_eq!((t.step, t.enter), (0.005, 6.0));
+    assert_eq!((t.step, t.threshold), (0.005, 6.0));
     assert_eq!(
         t.max_depth,
         hexapod::core::touchdown::TouchdownConfig::default().max_depth
@@ -74,8 +74,8 @@ fn bad_controller_and_condition_fields_are_named() {
         e.to_string().contains("nuke") && e.to_string().contains("mode"),
         "{e}"
     );
-    let e = parse(&format!("{BASE}[controller.touchdown]\nthreshold = 1.0\n")).unwrap_err();
-    assert!(e.to_string().contains("threshold"), "{e}");
+    let e = parse(&format!("{BASE}[controller.touchdown]\nenter = 1.0\n")).unwrap_err();
+    assert!(e.to_string().contains("enter"), "{e}");
     let e = parse(&format!("{BASE}[conditions]\ndrift = 1.0\n")).unwrap_err();
     assert!(e.to_string().contains("drift"), "{e}");
     let cases = [
