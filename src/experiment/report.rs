@@ -4,7 +4,7 @@
 
 use super::{MODES, PaperConfig, PaperResults, RunRecord, Stat};
 use crate::cli::plot::{Line, Panel, plot_panels};
-use crate::scenario::ControllerMode;
+use crate::scenario::{ConditionsSpec, ControllerMode};
 use hexapod_core::LegId;
 use hexapod_core::terrain::TerrainDesc;
 use plotters::style::RGBColor;
@@ -194,6 +194,58 @@ pub fn write(
     })
 }
 
+/// `HeightOnly` → `height_only` (the scenario file's spelling of a unit enum's Debug name).
+fn snake_case(name: &str) -> String {
+    let mut out = String::new();
+    for (k, c) in name.chars().enumerate() {
+        if c.is_uppercase() && k > 0 {
+            out.push('_');
+        }
+        out.extend(c.to_lowercase());
+    }
+    out
+}
+
+/// The non-zero entries of a `[conditions]` table, in words (SI units).
+fn describe_conditions(c: &ConditionsSpec) -> String {
+    let mut parts = Vec::new();
+    if c.drift_velocity != [0.0, 0.0] {
+        parts.push(format!("drift_velocity = {:?} m/s", c.drift_velocity));
+    }
+    for (name, v, unit) in [
+        ("drift_yaw_rate", c.drift_yaw_rate, "rad/s"),
+        ("ramp_start_error", c.ramp_start_error, "m"),
+        ("ramp_angle_error", c.ramp_angle_error, "rad"),
+    ] {
+        if v != 0.0 {
+            parts.push(format!("{name} = {v} {unit}"));
+        }
+    }
+    let r = &c.random;
+    for (name, v, unit) in [
+        ("drift_speed", r.drift_speed, "m/s"),
+        ("drift_heading", r.drift_heading, "rad"),
+        ("drift_yaw_rate", r.drift_yaw_rate, "rad/s"),
+        ("terrain_offset", r.terrain_offset, "m"),
+        ("ramp_start_error", r.ramp_start_error, "m"),
+        ("ramp_angle_error", r.ramp_angle_error, "rad"),
+        ("obstacle_shift_x", r.obstacle_shift_x, "m"),
+        ("obstacle_shift_y", r.obstacle_shift_y, "m"),
+    ] {
+        if v != [0.0, 0.0] {
+            parts.push(format!(
+                "{name} uniform in [{:.4}, {:.4}] {unit}",
+                v[0], v[1]
+            ));
+        }
+    }
+    if parts.is_empty() {
+        "none".to_owned()
+    } else {
+        parts.join(", ")
+    }
+}
+
 fn deg(v: f64) -> f64 {
     v.to_degrees()
 }
@@ -245,13 +297,15 @@ pub fn markdown(results: &PaperResults, config: &PaperConfig) -> String {
             let s = &x.scenario;
             let _ = writeln!(
                 out,
-                "Scenario `{}` ({}): {:.0} s, {} gait at {:.0} mm/s, terrain fit `{:?}`.\n",
+                "Scenario `{}` ({}): {:.0} s, {} gait at {:.0} mm/s, terrain fit `{}`. \
+                 Conditions: {}.\n",
                 s.name,
                 s.description,
                 config.duration.unwrap_or(s.duration),
                 s.command.gait.name(),
                 s.command.vx * 1e3,
-                s.controller.terrain_fit,
+                snake_case(&format!("{:?}", s.controller.terrain_fit)),
+                describe_conditions(&s.conditions),
             );
         }
         let sums: Vec<_> = MODES
