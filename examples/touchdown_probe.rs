@@ -63,6 +63,31 @@ fn main() {
             .data
             .model_torques()
             .map_or([f64::NAN; 2], |m| [m.tau[3 * i + 1], m.tau[3 * i + 2]]);
+        if std::env::var("TD_ALL").is_ok() {
+            let (r, p, _) = t.body.rotation.euler_angles();
+            let states: Vec<String> = LegId::ALL
+                .iter()
+                .map(|&l| {
+                    let c = match v.data.touchdown(l).contact {
+                        hexapod::core::touchdown::FootContact::Stance => "S",
+                        hexapod::core::touchdown::FootContact::Swing => "w",
+                        hexapod::core::touchdown::FootContact::Lowering => "l",
+                        hexapod::core::touchdown::FootContact::Held => "H",
+                        hexapod::core::touchdown::FootContact::Searching { .. } => "?",
+                    };
+                    let f = t.feet[l.index()];
+                    format!("{c}{}{:+5.1}", u8::from(t.contact[l.index()]), (f.z - v.data.locomotion().foot_world(l).z) * 1e3)
+                })
+                .collect();
+            println!(
+                "{:5.2} roll {:+5.2} pitch {:+5.2} | {}",
+                v.time,
+                r.to_degrees(),
+                p.to_degrees(),
+                states.join(" ")
+            );
+            return;
+        }
         println!(
             "{:5.2} {:5.2} {:?} {:7.2} {:5.2} {:5.1} | {:6.3} {:6.3} | {:6.3} {:6.3} | {} {} | {:6.1} {:6.1}",
             v.time,

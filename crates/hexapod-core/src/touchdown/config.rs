@@ -22,6 +22,9 @@ pub struct TouchdownConfig {
     /// single reading must be e⁸ ≈ 3000 times likelier under contact, or several readings
     /// together.
     pub threshold: f64,
+    /// Fewest consecutive ticks of evidence that can declare contact (≥ 1): each tick adds
+    /// at most threshold / min_ticks to the CUSUM. Default 2 (40 ms at 50 Hz).
+    pub min_ticks: u32,
     /// Swing progress τ ∈ [0.5, 1] from which the test runs: the lowering part of the swing
     /// (§IV: "both situations happen in the leg-lowering part of the swing phase only").
     /// Default 0.5.
@@ -55,6 +58,7 @@ impl Default for TouchdownConfig {
             load_noise: 0.03,
             model_error: 0.15,
             threshold: 8.0,
+            min_ticks: 2,
             start_progress: 0.5,
             step: 0.010,
             search_speed: 0.05,
@@ -108,6 +112,8 @@ impl TouchdownConfig {
             "≥ 0",
         )?;
         check("threshold", self.threshold, self.threshold > 0.0, "> 0")?;
+        let n = f64::from(self.min_ticks);
+        check("min_ticks", n, self.min_ticks >= 1, "≥ 1")?;
         let p = self.start_progress;
         check("start_progress", p, (0.5..=1.0).contains(&p), "in [0.5, 1]")?;
         check("step", self.step, self.step > 0.0, "> 0 m")?;

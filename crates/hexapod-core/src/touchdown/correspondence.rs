@@ -87,11 +87,13 @@ pub fn correspondence(sensed: &Vector3<f64>, h: &Hypotheses, config: &TouchdownC
     }
 }
 
-/// Page's CUSUM test on the log-likelihood ratios of successive ticks: S_k = max(0,
-/// S_(k−1) + llr_k), contact declared when S_k > `threshold`. Evidence for contact
-/// accumulates, evidence against it drains the sum down to zero, so one noisy tick neither
-/// triggers nor resets the decision (the hysteresis of the test); a strong contact is
-/// declared in one tick, a weak one after several.
+/// Page's CUSUM test on the log-likelihood ratios of successive ticks, with each tick's
+/// contribution clipped: S_k = max(0, S_(k−1) + min(llr_k, h/n)), contact declared when
+/// S_k > h (`threshold`), n = `min_ticks`. Evidence for contact accumulates, evidence
+/// against it drains the sum down to zero, so one noisy tick neither triggers nor resets the
+/// decision (the hysteresis of the test); the clip makes a single load spike (a lowering
+/// leg braking hard loads its servos much as a touchdown does) insufficient: contact needs
+/// at least n consecutive ticks of evidence, more when it is weak.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct ContactTrigger {
     sum: f64,
@@ -100,7 +102,10 @@ pub struct ContactTrigger {
 impl ContactTrigger {
     /// Feeds one tick's evidence; true once contact is declared.
     pub fn update(&mut self, evidence: &Evidence, config: &TouchdownConfig) -> bool {
-        self.sum = (self.sum + evidence.llr).max(0.0);
+        let step = evidence
+            .llr
+            .min(config.threshold / f64::from(config.min_ticks) * 1.0001);
+        self.sum = (self.sum + step).max(0.0);
         self.sum > config.threshold
     }
 
@@ -203,6 +208,7 @@ mod tests {
     fn the_trigger_accumulates_and_drains() {
         let c = TouchdownConfig {
             threshold: 8.0,
+            min_ticks: 2,
             ..config()
         };
         let e = |llr| Evidence {
@@ -212,11 +218,13 @@ mod tests {
         let mut t = ContactTrigger::default();
         assert!(!t.update(&e(-20.0), &c));
         assert_eq!(t.sum(), 0.0); // never below zero
-        assert!(!t.update(&e(5.0), &c));
-        assert!(!t.update(&e(-2.0), &c)); // one tick against: drained, not reset
-        assert!((t.sum() - 3.0).abs() < 1e-15);
-        assert!(t.update(&e(5.5), &c)); // 8.5 > 8
+        assert!(!t.update(&e(3.0), &c));
+        assert!(!t.update(&e(-1.0), &c)); // one tick against: drained, not reset
+        assert!((t.sum() - 2.0).abs() < 1e-12);
+        assert!(!t.update(&e(4.0), &c));
+        assert!(t.update(&e(4.0), &c)); // 10 > 8
         t.reset();
-        assert!(t.update(&e(9.0), &c)); // a strong reading alone
+        assert!(!t.update(&e(90.0), &c)); // a spike alone is clipped to h/2
+        assert!(t.update(&e(9.0), &c)); // two strong ticks
     }
 }

@@ -12,7 +12,8 @@
 //!    with ip_leg = 1 ([`crate::dynamics::DynamicsData::touchdown`]) and the swing torques
 //!    τ_a are the two hypotheses ([`Hypotheses`]); [`correspondence`] scores the sensed load
 //!    against them (a log-likelihood ratio) and a [`ContactTrigger`] (Page's CUSUM with
-//!    [`TouchdownConfig::threshold`]) turns the scores into a decision.
+//!    [`TouchdownConfig::threshold`], each tick clipped so that at least
+//!    [`TouchdownConfig::min_ticks`] are needed) turns the scores into a decision.
 //! 3. **Stop** (lines 9-12): on contact the leg's endpoint becomes FK of its measured angles
 //!    (38)-(40), placed in the world by T_gb; the foot stays at that world point (as a
 //!    pushing foot does) until the gait lands it, and the push starts from there. This is
@@ -44,8 +45,10 @@
 //! inertia). The log-likelihood ratio llr of "touched down" against "in the air" is
 //! positive exactly when the foot carries more than half its predicted support
 //! ([`Evidence::load_fraction`]). CUSUM accumulates llr over ticks, floored at zero, and
-//! declares contact above the threshold h: a firm contact within one tick, a soft one over
-//! several, and a noisy tick neither triggers nor resets it.
+//! declares contact above the threshold h: a firm contact within `min_ticks` ticks, a soft
+//! one over several, and a noisy tick neither triggers nor resets it. The clip matters on
+//! the real servo and in the simulator alike: a lowering leg that brakes hard shows a load
+//! spike (the model has no joint accelerations) that one tick can mistake for contact.
 //!
 //! Tuning: run `cargo run --release --example touchdown_probe -- <scenario> <leg>` (it prints
 //! llr, the load fraction and the separation of the hypotheses per tick) on flat ground.
