@@ -11,5 +11,5 @@ mod run_loop;
 mod truth;
 
 pub use metrics::{Metrics, MetricsReport};
-pub use run_loop::{RunError, RunOutcome, RunParts, TickView, q_ter_for, run};
+pub use run_loop::{Run, RunError, RunOutcome, RunParts, TickView, q_ter_for, run};
 pub use truth::{Observe, Truth};

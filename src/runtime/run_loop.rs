@@ -127,11 +127,276 @@ pub struct TickView<'a> {
     pub feedback: &'a Feedback,
     /// The controller's data after the tick.
     pub data: &'a ControllerData,
+    /// The dynamic model's joint torques (N·m, leg-major, eq (53)), if the loop computed
+    /// them this tick.
+    pub model_torque: Option<&'a [f64; 18]>,
+}
+
+/// A run in progress, one control tick per [`Run::step`]: the steppable form of [`run`]
+/// (scripting, Python bindings). [`Run::finish`] ends it and finishes the log; dropping an
+/// unfinished run finishes the log too (the recorder's `Drop`).
+pub struct Run<'a, P> {
+    model: &'a HexapodModel,
+    controller: Controller,
+    fit: TerrainFit,
+    believed: &'a dyn Terrain,
+    walk: Command,
+    stand: Command,
+    start: f64,
+    stop_time: Option<f64>,
+    dt: f64,
+    ticks: u64,
+    platform: P,
+    recorder: Option<Recorder>,
+    data: ControllerData,
+    metrics: Metrics,
+    wall: Instant,
+    interrupted: bool,
+    fault: Option<String>,
+    /// Set by a fault or an error: no more ticks.
+    over: bool,
+    done: u64,
+    feedback: Feedback,
+    truth: Option<super::Truth>,
+    model_torque: Option<[f64; 18]>,
+}
+
+impl<'a, P> Run<'a, P>
+where
+    P: Platform + Observe,
+    P::Error: Display,
+{
+    /// Starts a run of `parts`: the controller stands on the terrain fit of its start.
+    ///
+    /// # Errors
+    /// [`RunError::Controller`] if the controller cannot start (the log is finished by the
+    /// recorder's `Drop`).
+    pub fn new(parts: RunParts<'a, P>) -> Result<Self, RunError> {
+        let RunParts {
+            model,
+            controller,
+            mut fit,
+            believed,
+            walk,
+            start,
+            stop: stop_time,
+            duration,
+            control_rate,
+            platform,
+            recorder,
+        } = parts;
+        let dt = 1.0 / control_rate;
+        let stand = Command {
+            twist: Twist::default(),
+            ..walk
+        };
+        let [x0, y0] = controller.config().start;
+        let start_frame = Isometry3::translation(x0, y0, model.stance().body_height);
+        let (q_ter0, _) = q_ter_for(&mut fit, believed, &start_frame, model.stance().body_height);
+        let data = controller
+            .init(model, &stand, &q_ter0, believed)
+            .map_err(|source| RunError::Controller { time: 0.0, source })?;
+        Ok(Run {
+            model,
+            controller,
+            fit,
+            believed,
+            walk,
+            stand,
+            start,
+            stop_time,
+            dt,
+            ticks: (duration * control_rate).round() as u64,
+            platform,
+            recorder,
+            data,
+            metrics: Metrics::default(),
+            wall: Instant::now(),
+            interrupted: false,
+            fault: None,
+            over: false,
+            done: 0,
+            feedback: Feedback::default(),
+            truth: None,
+            model_torque: None,
+        })
+    }
+
+    /// Runs one control tick; `None` once the run is over (its duration reached, a platform
+    /// fault ([`Observe::fault`]) or an earlier error).
+    ///
+    /// # Errors
+    /// [`RunError`] naming the failing part and the time; the run is then over.
+    pub fn step(&mut self) -> Result<Option<TickView<'_>>, RunError> {
+        if self.is_over() {
+            return Ok(None);
+        }
+        match self.tick() {
+            Ok(true) => Ok(Some(self.view())),
+            Ok(false) => Ok(None),
+            Err(e) => {
+                self.over = true;
+                Err(e)
+            }
+        }
+    }
+
+    /// True once no tick is left to run.
+    pub fn is_over(&self) -> bool {
+        self.over || self.done >= self.ticks
+    }
+
+    /// Marks the run as stopped early (the stop flag of [`run`], Ctrl-C): no more ticks.
+    pub fn interrupt(&mut self) {
+        if !self.is_over() {
+            self.interrupted = true;
+            self.over = true;
+        }
+    }
+
+    /// Control ticks run so far.
+    pub fn ticks_done(&self) -> u64 {
+        self.done
+    }
+
+    /// Control ticks the duration asks for.
+    pub fn ticks_total(&self) -> u64 {
+        self.ticks
+    }
+
+    /// The metrics so far.
+    pub fn metrics(&self) -> MetricsReport {
+        self.metrics.report(self.wall.elapsed().as_secs_f64())
+    }
+
+    fn view(&self) -> TickView<'_> {
+        TickView {
+            time: self.done as f64 * self.dt,
+            truth: self.truth.as_ref(),
+            feedback: &self.feedback,
+            data: &self.data,
+            model_torque: self.model_torque.as_ref(),
+        }
+    }
+
+    /// One tick: `Ok(false)` if the platform asked to stop instead.
+    fn tick(&mut self) -> Result<bool, RunError> {
+        let Run {
+            model,
+            controller,
+            fit,
+            believed,
+            walk,
+            stand,
+            start,
+            stop_time,
+            dt,
+            platform,
+            recorder,
+            data,
+            metrics,
+            fault,
+            over,
+            done,
+            ..
+        } = self;
+        let (model, believed, dt, k) = (*model, *believed, *dt, *done);
+        let platform_err = |time: f64, e: P::Error| RunError::Platform {
+            time,
+            message: e.to_string(),
+        };
+        let time = k as f64 * dt;
+        let feedback: Feedback = platform.read().map_err(|e| platform_err(time, e))?;
+        if let Some(reason) = platform.fault() {
+            if let Some(rec) = recorder.as_mut() {
+                let level = foxglove::messages::log::Level::Error;
+                rec.event(time, level, &format!("platform fault: {reason}"));
+            }
+            *fault = Some(reason);
+            *over = true;
+            return Ok(false);
+        }
+        let walking = time >= *start && stop_time.is_none_or(|s| time < s);
+        let command = if walking { &*walk } else { &*stand };
+        let (q_ter, report) = q_ter_for(
+            fit,
+            believed,
+            data.locomotion().t_tr(),
+            model.stance().body_height,
+        );
+        if !report.converged() {
+            metrics.fit_failed();
+        }
+        let targets = controller
+            .tick(
+                model,
+                data,
+                &TickInput {
+                    command,
+                    feedback: &feedback,
+                    q_ter: &q_ter,
+                    terrain: believed,
+                    dt,
+                },
+            )
+            .map_err(|source| RunError::Controller { time, source })?;
+        platform
+            .write(&targets)
+            .map_err(|e| platform_err(time, e))?;
+        platform.advance(dt).map_err(|e| platform_err(time, e))?;
+        let truth = platform.truth();
+        if let Some(t) = &truth {
+            metrics.update(t, data, dt);
+        }
+        // The dynamic model's joint torques (53), where the loop computes them.
+        let model_torque: Option<[f64; 18]> = None;
+        if let Some(rec) = recorder.as_mut() {
+            let (phase, swing, lowering) = leg_telemetry(data);
+            rec.record(&Snapshot {
+                time: time + dt,
+                body: truth.map_or(*data.locomotion().t_gb(), |t| t.body),
+                commanded: targets.position,
+                measured: feedback.position,
+                velocity: feedback.velocity,
+                sensed_torque: feedback.load,
+                model_torque,
+                phase,
+                swing,
+                lowering,
+                contact: truth.map_or([false; 6], |t| t.contact),
+            });
+        }
+        *done = k + 1;
+        self.feedback = feedback;
+        self.truth = truth;
+        self.model_torque = model_torque;
+        Ok(true)
+    }
+
+    /// Ends the run: finishes the log and reports.
+    ///
+    /// # Errors
+    /// [`RunError::Recorder`] if the log cannot be finished.
+    pub fn finish(self) -> Result<RunOutcome<P>, RunError> {
+        let log = match self.recorder {
+            Some(rec) => Some(rec.finish()?),
+            None => None,
+        };
+        Ok(RunOutcome {
+            metrics: self.metrics.report(self.wall.elapsed().as_secs_f64()),
+            platform: self.platform,
+            data: self.data,
+            log,
+            interrupted: self.interrupted,
+            fault: self.fault,
+            ticks: self.done,
+        })
+    }
 }
 
 /// Runs `parts` for its duration (or until `stop` is raised, or the platform reports a
 /// fault after a read: [`Observe::fault`]), showing each tick to `observe` (progress bars,
-/// time series). The log is finished on every exit path.
+/// time series). The log is finished on every exit path. The loop over [`Run::step`].
 ///
 /// # Errors
 /// [`RunError`] naming the failing part and the time.
@@ -144,126 +409,21 @@ where
     P: Platform + Observe,
     P::Error: Display,
 {
-    let RunParts {
-        model,
-        controller,
-        mut fit,
-        believed,
-        walk,
-        start,
-        stop: stop_time,
-        duration,
-        control_rate,
-        mut platform,
-        mut recorder,
-    } = parts;
-    let dt = 1.0 / control_rate;
-    let stand = Command {
-        twist: Twist::default(),
-        ..walk
-    };
-    let [x0, y0] = controller.config().start;
-    let start_frame = Isometry3::translation(x0, y0, model.stance().body_height);
-    let (q_ter0, _) = q_ter_for(&mut fit, believed, &start_frame, model.stance().body_height);
-    let mut data = controller
-        .init(model, &stand, &q_ter0, believed)
-        .map_err(|source| RunError::Controller { time: 0.0, source })?;
-    let mut metrics = Metrics::default();
-    let ticks = (duration * control_rate).round() as u64;
-    let wall = Instant::now();
-    let mut interrupted = false;
-    let mut fault = None;
-    let mut done = 0;
-    let platform_err = |time: f64, e: P::Error| RunError::Platform {
-        time,
-        message: e.to_string(),
-    };
-    let result: Result<(), RunError> = (|| {
-        for k in 0..ticks {
-            if stop.load(Ordering::Relaxed) {
-                interrupted = true;
-                break;
-            }
-            let time = k as f64 * dt;
-            let feedback: Feedback = platform.read().map_err(|e| platform_err(time, e))?;
-            if let Some(reason) = platform.fault() {
-                if let Some(rec) = recorder.as_mut() {
-                    let level = foxglove::messages::log::Level::Error;
-                    rec.event(time, level, &format!("platform fault: {reason}"));
-                }
-                fault = Some(reason);
-                break;
-            }
-            let walking = time >= start && stop_time.is_none_or(|s| time < s);
-            let command = if walking { &walk } else { &stand };
-            let (q_ter, report) = q_ter_for(
-                &mut fit,
-                believed,
-                data.locomotion().t_tr(),
-                model.stance().body_height,
-            );
-            if !report.converged() {
-                metrics.fit_failed();
-            }
-            let targets = controller
-                .tick(
-                    model,
-                    &mut data,
-                    &TickInput {
-                        command,
-                        feedback: &feedback,
-                        q_ter: &q_ter,
-                        terrain: believed,
-                        dt,
-                    },
-                )
-                .map_err(|source| RunError::Controller { time, source })?;
-            platform
-                .write(&targets)
-                .map_err(|e| platform_err(time, e))?;
-            platform.advance(dt).map_err(|e| platform_err(time, e))?;
-            let truth = platform.truth();
-            if let Some(t) = &truth {
-                metrics.update(t, &data, dt);
-            }
-            if let Some(rec) = recorder.as_mut() {
-                let (phase, swing, lowering) = leg_telemetry(&data);
-                rec.record(&Snapshot {
-                    time: time + dt,
-                    body: truth.map_or(*data.locomotion().t_gb(), |t| t.body),
-                    commanded: targets.position,
-                    measured: feedback.position,
-                    velocity: feedback.velocity,
-                    sensed_torque: feedback.load,
-                    model_torque: None,
-                    phase,
-                    swing,
-                    lowering,
-                    contact: truth.map_or([false; 6], |t| t.contact),
-                });
-            }
-            done = k + 1;
-            observe(&TickView {
-                time: time + dt,
-                truth: truth.as_ref(),
-                feedback: &feedback,
-                data: &data,
-            });
+    let mut run = Run::new(parts)?;
+    let result = loop {
+        if run.is_over() {
+            break Ok(());
         }
-        Ok(())
-    })();
-    let log = match recorder {
-        Some(rec) => Some(rec.finish()?),
-        None => None,
+        if stop.load(Ordering::Relaxed) {
+            run.interrupt();
+            break Ok(());
+        }
+        match run.step() {
+            Ok(Some(view)) => observe(&view),
+            Ok(None) => break Ok(()),
+            Err(e) => break Err(e),
+        }
     };
-    result?;
-    Ok(RunOutcome {
-        metrics: metrics.report(wall.elapsed().as_secs_f64()),
-        platform,
-        data,
-        log,
-        interrupted,
-        fault,
-        ticks: done,
-    })
+    let outcome = run.finish()?;
+    result.map(|()| outcome)
 }
