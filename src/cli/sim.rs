@@ -1,14 +1,11 @@
 //! `hexapod sim <scenario>`: a simulated run, end to end, with metrics, an MCAP log and plots.
 
 use super::CliError;
-use crate::recorder::{ObstacleMarker, Recorder};
 use crate::runtime::{self, TickView};
 use crate::scenario::{BuiltScenario, Scenario};
 use clap::Args;
-use hexapod_core::{Isometry3, Terrain, UnitQuaternion, Vector3};
 use hexapod_sim::SimPlatform;
 use serde_json::json;
-use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -61,39 +58,10 @@ pub fn simulate(
     let s = &built.scenario;
     let platform = SimPlatform::new(&built.model, &built.sim, &built.scene)
         .map_err(|e| CliError::new("sim", e.to_string()))?;
-    let metadata = BTreeMap::from([
-        ("scenario".to_owned(), s.name.clone()),
-        ("scenario_file".to_owned(), s.source.display().to_string()),
-        (
-            "scenario_toml".to_owned(),
-            std::fs::read_to_string(&s.source).unwrap_or_default(),
-        ),
-        ("seed".to_owned(), s.seed.to_string()),
-        ("gait".to_owned(), s.command.gait.name().to_owned()),
-        (
-            "hexapod_version".to_owned(),
-            env!("CARGO_PKG_VERSION").to_owned(),
-        ),
-    ]);
-    let mut recorder = Recorder::create(log, &built.model, &built.urdf, metadata)
+    let toml = std::fs::read_to_string(&s.source).unwrap_or_default();
+    let recorder = built
+        .recorder(log, &toml)
         .map_err(|e| CliError::new("log", e.to_string()))?;
-    let g = &s.ground;
-    recorder.record_terrain(&built.terrain as &dyn Terrain, g.min, g.max, 0.02);
-    recorder.set_obstacles(
-        built
-            .scene
-            .obstacles
-            .iter()
-            .map(|o| ObstacleMarker {
-                pose: Isometry3::from_parts(
-                    Vector3::from(o.center).into(),
-                    UnitQuaternion::from_axis_angle(&Vector3::z_axis(), o.yaw),
-                ),
-                size: Vector3::from(o.size),
-                hidden: o.hidden_from_controller,
-            })
-            .collect(),
-    );
     let parts = built
         .run_parts(platform, Some(recorder))
         .map_err(|e| CliError::new("controller", e.to_string()))?;

@@ -34,6 +34,7 @@
 //! ```
 
 mod build;
+mod log;
 mod spec;
 
 pub use build::{BuiltScenario, ControllerTerrain};
@@ -107,7 +108,24 @@ impl Scenario {
     /// # Errors
     /// [`ScenarioError::Parse`] or [`ScenarioError::Invalid`].
     pub fn from_toml(text: &str, path: &Path) -> Result<Scenario, ScenarioError> {
-        let mut s: Scenario = toml::from_str(text).map_err(|e| ScenarioError::Parse {
+        Scenario::parsed(toml::from_str(text), path)
+    }
+
+    /// Validates a scenario given as a TOML table (built in code, e.g. from a Python dict);
+    /// `path` names it in errors and anchors relative paths. Errors name the field path
+    /// (``in `command` ``) instead of a line.
+    ///
+    /// # Errors
+    /// [`ScenarioError::Parse`] or [`ScenarioError::Invalid`].
+    pub fn from_table(table: toml::Table, path: &Path) -> Result<Scenario, ScenarioError> {
+        Scenario::parsed(table.try_into(), path)
+    }
+
+    fn parsed(
+        parsed: Result<Scenario, toml::de::Error>,
+        path: &Path,
+    ) -> Result<Scenario, ScenarioError> {
+        let mut s = parsed.map_err(|e| ScenarioError::Parse {
             path: path.to_path_buf(),
             message: e.to_string().trim_end().to_owned(),
         })?;
