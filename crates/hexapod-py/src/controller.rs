@@ -1,18 +1,22 @@
 //! `hexapod.Controller`: the kinematic controller of the paper's §II (command → gait →
 //! transform chain (8)-(18) → 18 joint targets), one `tick` per control period, on a
-//! terrain (flat by default) with Q_ter the identity.
+//! terrain (flat by default), with Q_ter (eq (8); the identity by default, or a
+//! `TerrainFit` report or 4×4 transform per tick) and the platform feedback of each tick, as
+//! the Rust `TickInput` has them.
 
-use crate::convert::to_numpy;
+use crate::convert::{read_array, to_numpy};
 use crate::errors::{controller_error, guard, value_error};
 use crate::robot::Robot;
 use crate::terrain::Terrain;
+use crate::terrain_fit::FitReport;
 use hexapod_core::gait::{GaitKind, LegPhase};
 use hexapod_core::platform::Feedback;
 use hexapod_core::terrain::TerrainModel;
 use hexapod_core::{
     Command, Controller as CoreController, ControllerConfig, ControllerData, HexapodModel,
-    Isometry3, LegId, TickInput, Vector3,
+    Isometry3, LegId, Matrix3, Rotation3, TickInput, UnitQuaternion, Vector3,
 };
+use nalgebra::Translation3;
 use numpy::PyArrayDyn;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
@@ -65,6 +69,119 @@ fn command(dict: &Bound<'_, PyDict>) -> PyResult<Command> {
     Ok(c)
 }
 
+/// How far from a rotation (orthonormal, det 1) the 3×3 block of a Q_ter matrix may be.
+const ROTATION_TOLERANCE: f64 = 1e-9;
+
+/// Q_ter (eq (8)) from `None` (the identity), a `FitReport` (its `pose`) or a 4×4
+/// homogeneous rigid transform (array-like).
+///
+/// # Errors
+/// `ValueError` for a matrix that is not 4×4, not finite or not a rigid transform.
+fn q_ter(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Isometry3<f64>> {
+    let Some(obj) = obj else {
+        return Ok(Isometry3::identity());
+    };
+    if let Ok(report) = obj.cast::<FitReport>() {
+        return Ok(report.get().report.pose.q_ter());
+    }
+    let m = read_array(obj, "q_ter")?;
+    if m.shape() != [4, 4] {
+        return Err(value_error(format!(
+            "q_ter: expected a FitReport or a (4, 4) matrix, got shape {:?}",
+            m.shape()
+        )));
+    }
+    if m.iter().any(|v| !v.is_finite()) {
+        return Err(value_error("q_ter: the matrix is not finite"));
+    }
+    let r = Matrix3::from_fn(|i, j| m[[i, j]]);
+    let off = (r.transpose() * r - Matrix3::identity()).amax();
+    let bottom = [m[[3, 0]], m[[3, 1]], m[[3, 2]], m[[3, 3]] - 1.0];
+    if off > ROTATION_TOLERANCE
+        || r.determinant() < 0.0
+        || bottom.iter().any(|v| v.abs() > ROTATION_TOLERANCE)
+    {
+        return Err(value_error(
+            "q_ter: not a rigid transform (the 3×3 block must be a rotation and the last row \
+             [0, 0, 0, 1])",
+        ));
+    }
+    Ok(Isometry3::from_parts(
+        Translation3::new(m[[0, 3]], m[[1, 3]], m[[2, 3]]),
+        UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(r)),
+    ))
+}
+
+/// The keys a feedback dict may have.
+const FEEDBACK_KEYS: &str = "time, position, velocity, load, valid";
+
+/// The platform feedback of a tick from `None` (none: zeros, every joint invalid) or a dict:
+/// `time` (s), `position` (rad), `velocity` (rad/s), `load` (N·m, sensed joint torque) as
+/// 18 numbers or (6, 3) leg-major, `valid` (18 bools; all true if omitted).
+///
+/// # Errors
+/// `ValueError` for an unknown key, a wrong shape or a non-finite value.
+fn feedback(dict: Option<&Bound<'_, PyDict>>) -> PyResult<Feedback> {
+    let Some(dict) = dict else {
+        return Ok(Feedback::default());
+    };
+    let mut f = Feedback {
+        valid: [true; 18],
+        ..Feedback::default()
+    };
+    let joints = |value: &Bound<'_, PyAny>, key: &str| -> PyResult<[f64; 18]> {
+        let name = format!("feedback[{key:?}]");
+        let a = read_array(value, &name)?;
+        if a.len() != 18 || !(a.shape() == [18] || a.shape() == [6, 3]) {
+            return Err(value_error(format!(
+                "{name}: expected shape (18,) or (6, 3), got {:?}",
+                a.shape()
+            )));
+        }
+        if let Some(v) = a.iter().find(|v| !v.is_finite()) {
+            return Err(value_error(format!("{name}: {v} is not finite")));
+        }
+        let v: Vec<f64> = a.iter().copied().collect();
+        Ok(std::array::from_fn(|k| v[k]))
+    };
+    for (key, value) in dict.iter() {
+        let key: String = key.extract()?;
+        match key.as_str() {
+            "time" => {
+                f.time = value
+                    .extract::<f64>()
+                    .ok()
+                    .filter(|t| t.is_finite())
+                    .ok_or_else(|| value_error("feedback[\"time\"]: expected a finite number"))?;
+            }
+            "position" => f.position = joints(&value, &key)?,
+            "velocity" => f.velocity = joints(&value, &key)?,
+            "load" => f.load = joints(&value, &key)?,
+            "valid" => {
+                let flags: Vec<Bound<'_, PyAny>> = value
+                    .try_iter()?
+                    .collect::<PyResult<_>>()
+                    .map_err(|_| value_error("feedback[\"valid\"]: expected 18 bools"))?;
+                if flags.len() != 18 {
+                    return Err(value_error(format!(
+                        "feedback[\"valid\"]: expected 18 bools, got {}",
+                        flags.len()
+                    )));
+                }
+                for (k, flag) in flags.iter().enumerate() {
+                    f.valid[k] = flag.is_truthy()?;
+                }
+            }
+            other => {
+                return Err(value_error(format!(
+                    "feedback: unknown key {other:?} (expected {FEEDBACK_KEYS})"
+                )));
+            }
+        }
+    }
+    Ok(f)
+}
+
 /// The kinematic controller of a robot on a terrain, with its per-tick state: starts
 /// standing at world `start` (x, y) (m) with the feet on the terrain under their neutral
 /// endpoints. `tick(command, dt)` returns the 18 joint targets (rad, leg-major).
@@ -80,25 +197,27 @@ pub struct Controller {
 #[pymethods]
 impl Controller {
     #[new]
-    #[pyo3(signature = (robot = None, terrain = None, *, start = (0.0, 0.0), command = None))]
+    #[pyo3(signature = (robot = None, terrain = None, *, start = (0.0, 0.0), command = None, q_ter = None))]
     fn new(
         py: Python<'_>,
         robot: Option<PyRef<'_, Robot>>,
         terrain: Option<PyRef<'_, Terrain>>,
         start: (f64, f64),
         command: Option<&Bound<'_, PyDict>>,
+        q_ter: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         guard(py, || {
             let model = robot.map_or_else(HexapodModel::phantomx, |r| r.model.clone());
             let terrain = terrain.map_or_else(TerrainModel::default, |t| t.model.clone());
             let command = command.map(self::command).transpose()?.unwrap_or_default();
+            let q_ter = self::q_ter(q_ter)?;
             let controller = CoreController::new(ControllerConfig {
                 start: [start.0, start.1],
                 ..ControllerConfig::default()
             })
             .map_err(|e| controller_error(py, &e))?;
             let data = controller
-                .init(&model, &command, &Isometry3::identity(), &terrain)
+                .init(&model, &command, &q_ter, &terrain)
                 .map_err(|e| controller_error(py, &e))?;
             Ok(Controller {
                 model,
@@ -110,22 +229,28 @@ impl Controller {
     }
 
     /// One control tick of `dt` seconds with `command` (a dict, see the class doc; the same
-    /// dict every tick to keep walking). Returns the 18 joint targets (18,) (rad,
+    /// dict every tick to keep walking), the terrain compensation `q_ter` (Q_ter of eq (8):
+    /// a `FitReport`, a 4×4 rigid transform, or None for the identity) and the platform's
+    /// `feedback` at the start of the tick (a dict of `time`, `position`, `velocity`, `load`
+    /// and `valid`; None: no measurement). Returns the 18 joint targets (18,) (rad,
     /// leg-major). A foot the leg cannot reach keeps its previous joints (see `ik_errors`).
     ///
     /// Raises ControllerError for a bad time step (not finite, ≤ 0 or longer than the
-    /// gait's shortest swing or push) or command value; ValueError for an unknown key.
-    #[pyo3(signature = (command, dt))]
+    /// gait's shortest swing or push) or command value; ValueError for an unknown key or a
+    /// bad `q_ter` or `feedback`.
+    #[pyo3(signature = (command, dt, *, q_ter = None, feedback = None))]
     fn tick<'py>(
         &mut self,
         py: Python<'py>,
         command: &Bound<'py, PyDict>,
         dt: f64,
+        q_ter: Option<&Bound<'py, PyAny>>,
+        feedback: Option<&Bound<'py, PyDict>>,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         guard(py, || {
             let command = self::command(command)?;
-            let feedback = Feedback::default();
-            let q_ter = Isometry3::identity();
+            let feedback = self::feedback(feedback)?;
+            let q_ter = self::q_ter(q_ter)?;
             let input = TickInput {
                 command: &command,
                 feedback: &feedback,

@@ -14,19 +14,29 @@
 //! │   ├── ModelError (+ ValueError)     a robot description was rejected
 //! │   ├── TerrainError (+ ValueError)   a terrain parameter or heightmap file was rejected
 //! │   ├── DynamicsError (+ ValueError)  eq (53) cannot be evaluated (stance, state)
-//! │   └── ControllerError (+ ValueError) a controller tick or setup was rejected
+//! │   ├── ControllerError (+ ValueError) a controller tick or setup was rejected
+//! │   ├── ScenarioError (+ ValueError)  a scenario (file or dict) was rejected, naming the field
+//! │   ├── SimulationError               a simulated run failed (controller, physics, log)
+//! │   └── ServoError (+ OSError)        a Dynamixel bus transaction failed, naming the servo
+//! │       ├── ServoTimeoutError (+ TimeoutError)
+//! │       ├── ServoChecksumError
+//! │       └── ServoStatusError          the servo refused the instruction
 //! └── RuntimeError
 //!     └── InternalError                 a bug in hexapod (a caught Rust panic)
 //! ```
 //!
 //! Bad arguments (wrong shape, unknown leg name, a NaN joint angle) are plain `ValueError` or
-//! `TypeError`, as in numpy. Errors of the areas still to come (servo bus, scenarios) derive
-//! from `HexapodError` the same way: one [`ExceptionClass`] static each, listed in
-//! [`CLASSES`], plus a mapping function like [`ik_error`].
+//! `TypeError`, as in numpy. Each area's errors derive from `HexapodError` the same way: one
+//! [`ExceptionClass`] static each, listed in [`CLASSES`], plus a mapping function like
+//! [`ik_error`].
 
+use hexapod::runtime::RunError;
+use hexapod::scenario::ScenarioError;
 use hexapod_core::dynamics::DynamicsError;
 use hexapod_core::terrain::{HeightmapError, HeightmapErrorKind, TerrainError};
 use hexapod_core::{IkError, ModelError, Vector3};
+use hexapod_dxl::BusError;
+use hexapod_dxl::protocol1::ErrorBits;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
@@ -44,6 +54,10 @@ pub enum Base {
     ValueError,
     /// The built-in `RuntimeError`.
     RuntimeError,
+    /// The built-in `OSError`.
+    OsError,
+    /// The built-in `TimeoutError`.
+    TimeoutError,
 }
 
 /// A Python exception class, created on first use (per interpreter) from its name, bases and
@@ -77,6 +91,8 @@ impl ExceptionClass {
                         Base::Exception => Ok(py.get_type::<pyo3::exceptions::PyException>()),
                         Base::ValueError => Ok(py.get_type::<PyValueError>()),
                         Base::RuntimeError => Ok(py.get_type::<pyo3::exceptions::PyRuntimeError>()),
+                        Base::OsError => Ok(py.get_type::<pyo3::exceptions::PyOSError>()),
+                        Base::TimeoutError => Ok(py.get_type::<pyo3::exceptions::PyTimeoutError>()),
                     })
                     .collect::<PyResult<Vec<_>>>()?;
                 let namespace = PyDict::new(py);
@@ -114,9 +130,10 @@ impl ExceptionClass {
 pub static HEXAPOD_ERROR: ExceptionClass = ExceptionClass::new(
     "HexapodError",
     "Base class of the errors hexapod raises when the robot cannot do what was asked: \
-     inverse kinematics (IkError) and robot descriptions (ModelError) today; the servo bus \
-     and scenarios derive their errors from it as they land. Bad arguments are plain \
-     ValueError/TypeError; bugs are InternalError, which is deliberately not a HexapodError.",
+     inverse kinematics (IkError), robot descriptions (ModelError), terrain, dynamics, \
+     controller, scenarios (ScenarioError), simulated runs (SimulationError) and the servo \
+     bus (ServoError). Bad arguments are plain ValueError/TypeError; bugs are InternalError, \
+     which is deliberately not a HexapodError.",
     &[Base::Exception],
 );
 
@@ -200,6 +217,63 @@ pub static CONTROLLER_ERROR: ExceptionClass = ExceptionClass::new(
     &[Base::Class(&HEXAPOD_ERROR), Base::ValueError],
 );
 
+/// `hexapod.ScenarioError`.
+pub static SCENARIO_ERROR: ExceptionClass = ExceptionClass::new(
+    "ScenarioError",
+    "A scenario (TOML file or dict) was rejected; the message names the field. Also a \
+     ValueError. An unreadable file is an OSError instead.\n\n\
+     Attributes: kind ('parse': malformed, unknown, missing or mistyped field, the message \
+     names it; 'invalid': a value out of range; 'terrain': a terrain that cannot be built), \
+     field (the dotted field path, e.g. 'command.vx', or None for 'parse'), value (the \
+     offending value as text, or None), path (the file, or '<dict>').",
+    &[Base::Class(&HEXAPOD_ERROR), Base::ValueError],
+);
+
+/// `hexapod.SimulationError`.
+pub static SIMULATION_ERROR: ExceptionClass = ExceptionClass::new(
+    "SimulationError",
+    "A simulated run failed: the controller refused a tick or could not start, the physics \
+     failed, or the MCAP log could not be written. The log, if any, has been finished.\n\n\
+     Attributes: part ('controller', 'platform', 'sim' or 'log'), time (run time of the \
+     failure, s, or None).",
+    &[Base::Class(&HEXAPOD_ERROR)],
+);
+
+/// `hexapod.ServoError`.
+pub static SERVO_ERROR: ExceptionClass = ExceptionClass::new(
+    "ServoError",
+    "A Dynamixel bus transaction failed (dynamixel-ax12a.md §4-§5). Also an OSError.\n\n\
+     Attributes: id (the servo addressed, 254 for broadcast), kind ('timeout', 'checksum', \
+     'status', 'wrong_id', 'reply_length', 'no_reply_expected', 'io'). Subclasses: \
+     ServoTimeoutError, ServoChecksumError, ServoStatusError.",
+    &[Base::Class(&HEXAPOD_ERROR), Base::OsError],
+);
+
+/// `hexapod.ServoTimeoutError`.
+pub static SERVO_TIMEOUT_ERROR: ExceptionClass = ExceptionClass::new(
+    "ServoTimeoutError",
+    "No (complete) reply came from the servo within the reply timeout, on every attempt: \
+     the servo is absent, unpowered or at another baud rate. Also a TimeoutError.\n\n\
+     Attributes: timeout (per attempt, s), attempts.",
+    &[Base::Class(&SERVO_ERROR), Base::TimeoutError],
+);
+
+/// `hexapod.ServoChecksumError`.
+pub static SERVO_CHECKSUM_ERROR: ExceptionClass = ExceptionClass::new(
+    "ServoChecksumError",
+    "Replies framed correctly but failed their checksum (noise, or two servos with one ID).",
+    &[Base::Class(&SERVO_ERROR)],
+);
+
+/// `hexapod.ServoStatusError`.
+pub static SERVO_STATUS_ERROR: ExceptionClass = ExceptionClass::new(
+    "ServoStatusError",
+    "The servo refused the instruction: its status packet carried a refusal bit \
+     (range, checksum or instruction, dynamixel-ax12a.md §5.3).\n\n\
+     Attributes: refusals, alarms (tuples of bit names, e.g. ('range',), ('overheating',)).",
+    &[Base::Class(&SERVO_ERROR)],
+);
+
 /// `hexapod.InternalError`.
 pub static INTERNAL_ERROR: ExceptionClass = ExceptionClass::new(
     "InternalError",
@@ -220,6 +294,12 @@ pub const CLASSES: &[&ExceptionClass] = &[
     &TERRAIN_ERROR,
     &DYNAMICS_ERROR,
     &CONTROLLER_ERROR,
+    &SCENARIO_ERROR,
+    &SIMULATION_ERROR,
+    &SERVO_ERROR,
+    &SERVO_TIMEOUT_ERROR,
+    &SERVO_CHECKSUM_ERROR,
+    &SERVO_STATUS_ERROR,
     &INTERNAL_ERROR,
 ];
 
@@ -394,6 +474,129 @@ pub fn controller_error(py: Python<'_>, e: &hexapod_core::ControllerError) -> Py
     CONTROLLER_ERROR.error(py, e.to_string(), &[])
 }
 
+/// The Python exception of a rejected scenario: `ScenarioError`, or the `OSError` of an
+/// unreadable file.
+pub fn scenario_error(py: Python<'_>, e: &ScenarioError) -> PyErr {
+    let (kind, path, field, value) = match e {
+        ScenarioError::Io { path, source } => return os_error(source, path),
+        ScenarioError::Parse { path, .. } => ("parse", path, None, None),
+        ScenarioError::Invalid {
+            path, field, value, ..
+        } => ("invalid", path, Some(field.as_str()), Some(value.as_str())),
+        ScenarioError::Terrain { path, field, .. } => ("terrain", path, Some(*field), None),
+    };
+    scenario_error_with(
+        py,
+        e.to_string(),
+        kind,
+        &path.display().to_string(),
+        field,
+        value,
+    )
+}
+
+/// A `ScenarioError` of `kind` built by the bindings (a dict value TOML cannot hold).
+pub fn scenario_error_with(
+    py: Python<'_>,
+    message: String,
+    kind: &str,
+    path: &str,
+    field: Option<&str>,
+    value: Option<&str>,
+) -> PyErr {
+    let attrs = || -> PyResult<Vec<(&str, Bound<'_, PyAny>)>> {
+        Ok(vec![
+            ("kind", kind.into_pyobject(py)?.into_any()),
+            ("field", field.into_pyobject(py)?.into_any()),
+            ("value", value.into_pyobject(py)?.into_any()),
+            ("path", path.into_pyobject(py)?.into_any()),
+        ])
+    };
+    match attrs() {
+        Ok(attrs) => SCENARIO_ERROR.error(py, message, &attrs),
+        Err(err) => err,
+    }
+}
+
+/// The Python exception of a failed simulated run: `SimulationError` with the failing part
+/// and the run time.
+pub fn simulation_error(py: Python<'_>, message: String, part: &str, time: Option<f64>) -> PyErr {
+    let attrs = || -> PyResult<Vec<(&str, Bound<'_, PyAny>)>> {
+        Ok(vec![
+            ("part", part.into_pyobject(py)?.into_any()),
+            ("time", time.into_pyobject(py)?.into_any()),
+        ])
+    };
+    match attrs() {
+        Ok(attrs) => SIMULATION_ERROR.error(py, message, &attrs),
+        Err(err) => err,
+    }
+}
+
+/// The failing part and run time of a [`RunError`] (`SimulationError.part` and `.time`).
+pub fn run_error_part(e: &RunError) -> (&'static str, Option<f64>) {
+    match e {
+        RunError::Controller { time, .. } => ("controller", Some(*time)),
+        RunError::Platform { time, .. } => ("platform", Some(*time)),
+        RunError::Recorder(_) => ("log", None),
+    }
+}
+
+/// The Python exception of a failed bus transaction: a `ServoError` subclass naming the
+/// servo, or a `ValueError` for a request that cannot be sent (a bad ID, a too long packet,
+/// a register value out of range).
+pub fn bus_error(py: Python<'_>, e: &BusError) -> PyErr {
+    if matches!(e, BusError::Encode { .. } | BusError::Range { .. }) {
+        return value_error(e.to_string());
+    }
+    let names = |bits: &ErrorBits| -> Vec<&'static str> { bits.names().collect() };
+    type Attrs<'py> = Vec<(&'static str, Bound<'py, PyAny>)>;
+    let attrs = || -> PyResult<(&'static ExceptionClass, Attrs<'_>)> {
+        let s = |v: &str| v.into_pyobject(py).map(Bound::into_any);
+        let (class, kind, mut extra) = match e {
+            BusError::Timeout {
+                timeout, attempts, ..
+            } => (
+                &SERVO_TIMEOUT_ERROR,
+                "timeout",
+                vec![
+                    (
+                        "timeout",
+                        timeout.as_secs_f64().into_pyobject(py)?.into_any(),
+                    ),
+                    ("attempts", attempts.into_pyobject(py)?.into_any()),
+                ],
+            ),
+            BusError::Checksum { .. } => (&SERVO_CHECKSUM_ERROR, "checksum", vec![]),
+            BusError::Status {
+                refusals, alarms, ..
+            } => (
+                &SERVO_STATUS_ERROR,
+                "status",
+                vec![
+                    ("refusals", PyTuple::new(py, names(refusals))?.into_any()),
+                    ("alarms", PyTuple::new(py, names(alarms))?.into_any()),
+                ],
+            ),
+            BusError::WrongId { received, .. } => (
+                &SERVO_ERROR,
+                "wrong_id",
+                vec![("received", received.into_pyobject(py)?.into_any())],
+            ),
+            BusError::ReplyLength { .. } => (&SERVO_ERROR, "reply_length", vec![]),
+            BusError::NoReplyExpected { .. } => (&SERVO_ERROR, "no_reply_expected", vec![]),
+            _ => (&SERVO_ERROR, "io", vec![]),
+        };
+        extra.insert(0, ("kind", s(kind)?));
+        extra.insert(0, ("id", e.id().into_pyobject(py)?.into_any()));
+        Ok((class, extra))
+    };
+    match attrs() {
+        Ok((class, attrs)) => class.error(py, e.to_string(), &attrs),
+        Err(err) => err,
+    }
+}
+
 /// The `OSError` (FileNotFoundError, PermissionError, ...) of a failed file access.
 pub fn os_error(e: &std::io::Error, path: &Path) -> PyErr {
     pyo3::exceptions::PyOSError::new_err((
@@ -406,6 +609,16 @@ pub fn os_error(e: &std::io::Error, path: &Path) -> PyErr {
 /// A `ValueError` for a bad argument.
 pub fn value_error(message: impl Into<String>) -> PyErr {
     PyValueError::new_err(message.into())
+}
+
+/// `hexapod.InternalError` for a bug detected without a panic (a worker thread that
+/// stopped answering).
+pub fn internal_error(py: Python<'_>, what: &str) -> PyErr {
+    INTERNAL_ERROR.error(
+        py,
+        format!("hexapod internal error (a bug, please report it): {what}"),
+        &[],
+    )
 }
 
 /// Runs `f`, turning a Rust panic into `hexapod.InternalError` (pyo3's own fallback, a

@@ -9,17 +9,21 @@
 //! - [`controller`]: `Controller`, the kinematic controller tick by tick;
 //! - [`dynamics`]: constrained torques (eq (53)) and touchdown as `Robot` methods;
 //! - [`terrain`]: `Terrain` and its types (h(x, y), gradient, normal, heightmaps);
-//! - [`terrain_fit`]: `TerrainFit` and `FitReport` (Q_ter, eqs (19)-(34)).
+//! - [`terrain_fit`]: `TerrainFit` and `FitReport` (Q_ter, eqs (19)-(34));
+//! - [`simulation`]: `Simulation`, `SimState`, `Metrics` (scenario runs in the simulator);
+//! - [`dxl`]: the Dynamixel `Bus` and the AX-12A `Emulator` (`hexapod.dxl`).
 //!
 //! Entry points run inside [`errors::guard`], so a Rust panic reaches Python as
 //! `hexapod.InternalError`; batched computations release the GIL.
 
 mod controller;
 mod convert;
+mod dxl;
 mod dynamics;
 mod errors;
 mod kinematics;
 mod robot;
+mod simulation;
 mod terrain;
 mod terrain_fit;
 
@@ -34,5 +38,7 @@ fn _hexapod(m: &Bound<'_, PyModule>) -> PyResult<()> {
     terrain::register(m)?;
     terrain_fit::register(m)?;
     controller::register(m)?;
+    simulation::register(m)?;
+    dxl::register(m)?;
     Ok(())
 }

@@ -122,7 +122,8 @@ fn tr_pose(x: f64, y: f64, yaw: f64, height: f64) -> PyResult<TrPose> {
 #[pyclass(frozen, module = "hexapod", name = "FitReport")]
 #[derive(Clone, Debug)]
 pub struct FitReport {
-    report: CoreReport,
+    /// The core report (the controller takes its Q_ter).
+    pub(crate) report: CoreReport,
 }
 
 #[pymethods]

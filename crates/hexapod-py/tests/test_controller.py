@@ -75,3 +75,67 @@ def test_errors(robot: hexapod.Robot) -> None:
     with pytest.raises(hexapod.ControllerError, match=r"start position"):
         hexapod.Controller(start=(math.nan, 0.0))
     assert ctl.time == 0.0  # rejected ticks leave the state unchanged
+
+
+def translation(dz: float) -> np.ndarray:
+    q = np.eye(4)
+    q[2, 3] = dz
+    return q
+
+
+def test_q_ter_moves_the_body_over_the_feet_as_eq_8(robot: hexapod.Robot) -> None:
+    """Q_ter = D_ter (a pure δz, eq (20)): δz > 0 raises the body over the planted feet, so
+    every foot moves down by δz in the body frame."""
+    dz = 0.012
+    ref = hexapod.Controller(robot).tick({}, 0.02)
+    ctl = hexapod.Controller(robot)
+    shifted = ctl.tick({}, 0.02, q_ter=translation(dz))
+    delta = robot.fk(shifted) - robot.fk(ref)
+    np.testing.assert_allclose(delta[:, 2], -dz, atol=1e-9)
+    np.testing.assert_allclose(delta[:, :2], 0.0, atol=1e-9)
+
+
+def test_q_ter_from_a_fit_report_equals_its_matrix(robot: hexapod.Robot) -> None:
+    ramp = hexapod.Ramp(0.15, start=(0.0, 0.0))
+    report = hexapod.TerrainFit(robot).solve(ramp, 0.0, 0.0, 0.0, robot.body_height)
+    assert abs(report.alpha) > 0.05  # a real tilt
+    a = hexapod.Controller(robot, ramp, q_ter=report)
+    b = hexapod.Controller(robot, ramp, q_ter=report.q_ter)
+    identity = hexapod.Controller(robot, ramp)
+    ta, tb = a.tick({}, 0.02, q_ter=report), b.tick({}, 0.02, q_ter=report.q_ter)
+    np.testing.assert_allclose(ta, tb, atol=1e-12)
+    assert np.abs(ta - identity.tick({}, 0.02)).max() > 0.01
+
+
+def test_feedback_is_accepted_as_the_tick_input_has_it(robot: hexapod.Robot) -> None:
+    q = robot.neutral_joints()
+    feedback = {
+        "time": 0.02,
+        "position": q,
+        "velocity": np.zeros(18),
+        "load": np.full((6, 3), 0.1),
+        "valid": [True] * 18,
+    }
+    a, b = hexapod.Controller(robot), hexapod.Controller(robot)
+    # The kinematic controller does not read the feedback yet (Algorithm 1 will).
+    np.testing.assert_array_equal(a.tick({}, 0.02, feedback=feedback), b.tick({}, 0.02))
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        ({"q_ter": np.eye(3)}, "q_ter"),
+        ({"q_ter": 2 * np.eye(4)}, "rigid"),
+        ({"q_ter": np.full((4, 4), np.nan)}, "finite"),
+        ({"feedback": {"position": np.zeros(17)}}, "position"),
+        ({"feedback": {"load": [math.inf] * 18}}, "load"),
+        ({"feedback": {"valid": [True] * 3}}, "valid"),
+        ({"feedback": {"torque": np.zeros(18)}}, "unknown key"),
+        ({"feedback": {"time": math.nan}}, "time"),
+    ],
+)
+def test_bad_q_ter_or_feedback_is_a_value_error(robot: hexapod.Robot, kwargs: dict[str, object], match: str) -> None:
+    ctl = hexapod.Controller(robot)
+    with pytest.raises(ValueError, match=match):
+        ctl.tick({}, 0.02, **kwargs)  # type: ignore[arg-type]
+    assert ctl.time == 0.0  # the rejected tick did not run

@@ -60,3 +60,31 @@ def test_leg_workspace_writes_a_png_and_counts_the_reachable_cells(robot: hexapo
             pass
     assert (int(m.group(1)), int(m.group(2))) == (reachable, targets.shape[0] * targets.shape[1])
     assert 0.2 < reachable / (targets.shape[0] * targets.shape[1]) < 0.5
+
+
+def test_plot_tilt_writes_a_png_with_the_simulation_metrics(tmp_path: Path) -> None:
+    png = tmp_path / "tilt.png"
+    out = run_example("plot_tilt.py", str(png))
+    data = png.read_bytes()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 10_000
+    m = re.search(r"roll max: ([\d.]+) deg, pitch max: ([\d.]+) deg", out)
+    assert m is not None and "ticks: 150" in out
+    # The same scenario run here gives the same numbers (the run is deterministic).
+    sys.path.insert(0, str(EXAMPLES))
+    try:
+        import plot_tilt
+    finally:
+        sys.path.remove(str(EXAMPLES))
+    metrics = hexapod.Simulation.from_scenario(plot_tilt.SINE_WALK).run()
+    assert float(m.group(1)) == pytest.approx(np.degrees(metrics.roll_max), abs=5e-5)
+    assert float(m.group(2)) == pytest.approx(np.degrees(metrics.pitch_max), abs=5e-5)
+    # Over the sinusoid the body does tilt, but far from a fall.
+    assert 0.05 < np.degrees(metrics.pitch_max) < 20 and metrics.falls == 0
+
+
+def test_bus_emulator_scans_and_moves_a_servo() -> None:
+    out = run_example("bus_emulator.py", "--ids", "1", "4", "7")
+    assert "found: [1, 4, 7] (model numbers [12])" in out
+    assert re.search(r"servo 4: position \+0\.0000 rad, 11\.1 V, 40 °C", out)
+    m = re.search(r"servo 1: reached ([+-][\d.]+) rad \(goal \+0\.2000\)", out)
+    assert m is not None and abs(float(m.group(1)) - 0.2) <= 2 * 0.0051134

@@ -44,8 +44,12 @@ def test_public_names_are_exported_and_documented() -> None:
         if name.startswith("__") or isinstance(obj, tuple):
             continue
         assert obj.__doc__ and len(obj.__doc__) > 20, name
+    for name in hexapod.dxl.__all__:
+        obj = getattr(hexapod.dxl, name)
+        assert obj.__doc__ and len(obj.__doc__) > 20, name
     public_native = {n for n in native.__all__ if not n.startswith("_")}
-    assert public_native <= set(hexapod.__all__)
+    assert public_native <= set(hexapod.__all__) | set(hexapod.dxl.__all__)
+    assert hexapod.dxl.Bus.__module__ == "hexapod.dxl"
 
 
 def test_leg_and_joint_order_follow_the_conventions() -> None:

@@ -19,8 +19,12 @@ Conventions (the same in every function):
 
 Errors: bad arguments (shape, dtype, unknown leg, non-finite angle) raise ``ValueError`` or
 ``TypeError``; failures of the robot to do what was asked raise a ``HexapodError``
-(``IkError`` and its subclasses, ``ModelError``); a bug in the native code raises
-``InternalError`` (a ``RuntimeError``, deliberately outside ``HexapodError``).
+(``IkError`` and its subclasses, ``ModelError``, ``ScenarioError``, ``SimulationError``,
+``ServoError``, ...); a bug in the native code raises ``InternalError`` (a ``RuntimeError``,
+deliberately outside ``HexapodError``).
+
+The simulator is ``Simulation.from_scenario(path_or_dict)`` (``step``, ``run``, ``state``,
+``metrics``, MCAP ``log=``); the Dynamixel bus and its emulator are in ``hexapod.dxl``.
 
 Example::
 
@@ -39,6 +43,7 @@ from typing import Literal, Optional
 import numpy as np
 import numpy.typing as npt
 
+from . import dxl
 from ._hexapod import (
     JOINTS,
     LEGS,
@@ -53,11 +58,20 @@ from ._hexapod import (
     IkError,
     InternalError,
     JointLimitError,
+    Metrics,
     ModelError,
     NonFiniteError,
     OutOfReachError,
     Ramp,
     Robot,
+    ScenarioError,
+    ServoChecksumError,
+    ServoError,
+    ServoStatusError,
+    ServoTimeoutError,
+    SimState,
+    Simulation,
+    SimulationError,
     Sine,
     SingularError,
     Steps,
@@ -81,11 +95,20 @@ __all__ = [
     "IkError",
     "InternalError",
     "JointLimitError",
+    "Metrics",
     "ModelError",
     "NonFiniteError",
     "OutOfReachError",
     "Ramp",
     "Robot",
+    "ScenarioError",
+    "ServoChecksumError",
+    "ServoError",
+    "ServoStatusError",
+    "ServoTimeoutError",
+    "SimState",
+    "Simulation",
+    "SimulationError",
     "Sine",
     "SingularError",
     "Steps",
@@ -93,6 +116,7 @@ __all__ = [
     "TerrainError",
     "TerrainFit",
     "__version__",
+    "dxl",
     "fk",
     "ik",
     "leg_fk",

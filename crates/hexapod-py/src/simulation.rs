@@ -1,0 +1,881 @@
+//! `hexapod.Simulation`: a scenario (TOML file or dict) run in the simulator, tick by tick
+//! or to completion, with the state as numpy arrays, the metrics of `hexapod sim` and an
+//! optional MCAP log.
+//!
+//! The run is the root crate's [`Run`] (the same loop as `hexapod sim`) on a worker thread
+//! that owns the built scenario the run borrows from; Python talks to it over channels and
+//! waits with the GIL released, so other Python threads run during `run()` and `step(n)`.
+//! Dropping the `Simulation` (or `close()`, `__exit__`, an error) ends the run and finishes
+//! the log.
+
+use crate::convert::to_numpy;
+use crate::errors::{
+    guard, run_error_part, scenario_error, scenario_error_with, simulation_error, value_error,
+};
+use hexapod::runtime::{MetricsReport, Run, RunError, TickView};
+use hexapod::scenario::{BuiltScenario, Scenario};
+use hexapod_core::gait::LegPhase;
+use hexapod_core::{Isometry3, LegId};
+use hexapod_sim::SimPlatform;
+use numpy::{PyArray1, PyArrayDyn};
+use pyo3::exceptions::PyTypeError;
+use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::sync::mpsc::{Receiver, Sender, channel};
+use std::thread::JoinHandle;
+
+/// The `path` of a scenario given as a dict (errors name it; relative paths inside it are
+/// resolved against the working directory).
+const DICT_SOURCE: &str = "<dict>";
+
+/// Ticks per request in `run()`, between which Python signals (Ctrl-C) are checked.
+const RUN_CHUNK: u64 = 25;
+
+/// X_b = [x, y, z, rot_x, rot_y, rot_z] (m, rad) of a pose, R = Rz·Ry·Rx as in eq (8).
+fn body_dof(pose: &Isometry3<f64>) -> [f64; 6] {
+    let p = pose.translation.vector;
+    let (rx, ry, rz) = pose.rotation.euler_angles();
+    [p.x, p.y, p.z, rx, ry, rz]
+}
+
+/// Everything the state exposes, copied out of one [`TickView`].
+#[derive(Clone, Debug)]
+struct TickState {
+    time: f64,
+    ticks: u64,
+    body: Option<[f64; 6]>,
+    planned_body: [f64; 6],
+    commanded: [f64; 18],
+    measured: [f64; 18],
+    velocity: [f64; 18],
+    load: [f64; 18],
+    model_torque: Option<[f64; 18]>,
+    motor_torque: Option<[f64; 18]>,
+    feet: Option<[[f64; 3]; 6]>,
+    contact: Option<[bool; 6]>,
+    body_contact: Option<bool>,
+    swing: [Option<f64>; 6],
+}
+
+impl TickState {
+    /// The state of `view`; `ticks` is set by the caller.
+    fn of(view: &TickView<'_>) -> Self {
+        let truth = view.truth;
+        TickState {
+            time: view.time,
+            ticks: 0,
+            body: truth.map(|t| body_dof(&t.body)),
+            planned_body: body_dof(view.data.locomotion().t_gb()),
+            commanded: view.data.targets().position,
+            measured: view.feedback.position,
+            velocity: view.feedback.velocity,
+            load: view.feedback.load,
+            model_torque: view.model_torque.copied(),
+            motor_torque: truth.map(|t| t.motor_torque),
+            feet: truth.map(|t| t.feet.map(|f| [f.x, f.y, f.z])),
+            contact: truth.map(|t| t.contact),
+            body_contact: truth.map(|t| t.body_contact),
+            swing: LegId::ALL.map(|leg| match view.data.leg_phase(leg) {
+                LegPhase::Stance => None,
+                LegPhase::Swing(s) => Some(s.progress()),
+            }),
+        }
+    }
+}
+
+/// A failure of the worker, to become a Python exception on the caller's thread.
+#[derive(Debug)]
+struct Failure {
+    message: String,
+    part: &'static str,
+    time: Option<f64>,
+}
+
+impl From<RunError> for Failure {
+    fn from(e: RunError) -> Self {
+        let (part, time) = run_error_part(&e);
+        Failure {
+            message: e.to_string(),
+            part,
+            time,
+        }
+    }
+}
+
+/// What the caller asks the worker.
+enum Request {
+    /// Run up to this many ticks.
+    Step(u64),
+    /// Finish the run and the log, and stop.
+    Finish,
+}
+
+/// The metrics and log of a finished run.
+struct Finished {
+    metrics: MetricsReport,
+    log: Option<PathBuf>,
+}
+
+/// What the worker answers.
+enum Reply {
+    /// The run started (ticks it will run).
+    Started(u64),
+    /// Ticks run by a `Step`, the latest state, whether the run is over, the metrics so far.
+    Stepped {
+        ran: u64,
+        state: Option<Box<TickState>>,
+        over: bool,
+        metrics: Box<MetricsReport>,
+    },
+    /// A `Step` or the start failed; the run is over.
+    Failed(Failure),
+    /// The answer to `Finish`.
+    Finished(Result<Finished, Failure>),
+}
+
+/// The worker thread: builds the run from `built`, then serves requests until `Finish` or
+/// until the caller hangs up (the `Simulation` was dropped), when dropping the run finishes
+/// the log.
+fn serve(
+    built: BuiltScenario,
+    log: Option<(PathBuf, String)>,
+    requests: Receiver<Request>,
+    replies: Sender<Reply>,
+) {
+    let started = (|| -> Result<Run<'_, SimPlatform>, Failure> {
+        let platform =
+            SimPlatform::new(&built.model, &built.sim, &built.scene).map_err(|e| Failure {
+                message: e.to_string(),
+                part: "sim",
+                time: None,
+            })?;
+        let recorder = log
+            .map(|(path, toml)| built.recorder(&path, &toml))
+            .transpose()
+            .map_err(|e| Failure::from(RunError::from(e)))?;
+        let parts = built.run_parts(platform, recorder).map_err(|e| Failure {
+            message: e.to_string(),
+            part: "controller",
+            time: Some(0.0),
+        })?;
+        Ok(Run::new(parts)?)
+    })();
+    let mut run = match started {
+        Ok(run) => {
+            let _ = replies.send(Reply::Started(run.ticks_total()));
+            run
+        }
+        Err(f) => {
+            let _ = replies.send(Reply::Failed(f));
+            return;
+        }
+    };
+    for request in requests {
+        match request {
+            Request::Step(n) => {
+                let mut ran = 0;
+                let mut state = None;
+                let mut failure = None;
+                while ran < n {
+                    match run.step() {
+                        Ok(Some(view)) => {
+                            ran += 1;
+                            state = Some(Box::new(TickState::of(&view)));
+                        }
+                        Ok(None) => break,
+                        Err(e) => {
+                            failure = Some(Failure::from(e));
+                            break;
+                        }
+                    }
+                }
+                if let Some(s) = state.as_mut() {
+                    s.ticks = run.ticks_done();
+                }
+                let reply = match failure {
+                    Some(f) => Reply::Failed(f),
+                    None => Reply::Stepped {
+                        ran,
+                        state,
+                        over: run.is_over(),
+                        metrics: Box::new(run.metrics()),
+                    },
+                };
+                if replies.send(reply).is_err() {
+                    return;
+                }
+            }
+            Request::Finish => {
+                let finished = run
+                    .finish()
+                    .map(|o| Finished {
+                        metrics: o.metrics,
+                        log: o.log,
+                    })
+                    .map_err(Failure::from);
+                let _ = replies.send(Reply::Finished(finished));
+                return;
+            }
+        }
+    }
+}
+
+/// The caller's end of a worker.
+struct Worker {
+    requests: Sender<Request>,
+    replies: Receiver<Reply>,
+    thread: JoinHandle<()>,
+}
+
+impl Worker {
+    /// Sends `request` and waits for the answer (with the GIL released).
+    fn ask(&mut self, py: Python<'_>, request: Request) -> PyResult<Reply> {
+        let (requests, replies) = (&self.requests, &mut self.replies);
+        py.detach(move || {
+            requests.send(request).ok()?;
+            replies.recv().ok()
+        })
+        .ok_or_else(|| crate::errors::internal_error(py, "the simulation worker stopped"))
+    }
+}
+
+/// The scenario as a TOML value: a dict of str keys, lists/tuples, str, bool, int, float,
+/// `os.PathLike`, numpy scalars and arrays (via `tolist()`). `field` is the dotted path.
+fn toml_value(obj: &Bound<'_, PyAny>, field: &str) -> PyResult<toml::Value> {
+    let py = obj.py();
+    let bad = |what: String| {
+        scenario_error_with(
+            py,
+            format!("scenario {DICT_SOURCE}: `{field}`: {what}"),
+            "parse",
+            DICT_SOURCE,
+            Some(field),
+            None,
+        )
+    };
+    if let Ok(d) = obj.cast::<PyDict>() {
+        return toml_table(d, field).map(toml::Value::Table);
+    }
+    if obj.is_instance_of::<PyBool>() {
+        return Ok(toml::Value::Boolean(obj.is_truthy()?));
+    }
+    if obj.is_instance_of::<PyString>() {
+        return Ok(toml::Value::String(obj.extract()?));
+    }
+    if obj.is_instance_of::<PyInt>() {
+        return obj
+            .extract::<i64>()
+            .map(toml::Value::Integer)
+            .map_err(|_| bad(format!("{obj} does not fit a 64-bit integer")));
+    }
+    if obj.is_instance_of::<PyFloat>() {
+        return Ok(toml::Value::Float(obj.extract()?));
+    }
+    if obj.is_instance_of::<PyList>() || obj.is_instance_of::<PyTuple>() {
+        let items = obj
+            .try_iter()?
+            .enumerate()
+            .map(|(k, item)| toml_value(&item?, &format!("{field}[{k}]")))
+            .collect::<PyResult<Vec<_>>>()?;
+        return Ok(toml::Value::Array(items));
+    }
+    if obj.hasattr("__fspath__")? {
+        let path: PathBuf = obj.extract()?;
+        return Ok(toml::Value::String(path.display().to_string()));
+    }
+    // numpy scalars and arrays.
+    if obj.hasattr("tolist")? {
+        let plain = obj.call_method0("tolist")?;
+        if !plain.is(obj) {
+            return toml_value(&plain, field);
+        }
+    }
+    if obj.is_none() {
+        return Err(bad("None has no TOML value (leave the key out)".to_owned()));
+    }
+    Err(bad(format!(
+        "a {} has no TOML value",
+        obj.get_type().name()?
+    )))
+}
+
+fn toml_table(dict: &Bound<'_, PyDict>, prefix: &str) -> PyResult<toml::Table> {
+    let mut table = toml::Table::new();
+    for (key, value) in dict.iter() {
+        let Ok(key) = key.extract::<String>() else {
+            return Err(PyTypeError::new_err(format!(
+                "scenario: key {key} of `{}` is not a str",
+                if prefix.is_empty() {
+                    "(top level)"
+                } else {
+                    prefix
+                }
+            )));
+        };
+        let field = if prefix.is_empty() {
+            key.clone()
+        } else {
+            format!("{prefix}.{key}")
+        };
+        table.insert(key, toml_value(&value, &field)?);
+    }
+    Ok(table)
+}
+
+/// The scenario of `scenario` (a path or a dict) and its TOML text (for the log).
+fn load(scenario: &Bound<'_, PyAny>) -> PyResult<(Scenario, String)> {
+    let py = scenario.py();
+    if let Ok(dict) = scenario.cast::<PyDict>() {
+        let table = toml_table(dict, "")?;
+        let text = toml::to_string(&table).unwrap_or_default();
+        let s = Scenario::from_table(table, Path::new(DICT_SOURCE))
+            .map_err(|e| scenario_error(py, &e))?;
+        return Ok((s, text));
+    }
+    let path: PathBuf = scenario.extract().map_err(|_| {
+        PyTypeError::new_err(format!(
+            "scenario: expected a path (str or os.PathLike) or a dict, got {}",
+            scenario
+                .get_type()
+                .name()
+                .map(|n| n.to_string())
+                .unwrap_or_default()
+        ))
+    })?;
+    let text = std::fs::read_to_string(&path).map_err(|e| crate::errors::os_error(&e, &path))?;
+    let s = Scenario::from_toml(&text, &path).map_err(|e| scenario_error(py, &e))?;
+    Ok((s, text))
+}
+
+/// The summary of a run (the `metrics` of `hexapod sim --json`). Angles in rad, lengths in
+/// m, times in s.
+#[pyclass(frozen, get_all, module = "hexapod", name = "Metrics")]
+#[derive(Clone, Debug)]
+pub struct Metrics {
+    /// Simulated time (s).
+    duration: f64,
+    /// Planar distance the body travelled (m).
+    distance: f64,
+    /// Planar distance the rate-limited command asked for (m).
+    commanded_distance: f64,
+    /// distance / commanded_distance (0 if nothing was commanded).
+    distance_ratio: f64,
+    /// RMS body roll (rad).
+    roll_rms: f64,
+    /// Largest |roll| (rad).
+    roll_max: f64,
+    /// RMS body pitch (rad).
+    pitch_rms: f64,
+    /// Largest |pitch| (rad).
+    pitch_max: f64,
+    /// Largest tilt of the body z axis from vertical (rad).
+    tilt_max: f64,
+    /// RMS of true minus planned body height (m).
+    height_error_rms: f64,
+    /// Largest |true − planned body height| (m).
+    height_error_max: f64,
+    /// Horizontal sliding of stance feet in contact, summed over feet (m).
+    foot_slip: f64,
+    /// Fall events: tilt over 30° or body-ground contact.
+    falls: u32,
+    /// Touchdowns after which the foot was not on the ground at the start of its push.
+    hanging_legs: u32,
+    /// Swings in which the foot was pushed into the ground.
+    oversteps: u32,
+    /// Touchdowns counted.
+    touchdowns: u32,
+    /// Ticks whose IK failed for some leg.
+    ik_failures: u32,
+    /// Terrain-fit solves that did not converge.
+    fit_failures: u32,
+    /// Simulated time over wall-clock time.
+    real_time_factor: f64,
+}
+
+impl From<&MetricsReport> for Metrics {
+    fn from(m: &MetricsReport) -> Self {
+        Metrics {
+            duration: m.duration,
+            distance: m.distance,
+            commanded_distance: m.commanded_distance,
+            distance_ratio: m.distance_ratio,
+            roll_rms: m.roll_rms,
+            roll_max: m.roll_max,
+            pitch_rms: m.pitch_rms,
+            pitch_max: m.pitch_max,
+            tilt_max: m.tilt_max,
+            height_error_rms: m.height_error_rms,
+            height_error_max: m.height_error_max,
+            foot_slip: m.foot_slip,
+            falls: m.falls,
+            hanging_legs: m.hanging_legs,
+            oversteps: m.oversteps,
+            touchdowns: m.touchdowns,
+            ik_failures: m.ik_failures,
+            fit_failures: m.fit_failures,
+            real_time_factor: m.real_time_factor,
+        }
+    }
+}
+
+#[pymethods]
+impl Metrics {
+    /// The fields as a dict, keyed as the CLI's JSON `metrics`.
+    fn to_dict<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyDict>> {
+        let py = slf.py();
+        let m = slf.get();
+        let d = PyDict::new(py);
+        let floats = [
+            ("duration", m.duration),
+            ("distance", m.distance),
+            ("commanded_distance", m.commanded_distance),
+            ("distance_ratio", m.distance_ratio),
+            ("roll_rms", m.roll_rms),
+            ("roll_max", m.roll_max),
+            ("pitch_rms", m.pitch_rms),
+            ("pitch_max", m.pitch_max),
+            ("tilt_max", m.tilt_max),
+            ("height_error_rms", m.height_error_rms),
+            ("height_error_max", m.height_error_max),
+            ("foot_slip", m.foot_slip),
+        ];
+        for (k, v) in floats {
+            d.set_item(k, v)?;
+        }
+        let counts = [
+            ("falls", m.falls),
+            ("hanging_legs", m.hanging_legs),
+            ("oversteps", m.oversteps),
+            ("touchdowns", m.touchdowns),
+            ("ik_failures", m.ik_failures),
+            ("fit_failures", m.fit_failures),
+        ];
+        for (k, v) in counts {
+            d.set_item(k, v)?;
+        }
+        d.set_item("real_time_factor", m.real_time_factor)?;
+        Ok(d)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Metrics(duration={}, distance={:.4}, distance_ratio={:.3}, roll_max={:.4}, \
+             pitch_max={:.4}, falls={}, ...)",
+            self.duration,
+            self.distance,
+            self.distance_ratio,
+            self.roll_max,
+            self.pitch_max,
+            self.falls
+        )
+    }
+}
+
+/// The state of a simulated robot after a control tick. Joint vectors are (18,) leg-major;
+/// world-frame poses and points; SI units. The simulator's truth (`body`, `feet`,
+/// `contact`, `body_contact`, `motor_torque`) is what the controller does not see.
+#[pyclass(frozen, module = "hexapod", name = "SimState")]
+#[derive(Clone, Debug)]
+pub struct SimState {
+    state: TickState,
+}
+
+fn vec18<'py>(py: Python<'py>, v: &[f64; 18]) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    to_numpy(py, v.to_vec(), None, &[18])
+}
+
+#[pymethods]
+impl SimState {
+    /// Run time at the end of the tick (s).
+    #[getter]
+    fn time(&self) -> f64 {
+        self.state.time
+    }
+    /// Control ticks run.
+    #[getter]
+    fn ticks(&self) -> u64 {
+        self.state.ticks
+    }
+    /// True body DOF X_b = [x, y, z, rot_x, rot_y, rot_z] (6,) of `base_link` (m, rad;
+    /// R = Rz·Ry·Rx, eq (8)).
+    #[getter]
+    fn body<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let b = self.state.body.unwrap_or([f64::NAN; 6]);
+        to_numpy(py, b.to_vec(), None, &[6])
+    }
+    /// The controller's planned body pose T_gb as X_b (6,) (m, rad).
+    #[getter]
+    fn planned_body<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        to_numpy(py, self.state.planned_body.to_vec(), None, &[6])
+    }
+    /// Commanded joint positions (18,) (rad): the tick's targets.
+    #[getter]
+    fn commanded<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        vec18(py, &self.state.commanded)
+    }
+    /// Measured joint positions (18,) (rad): the feedback the tick consumed.
+    #[getter]
+    fn measured<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        vec18(py, &self.state.measured)
+    }
+    /// Measured joint velocities (18,) (rad/s).
+    #[getter]
+    fn velocity<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        vec18(py, &self.state.velocity)
+    }
+    /// Sensed joint load (18,) (N·m, the servo model's Present Load as a torque).
+    #[getter]
+    fn load<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        vec18(py, &self.state.load)
+    }
+    /// The dynamic model's joint torques (18,) (N·m, eq (53)), or None where the run loop
+    /// does not compute them.
+    #[getter]
+    fn model_torque<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyArrayDyn<f64>>>> {
+        self.state.model_torque.map(|t| vec18(py, &t)).transpose()
+    }
+    /// Torque each simulated servo applies (18,) (N·m).
+    #[getter]
+    fn motor_torque<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        vec18(py, &self.state.motor_torque.unwrap_or([f64::NAN; 18]))
+    }
+    /// True foot positions (6, 3) (world, m).
+    #[getter]
+    fn feet<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let f = self.state.feet.unwrap_or([[f64::NAN; 3]; 6]);
+        to_numpy(py, f.as_flattened().to_vec(), None, &[6, 3])
+    }
+    /// Whether each foot touches the ground or an obstacle (6,) bool.
+    #[getter]
+    fn contact<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
+        PyArray1::from_slice(py, &self.state.contact.unwrap_or([false; 6]))
+    }
+    /// Whether the body itself touches the ground or an obstacle.
+    #[getter]
+    fn body_contact(&self) -> bool {
+        self.state.body_contact.unwrap_or(false)
+    }
+    /// The phase of each leg, in leg order: "stance" or "swing".
+    #[getter]
+    fn phases<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
+        PyTuple::new(
+            py,
+            self.state
+                .swing
+                .map(|s| if s.is_some() { "swing" } else { "stance" }),
+        )
+    }
+    /// Swing progress τ in [0, 1] of each leg (6,), NaN for legs in stance.
+    #[getter]
+    fn swing_progress<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let data = self.state.swing.map(|s| s.unwrap_or(f64::NAN)).to_vec();
+        to_numpy(py, data, None, &[6])
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "SimState(time={:.3}, ticks={})",
+            self.state.time, self.state.ticks
+        )
+    }
+}
+
+/// A simulated run of a scenario (the run of `hexapod sim`): build it with
+/// `Simulation.from_scenario`, advance it with `step(n)` or `run()`, read `state` and
+/// `metrics`. With `log=` it writes the MCAP log of `hexapod sim`, finished on `close()`,
+/// at the end of `run()`, on leaving a `with` block, on an error and when garbage-collected.
+#[pyclass(module = "hexapod", name = "Simulation")]
+pub struct Simulation {
+    worker: Mutex<Option<Worker>>,
+    name: String,
+    seed: u64,
+    dt: f64,
+    total: u64,
+    ticks: u64,
+    over: bool,
+    state: Option<TickState>,
+    metrics: MetricsReport,
+    log: Option<PathBuf>,
+    closed: bool,
+}
+
+impl Simulation {
+    /// Runs up to `n` ticks; the ticks run.
+    fn advance(&mut self, py: Python<'_>, n: u64) -> PyResult<u64> {
+        if self.over || n == 0 {
+            return Ok(0);
+        }
+        let reply = {
+            let mut guard = self.worker.lock().unwrap_or_else(|p| p.into_inner());
+            let Some(worker) = guard.as_mut() else {
+                return Ok(0);
+            };
+            worker.ask(py, Request::Step(n))?
+        };
+        match reply {
+            Reply::Stepped {
+                ran,
+                state,
+                over,
+                metrics,
+            } => {
+                self.ticks += ran;
+                if let Some(s) = state {
+                    self.state = Some(*s);
+                }
+                self.over = over;
+                self.metrics = *metrics;
+                Ok(ran)
+            }
+            Reply::Failed(f) => {
+                self.over = true;
+                // Finish the log now; the run's error is the one to report.
+                let _ = self.finish(py);
+                Err(simulation_error(py, f.message, f.part, f.time))
+            }
+            _ => Err(crate::errors::internal_error(py, "unexpected worker reply")),
+        }
+    }
+
+    /// Finishes the run and the log (once).
+    fn finish(&mut self, py: Python<'_>) -> PyResult<()> {
+        let worker = self.worker.lock().unwrap_or_else(|p| p.into_inner()).take();
+        self.over = true;
+        self.closed = true;
+        let Some(mut worker) = worker else {
+            return Ok(());
+        };
+        let reply = worker.ask(py, Request::Finish);
+        let joined = py.detach(|| worker.thread.join());
+        if joined.is_err() {
+            return Err(crate::errors::internal_error(
+                py,
+                "the simulation worker panicked",
+            ));
+        }
+        match reply? {
+            Reply::Finished(Ok(f)) => {
+                self.metrics = f.metrics;
+                if f.log.is_some() {
+                    self.log = f.log;
+                }
+                Ok(())
+            }
+            Reply::Finished(Err(f)) => Err(simulation_error(py, f.message, f.part, f.time)),
+            _ => Err(crate::errors::internal_error(py, "unexpected worker reply")),
+        }
+    }
+}
+
+#[pymethods]
+impl Simulation {
+    /// A simulation of `scenario`: a path to a scenario TOML file, or a dict with the same
+    /// keys (`name`, `duration`, `seed`, `command`, `terrain`, `obstacles`, `controller`,
+    /// `sim`, ...; see `scenarios/*.toml`). `seed` replaces the scenario's seed; `log` is the
+    /// path of an MCAP log to write.
+    ///
+    /// Raises ScenarioError naming the field of a bad scenario, OSError for an unreadable
+    /// file, SimulationError if the simulator or controller cannot start or the log cannot
+    /// be created.
+    #[staticmethod]
+    #[pyo3(signature = (scenario, *, seed = None, log = None))]
+    fn from_scenario(
+        py: Python<'_>,
+        scenario: &Bound<'_, PyAny>,
+        seed: Option<u64>,
+        log: Option<PathBuf>,
+    ) -> PyResult<Simulation> {
+        guard(py, || {
+            let (mut s, text) = load(scenario)?;
+            if let Some(seed) = seed {
+                s.seed = seed;
+            }
+            let built = s.build().map_err(|e| scenario_error(py, &e))?;
+            let (name, seed, dt) = (s.name.clone(), s.seed, 1.0 / s.controller.control_rate);
+            let (requests, worker_requests) = channel();
+            let (worker_replies, mut replies) = channel::<Reply>();
+            let log_spec = log.clone().map(|p| (p, text));
+            let thread = std::thread::Builder::new()
+                .name("hexapod-sim".into())
+                .spawn(move || serve(built, log_spec, worker_requests, worker_replies))
+                .map_err(|e| simulation_error(py, e.to_string(), "sim", None))?;
+            let first = {
+                let replies = &mut replies;
+                py.detach(move || replies.recv().ok())
+            };
+            let total = match first {
+                Some(Reply::Started(total)) => total,
+                Some(Reply::Failed(f)) => {
+                    let _ = py.detach(|| thread.join());
+                    return Err(simulation_error(py, f.message, f.part, f.time));
+                }
+                _ => {
+                    let _ = py.detach(|| thread.join());
+                    return Err(crate::errors::internal_error(
+                        py,
+                        "the simulation worker stopped while starting",
+                    ));
+                }
+            };
+            Ok(Simulation {
+                worker: Mutex::new(Some(Worker {
+                    requests,
+                    replies,
+                    thread,
+                })),
+                name,
+                seed,
+                dt,
+                total,
+                ticks: 0,
+                over: total == 0,
+                state: None,
+                metrics: MetricsReport::default(),
+                log,
+                closed: false,
+            })
+        })
+    }
+
+    /// Runs `n` control ticks (fewer at the end of the run); returns the ticks run (0 once
+    /// the run is over). The GIL is released while the ticks run.
+    ///
+    /// Raises SimulationError if the run fails (the log is then finished).
+    #[pyo3(signature = (n = 1))]
+    fn step(&mut self, py: Python<'_>, n: i64) -> PyResult<u64> {
+        let n = u64::try_from(n).map_err(|_| value_error(format!("n = {n}: expected ≥ 0")))?;
+        guard(py, || self.advance(py, n))
+    }
+
+    /// Runs the rest of the scenario, finishes the run (and the log) and returns its
+    /// metrics. The GIL is released while it runs; Ctrl-C (KeyboardInterrupt) is honoured
+    /// between chunks of ticks, leaving the run where it stopped.
+    ///
+    /// Raises SimulationError if the run fails.
+    fn run(&mut self, py: Python<'_>) -> PyResult<Metrics> {
+        guard(py, || {
+            while !self.over {
+                self.advance(py, RUN_CHUNK)?;
+                py.check_signals()?;
+            }
+            self.finish(py)?;
+            Ok(Metrics::from(&self.metrics))
+        })
+    }
+
+    /// Ends the run now and finishes the log (idempotent).
+    fn close(&mut self, py: Python<'_>) -> PyResult<()> {
+        guard(py, || self.finish(py))
+    }
+
+    fn __enter__(slf: PyRef<'_, Self>) -> PyRef<'_, Self> {
+        slf
+    }
+
+    #[pyo3(signature = (*_exc))]
+    fn __exit__(&mut self, py: Python<'_>, _exc: &Bound<'_, PyTuple>) -> PyResult<bool> {
+        guard(py, || self.finish(py))?;
+        Ok(false)
+    }
+
+    /// The scenario's name.
+    #[getter]
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The seed in use.
+    #[getter]
+    fn seed(&self) -> u64 {
+        self.seed
+    }
+
+    /// The control period (s).
+    #[getter]
+    fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// Run time (s): ticks run times `dt`.
+    #[getter]
+    fn time(&self) -> f64 {
+        self.ticks as f64 * self.dt
+    }
+
+    /// Control ticks run.
+    #[getter]
+    fn ticks(&self) -> u64 {
+        self.ticks
+    }
+
+    /// Control ticks of the whole scenario (duration × control rate).
+    #[getter]
+    fn total_ticks(&self) -> u64 {
+        self.total
+    }
+
+    /// True once no tick is left (the end, a failure or `close()`).
+    #[getter]
+    fn finished(&self) -> bool {
+        self.over
+    }
+
+    /// True once the run and its log are finished (`run()`, `close()`, an error).
+    #[getter]
+    fn closed(&self) -> bool {
+        self.closed
+    }
+
+    /// The state after the latest tick, or None before the first.
+    #[getter]
+    fn state(&self) -> Option<SimState> {
+        self.state.clone().map(|state| SimState { state })
+    }
+
+    /// The metrics so far (final after `run()` or `close()`).
+    #[getter]
+    fn metrics(&self) -> Metrics {
+        Metrics::from(&self.metrics)
+    }
+
+    /// The MCAP log path (complete once closed), or None.
+    #[getter]
+    fn log(&self) -> Option<PathBuf> {
+        self.log.clone()
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Simulation(name={:?}, seed={}, ticks={}/{}, finished={})",
+            self.name, self.seed, self.ticks, self.total, self.over
+        )
+    }
+}
+
+impl Drop for Simulation {
+    /// Hangs up on the worker, which drops the run (finishing the log) and exits.
+    fn drop(&mut self) {
+        let worker = self
+            .worker
+            .get_mut()
+            .unwrap_or_else(|p| p.into_inner())
+            .take();
+        if let Some(Worker {
+            requests, thread, ..
+        }) = worker
+        {
+            drop(requests);
+            let _ = thread.join();
+        }
+    }
+}
+
+/// Adds `Simulation`, `SimState` and `Metrics` to the module.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<Simulation>()?;
+    m.add_class::<SimState>()?;
+    m.add_class::<Metrics>()?;
+    Ok(())
+}
