@@ -224,7 +224,8 @@ pub static SCENARIO_ERROR: ExceptionClass = ExceptionClass::new(
      ValueError. An unreadable file is an OSError instead.\n\n\
      Attributes: kind ('parse': malformed, unknown, missing or mistyped field, the message \
      names it; 'invalid': a value out of range; 'terrain': a terrain that cannot be built), \
-     field (the dotted field path, e.g. 'command.vx', or None for 'parse'), value (the \
+     field (the dotted field path, e.g. 'command.vx'; for 'parse' errors of a file only the \
+     key, or None if the parser names none), value (the \
      offending value as text, or None), path (the file, or '<dict>').",
     &[Base::Class(&HEXAPOD_ERROR), Base::ValueError],
 );
@@ -479,7 +480,17 @@ pub fn controller_error(py: Python<'_>, e: &hexapod_core::ControllerError) -> Py
 pub fn scenario_error(py: Python<'_>, e: &ScenarioError) -> PyErr {
     let (kind, path, field, value) = match e {
         ScenarioError::Io { path, source } => return os_error(source, path),
-        ScenarioError::Parse { path, .. } => ("parse", path, None, None),
+        ScenarioError::Parse { path, message } => {
+            let field = parse_error_field(message);
+            return scenario_error_with(
+                py,
+                e.to_string(),
+                "parse",
+                &path.display().to_string(),
+                field.as_deref(),
+                None,
+            );
+        }
         ScenarioError::Invalid {
             path, field, value, ..
         } => ("invalid", path, Some(field.as_str()), Some(value.as_str())),
@@ -493,6 +504,27 @@ pub fn scenario_error(py: Python<'_>, e: &ScenarioError) -> PyErr {
         field,
         value,
     )
+}
+
+/// The field a TOML deserialization error names: the key of an unknown or missing field,
+/// under the table path of the error's trailing ``in `path` `` line (given when there is no
+/// source text to point at, as for a dict).
+fn parse_error_field(message: &str) -> Option<String> {
+    let quoted = |s: &str, prefix: &str| -> Option<String> {
+        let rest = &s[s.find(prefix)? + prefix.len()..];
+        Some(rest[..rest.find('`')?].to_owned())
+    };
+    let table = message
+        .lines()
+        .last()
+        .and_then(|l| l.strip_prefix("in `"))
+        .and_then(|l| l.strip_suffix('`'))
+        .map(str::to_owned);
+    let key = quoted(message, "unknown field `").or_else(|| quoted(message, "missing field `"));
+    match (table, key) {
+        (Some(t), Some(k)) => Some(format!("{t}.{k}")),
+        (t, k) => t.or(k),
+    }
 }
 
 /// A `ScenarioError` of `kind` built by the bindings (a dict value TOML cannot hold).

@@ -5,6 +5,7 @@ released, and the MCAP log is finished on every way out."""
 from __future__ import annotations
 
 import copy
+import json
 import gc
 import threading
 from pathlib import Path
@@ -205,18 +206,18 @@ def test_bad_scenario_dict_raises_scenario_error_naming_the_field(
 
 
 @pytest.mark.parametrize(
-    "change, words",
+    "change, field, words",
     [
-        ({"command": {"vxx": 0.05}}, ["vxx", "command"]),
-        ({"duration": "long"}, ["duration", "long"]),
-        ({"terrain": {"type": "lava"}}, ["terrain", "lava"]),
-        ({"bogus": 1}, ["bogus"]),
+        ({"command": {"vxx": 0.05}}, "command.vxx", ["vxx", "command", "expected one of `gait`"]),
+        ({"duration": "long"}, "duration", ["duration", "long", "f64"]),
+        ({"terrain": {"type": "lava"}}, "terrain.type", ["terrain", "lava", "`sine`"]),
+        ({"bogus": 1}, "bogus", ["bogus"]),
     ],
 )
-def test_malformed_scenario_dict_names_the_key(change: dict[str, Any], words: list[str]) -> None:
+def test_malformed_scenario_dict_names_the_key(change: dict[str, Any], field: str, words: list[str]) -> None:
     with pytest.raises(hexapod.ScenarioError) as info:
         hexapod.Simulation.from_scenario(scenario(**change))
-    assert info.value.kind == "parse"
+    assert info.value.kind == "parse" and info.value.field == field
     for word in words:
         assert word in str(info.value), (word, str(info.value))
 
@@ -224,8 +225,9 @@ def test_malformed_scenario_dict_names_the_key(change: dict[str, Any], words: li
 def test_missing_required_field_and_file_errors(tmp_path: Path) -> None:
     s = scenario()
     del s["name"]
-    with pytest.raises(hexapod.ScenarioError, match="name"):
+    with pytest.raises(hexapod.ScenarioError, match="missing field `name`") as missing:
         hexapod.Simulation.from_scenario(s)
+    assert missing.value.field == "name"
     with pytest.raises(FileNotFoundError):
         hexapod.Simulation.from_scenario(tmp_path / "missing.toml")
     bad = tmp_path / "bad.toml"
@@ -233,6 +235,11 @@ def test_missing_required_field_and_file_errors(tmp_path: Path) -> None:
     with pytest.raises(hexapod.ScenarioError) as info:
         hexapod.Simulation.from_scenario(bad)
     assert info.value.field == "duration" and info.value.path == str(bad)
+    bad.write_text(TOML.replace("vx = 0.05", "vxx = 0.05"))
+    with pytest.raises(hexapod.ScenarioError) as info:
+        hexapod.Simulation.from_scenario(bad)
+    # A file's parse error points at the line (as `hexapod sim` reports it) and names the key.
+    assert info.value.kind == "parse" and info.value.field == "vxx" and "line 9" in str(info.value)
     with pytest.raises(TypeError):
         hexapod.Simulation.from_scenario(42)  # type: ignore[arg-type]
     with pytest.raises(ValueError):
@@ -335,3 +342,20 @@ def test_properties_before_and_after_the_run() -> None:
     assert sim.finished and sim.closed and m.duration == pytest.approx(2.0)
     assert sim.run().to_dict() == m.to_dict()  # idempotent once finished
     assert m.real_time_factor > 0
+
+
+def test_a_failing_run_raises_simulation_error_and_finishes_the_log(cli: CliRunner, tmp_path: Path) -> None:
+    # 2 Hz control: a 0.5 s tick is longer than the gait's shortest push, refused on tick 1.
+    s = scenario(controller={"control_rate": 2.0})
+    sim = hexapod.Simulation.from_scenario(s, log=tmp_path / "fail.mcap")
+    with pytest.raises(hexapod.SimulationError) as info:
+        sim.step(3)
+    e = info.value
+    assert e.part == "controller" and e.time == 0.0 and "dt = 0.5" in str(e)
+    assert sim.finished and sim.closed and sim.step() == 0
+    assert log_summary(tmp_path / "fail.mcap").get("/tf", 0) == 0
+    # The CLI refuses the same scenario the same way.
+    path = tmp_path / "fail.toml"
+    path.write_text(TOML.replace("control_rate = 50.0", "control_rate = 2.0"))
+    out = cli("sim", str(path), "--json", "--out", str(tmp_path / "out"), check=False)
+    assert out and "dt = 0.5" in json.dumps(out[-1])

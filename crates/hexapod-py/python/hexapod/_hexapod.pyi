@@ -150,7 +150,7 @@ class ScenarioError(HexapodError, ValueError):
 
     kind: Literal["parse", "invalid", "terrain"]
     field: str | None
-    """The dotted field path, e.g. "command.vx" (None for some parse errors)."""
+    """The dotted field path, e.g. "command.vx" (a file's parse errors: the key alone, or None)."""
     value: str | None
     """The offending value as text."""
     path: str
