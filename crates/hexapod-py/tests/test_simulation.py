@@ -4,6 +4,7 @@ released, and the MCAP log is finished on every way out."""
 
 from __future__ import annotations
 
+import _thread
 import copy
 import json
 import gc
@@ -359,3 +360,18 @@ def test_a_failing_run_raises_simulation_error_and_finishes_the_log(cli: CliRunn
     path.write_text(TOML.replace("control_rate = 50.0", "control_rate = 2.0"))
     out = cli("sim", str(path), "--json", "--out", str(tmp_path / "out"), check=False)
     assert out and "dt = 0.5" in json.dumps(out[-1])
+
+
+def test_ctrl_c_interrupts_run_and_leaves_the_simulation_usable() -> None:
+    sim = hexapod.Simulation.from_scenario(scenario(duration=60.0))
+    timer = threading.Timer(0.2, _thread.interrupt_main)  # as Ctrl-C would, while run() works
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            sim.run()
+    finally:
+        timer.cancel()
+    assert 0 < sim.ticks < sim.total_ticks and not sim.finished and not sim.closed
+    assert sim.step(5) == 5
+    sim.close()
+    assert sim.closed and sim.metrics.duration == pytest.approx(sim.time)
