@@ -122,14 +122,16 @@ struct Finished {
 enum Reply {
     /// The run started (ticks it will run).
     Started(u64),
-    /// Ticks run by a `Step`, the latest state, whether the run is over, the metrics so far.
+    /// Ticks run by a `Step`, the latest state, whether the run is over, the metrics so far,
+    /// and the failure that ended the step early, if one did (the run is then over).
     Stepped {
         ran: u64,
         state: Option<Box<TickState>>,
         over: bool,
         metrics: Box<MetricsReport>,
+        failure: Option<Failure>,
     },
-    /// A `Step` or the start failed; the run is over.
+    /// The start failed.
     Failed(Failure),
     /// The answer to `Finish`.
     Finished(Result<Finished, Failure>),
@@ -182,7 +184,7 @@ fn serve(
                     match run.step() {
                         Ok(Some(view)) => {
                             ran += 1;
-                            state = Some(Box::new(TickState::of(&view)));
+                            state = Some(TickState::of(&view));
                         }
                         Ok(None) => break,
                         Err(e) => {
@@ -194,14 +196,12 @@ fn serve(
                 if let Some(s) = state.as_mut() {
                     s.ticks = run.ticks_done();
                 }
-                let reply = match failure {
-                    Some(f) => Reply::Failed(f),
-                    None => Reply::Stepped {
-                        ran,
-                        state,
-                        over: run.is_over(),
-                        metrics: Box::new(run.metrics()),
-                    },
+                let reply = Reply::Stepped {
+                    ran,
+                    state: state.map(Box::new),
+                    over: run.is_over(),
+                    metrics: Box::new(run.metrics()),
+                    failure,
                 };
                 if replies.send(reply).is_err() {
                     return;
@@ -620,6 +620,7 @@ impl Simulation {
                 state,
                 over,
                 metrics,
+                failure,
             } => {
                 self.ticks += ran;
                 if let Some(s) = state {
@@ -627,13 +628,14 @@ impl Simulation {
                 }
                 self.over = over;
                 self.metrics = *metrics;
-                Ok(ran)
-            }
-            Reply::Failed(f) => {
-                self.over = true;
-                // Finish the log now; the run's error is the one to report.
-                let _ = self.finish(py);
-                Err(simulation_error(py, f.message, f.part, f.time))
+                match failure {
+                    None => Ok(ran),
+                    Some(f) => {
+                        // Finish the log now; the run's error is the one to report.
+                        let _ = self.finish(py);
+                        Err(simulation_error(py, f.message, f.part, f.time))
+                    }
+                }
             }
             _ => Err(crate::errors::internal_error(py, "unexpected worker reply")),
         }
