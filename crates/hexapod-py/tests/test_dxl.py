@@ -5,6 +5,7 @@ naming the servo, never a panic."""
 from __future__ import annotations
 
 import math
+import random
 import threading
 import time
 from typing import Callable, Iterator
@@ -173,3 +174,35 @@ def test_bus_calls_release_the_gil(bus: dxl.Bus) -> None:
         stop.set()
         t.join()
     assert during > 1_000, during
+
+
+def test_random_requests_raise_only_documented_errors(bus: dxl.Bus) -> None:
+    """Arbitrary IDs, addresses, lengths and data: a result, a ValueError or a ServoError,
+    never an InternalError (a panic) or another exception; the bus keeps working."""
+    rng = random.Random(20211219)
+    ids = [1, 2, 3, -1, 254, 300]
+    outcomes: dict[str, int] = {}
+    for _ in range(150):
+        sid = rng.choice(ids)
+        address = rng.randint(-2, 55)
+        try:
+            if rng.random() < 0.5:
+                data = bus.read(sid, address, rng.randint(-1, 55))
+                assert 1 <= len(data) <= 50
+            else:
+                # RAM (24..49) or invalid addresses: EEPROM writes would re-address the servos.
+                address = address if address < 0 or address >= 24 else 24 + address
+                payload = bytes(rng.randrange(256) for _ in range(rng.randint(0, 30)))
+                bus.write(sid, address, payload)
+            outcome = "ok"
+        except hexapod.ServoError as e:
+            assert e.id == sid and not isinstance(e, hexapod.InternalError)
+            outcome = type(e).__name__
+        except ValueError as e:
+            assert not isinstance(e, hexapod.HexapodError) and str(e)
+            outcome = "ValueError"
+        outcomes[outcome] = outcomes.get(outcome, 0) + 1
+    assert outcomes.get("ok", 0) > 10 and outcomes.get("ValueError", 0) > 10, outcomes
+    assert outcomes.get("ServoStatusError", 0) > 0, outcomes
+    bus.write(1, 24, b"\x00")  # torque off (a random write may have locked or moved it)
+    assert bus.ping(1) in ((), ("angle limit",))
