@@ -348,8 +348,13 @@ where
         if let Some(t) = &truth {
             metrics.update(t, data, dt);
         }
-        // The dynamic model's joint torques (53), where the loop computes them.
-        let model_torque: Option<[f64; 18]> = None;
+        // The dynamic model's joint torques (53) at the feedback this tick consumed, for the
+        // stance set the controller believed in (both controllers compute them).
+        let model_torque: Option<[f64; 18]> = data.model_torques().map(|m| {
+            let mut tau = [0.0; 18];
+            tau.copy_from_slice(m.tau.as_slice());
+            tau
+        });
         if let Some(rec) = recorder.as_mut() {
             let (phase, swing, lowering) = leg_telemetry(data);
             rec.record(&Snapshot {
