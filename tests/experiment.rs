@@ -175,11 +175,15 @@ fn reduced_config(threads: usize) -> PaperConfig {
                 name: "obstacle".to_owned(),
                 title: "Obstacle".to_owned(),
                 scenario: shipped("paper_obstacle"),
+                goal_x: Some(0.8),
+                time_limit: Some(40.0),
             },
             Experiment {
                 name: "ramp".to_owned(),
                 title: "Ramp".to_owned(),
                 scenario: shipped("paper_ramp"),
+                goal_x: Some(0.9),
+                time_limit: Some(40.0),
             },
         ],
         walk: shipped("flat_walk"),
@@ -338,4 +342,37 @@ fn the_run_loop_plans_on_the_drifted_terrain() {
         (0.8 * centre..1.3 * centre).contains(&rise),
         "planned body rose {rise} m"
     );
+}
+
+#[test]
+fn runs_end_when_the_body_passes_the_goal() {
+    // Spawned at x = 0, walking from 1 s at 50 mm/s: the body passes 20 mm within 2.5 s.
+    let config = PaperConfig {
+        experiments: vec![Experiment {
+            name: "obstacle".to_owned(),
+            title: "Obstacle".to_owned(),
+            scenario: shipped("paper_obstacle"),
+            goal_x: Some(0.02),
+            time_limit: Some(3.0),
+        }],
+        walk: shipped("flat_walk"),
+        seeds: vec![1],
+        threads: 2,
+        duration: None,
+    };
+    let mut walk = config.walk.clone();
+    walk.duration = 2.0;
+    let r = run_paper(&PaperConfig { walk, ..config }).unwrap();
+    assert_eq!(r.runs.len(), 2);
+    for run in &r.runs {
+        let t = run.time_to_goal.expect("the goal is reached");
+        assert!((1.2..2.5).contains(&t), "{t}");
+        assert!(
+            (run.metrics.duration - t).abs() < 1e-9,
+            "the run ends at the goal"
+        );
+        let x = *run.trace.body_x.last().unwrap();
+        assert!(x >= 0.02 && x < 0.021, "{x}");
+    }
+    assert!(r.summaries.iter().all(|s| s.completed == 1));
 }

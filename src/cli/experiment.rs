@@ -30,6 +30,11 @@ pub struct PaperArgs {
     /// Worker threads (0: one per core); the results do not depend on it.
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
+    /// Longest run of an experiment (s): each ends when the body has passed the obstacle
+    /// (x = 0.8 m) or climbed onto the ramp (x = 0.9 m), so both controllers cover the same
+    /// path.
+    #[arg(long, default_value_t = 40.0)]
+    pub time_limit: f64,
     /// Shortens every run to this simulated time (s) (a quick look; not the paper's runs).
     #[arg(long)]
     pub duration: Option<f64>,
@@ -46,6 +51,13 @@ pub struct PaperArgs {
     #[arg(long)]
     pub json: bool,
 }
+
+/// End of the obstacle traversal (true body x, m): the rear feet (about 0.15 m behind the
+/// body centre) are then past the block's far edge (at most 0.50 m).
+pub const OBSTACLE_GOAL: f64 = 0.8;
+/// End of the ramp climb (true body x, m): with the start line at 0.35 m every foot is then
+/// on the slope.
+pub const RAMP_GOAL: f64 = 0.9;
 
 fn load(arg: &str) -> Result<Scenario, CliError> {
     Scenario::load(scenario_path(arg)).map_err(|e| CliError::new("scenario", e.to_string()))
@@ -65,11 +77,15 @@ pub fn config(args: &PaperArgs) -> Result<PaperConfig, CliError> {
                 name: "obstacle".to_owned(),
                 title: "Obstacle course with an unmodelled block (§V-A, Fig. 14)".to_owned(),
                 scenario: load(&args.obstacle)?,
+                goal_x: Some(OBSTACLE_GOAL),
+                time_limit: Some(args.time_limit),
             },
             Experiment {
                 name: "ramp".to_owned(),
                 title: "Ramp climb with the body kept horizontal (§V-B, Fig. 15, eq 58)".to_owned(),
                 scenario: load(&args.ramp)?,
+                goal_x: Some(RAMP_GOAL),
+                time_limit: Some(args.time_limit),
             },
         ],
         walk: load(&args.walk)?,

@@ -67,6 +67,12 @@ pub struct Experiment {
     pub title: String,
     /// The scenario; its seed and controller mode are replaced per run.
     pub scenario: Scenario,
+    /// The traversal's end: a run ends when the true body x (m, world) passes it, so both
+    /// controllers are compared over the same path (the closed loop waits for its legs and
+    /// walks slower); `None` runs the whole duration.
+    pub goal_x: Option<f64>,
+    /// Longest run when a goal is set (s); the scenario's duration if `None`.
+    pub time_limit: Option<f64>,
 }
 
 /// What to run.
@@ -130,6 +136,8 @@ pub struct RunRecord {
     pub metrics: MetricsReport,
     /// RMS tilt of the body z axis from vertical over the run (rad).
     pub tilt_rms: f64,
+    /// When the body passed the experiment's goal (s), if it did: the traversal completed.
+    pub time_to_goal: Option<f64>,
     /// The closed loop's events.
     pub touchdown: TouchdownTally,
     /// The time series for the figures.
@@ -156,7 +164,22 @@ pub struct PaperResults {
 pub const MODES: [ControllerMode; 2] = [ControllerMode::Stock, ControllerMode::ClosedLoop];
 
 /// What one run yields.
-type RunOut = (Conditions, MetricsReport, TouchdownTally, RunTrace);
+type RunOut = (
+    Conditions,
+    MetricsReport,
+    TouchdownTally,
+    RunTrace,
+    Option<f64>,
+);
+
+/// How long a run may last and where it ends.
+#[derive(Debug, Clone, Copy, Default)]
+struct Course {
+    /// Simulated time (s), replacing the scenario's, if given.
+    duration: Option<f64>,
+    /// End of the traversal (true body x, m), if any.
+    goal_x: Option<f64>,
+}
 
 struct Job {
     experiment: usize,
@@ -164,17 +187,17 @@ struct Job {
     seed: u64,
 }
 
-/// Runs `scenario` with `mode` and `seed` (and the duration override), recording the trace.
+/// Runs `scenario` with `mode` and `seed` over `course`, recording the trace.
 fn run_one(
     scenario: &Scenario,
     mode: ControllerMode,
     seed: u64,
-    duration: Option<f64>,
+    course: Course,
 ) -> Result<RunOut, String> {
     let mut s = scenario.clone();
     s.seed = seed;
     s.controller.mode = mode;
-    if let Some(d) = duration {
+    if let Some(d) = course.duration {
         s.duration = d;
     }
     let built = s.build().map_err(|e| e.to_string())?;
@@ -183,9 +206,20 @@ fn run_one(
     let parts = built.run_parts(platform, None).map_err(|e| e.to_string())?;
     let stop = AtomicBool::new(false);
     let mut rec = TraceRecorder::default();
-    let out = runtime::run(parts, &stop, |v| rec.push(v)).map_err(|e| e.to_string())?;
+    let mut reached = None;
+    let out = runtime::run(parts, &stop, |v| {
+        rec.push(v);
+        if let (Some(goal), Some(t), None) = (course.goal_x, v.truth, reached)
+            && t.body.translation.vector.x >= goal
+        {
+            // The run loop stops before its next tick.
+            reached = Some(v.time);
+            stop.store(true, Ordering::Relaxed);
+        }
+    })
+    .map_err(|e| e.to_string())?;
     let tally = TouchdownTally::from(out.data.touchdown_counts());
-    Ok((built.conditions, out.metrics, tally, rec.finish()))
+    Ok((built.conditions, out.metrics, tally, rec.finish(), reached))
 }
 
 /// Runs `jobs` on `threads` workers; result k belongs to job k whatever the scheduling.
@@ -245,6 +279,16 @@ pub fn run_paper(config: &PaperConfig) -> Result<PaperResults, ExperimentError> 
         });
     }
     for e in &config.experiments {
+        for (field, v) in [("goal_x", e.goal_x), ("time_limit", e.time_limit)] {
+            if let Some(v) = v
+                && !(v.is_finite() && (field == "goal_x" || v > 0.0))
+            {
+                return Err(ExperimentError::Invalid {
+                    field,
+                    reason: format!("{}: {v} must be finite (and a time positive)", e.name),
+                });
+            }
+        }
         e.scenario
             .build()
             .map_err(|source| ExperimentError::Scenario {
@@ -272,20 +316,25 @@ pub fn run_paper(config: &PaperConfig) -> Result<PaperResults, ExperimentError> 
     let walk_job = jobs.len();
     let all: Vec<Option<&Job>> = jobs.iter().map(Some).chain([None]).collect();
     let outs = run_parallel(&all, config.threads, |job| match job {
-        Some(j) => Out::Run(Box::new(run_one(
-            &config.experiments[j.experiment].scenario,
-            j.mode,
-            j.seed,
-            config.duration,
-        ))),
+        Some(j) => {
+            let e = &config.experiments[j.experiment];
+            let course = Course {
+                duration: config.duration.or(e.goal_x.and(e.time_limit)),
+                goal_x: e.goal_x,
+            };
+            Out::Run(Box::new(run_one(&e.scenario, j.mode, j.seed, course)))
+        }
         None => Out::Walk(
             run_one(
                 &config.walk,
                 ControllerMode::Stock,
                 config.walk.seed,
-                config.duration,
+                Course {
+                    duration: config.duration,
+                    goal_x: None,
+                },
             )
-            .and_then(|(_, _, _, trace)| {
+            .and_then(|(_, _, _, trace, _)| {
                 TorqueComparison::from_trace(&trace, config.walk.command.start)
             }),
         ),
@@ -315,7 +364,7 @@ pub fn run_paper(config: &PaperConfig) -> Result<PaperResults, ExperimentError> 
         };
         match out {
             Out::Run(r) => {
-                let (conditions, metrics, touchdown, trace) = (*r).map_err(fail)?;
+                let (conditions, metrics, touchdown, trace, time_to_goal) = (*r).map_err(fail)?;
                 let j = &jobs[k];
                 runs.push(RunRecord {
                     experiment: j.experiment,
@@ -323,6 +372,7 @@ pub fn run_paper(config: &PaperConfig) -> Result<PaperResults, ExperimentError> 
                     seed: j.seed,
                     conditions,
                     tilt_rms: trace.tilt_rms(),
+                    time_to_goal,
                     metrics,
                     touchdown,
                     trace,

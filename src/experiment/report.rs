@@ -275,7 +275,9 @@ pub fn markdown(results: &PaperResults, config: &PaperConfig) -> String {
          lowering legs stop at sensed touchdown, keep lowering until they find the ground). \
          The seed draws the adverse conditions of the run (odometry drift, obstacle position; \
          `[conditions]` in the scenario) and the servo load noise, so every seed is a different \
-         run; both controllers see the same conditions for a seed. Simulator: rapier, 1 kHz \
+         run; both controllers see the same conditions for a seed. A run ends when the body has \
+         passed the experiment's goal (the traversal is complete; both controllers are compared \
+         over the same path) or at the time limit. Simulator: rapier, 1 kHz \
          physics, AX-12A servo model, 50 Hz control (`hexapod-sim`).\n",
         n = seeds.len(),
         first = seeds.first().copied().unwrap_or(0),
@@ -374,6 +376,24 @@ pub fn markdown(results: &PaperResults, config: &PaperConfig) -> String {
                 1.0,
                 3,
             );
+            if let Some(goal) = spec.and_then(|x| x.goal_x) {
+                let _ = writeln!(
+                    out,
+                    "| traversal completed (body past x = {:.0} mm) | {} of {} | | {} of {} | |",
+                    goal * 1e3,
+                    st.completed,
+                    st.runs,
+                    cl.completed,
+                    cl.runs
+                );
+                row(
+                    &mut out,
+                    "time to the goal (s)",
+                    [st.time_to_goal, cl.time_to_goal],
+                    1.0,
+                    1,
+                );
+            }
             out.push('\n');
         }
         let _ = writeln!(
@@ -383,8 +403,8 @@ pub fn markdown(results: &PaperResults, config: &PaperConfig) -> String {
              loop's touchdown events, zero for stock):\n\n\
              | seed | drift | yaw drift | obstacle shift | controller | falls | tilt max (deg) | \
              tilt RMS (deg) | hanging legs | oversteps | touchdowns | distance (mm) | \
-             travelled / commanded | sensed early / on time / late | lowering steps | \
-             not found / stalled |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+             travelled / commanded | goal at (s) | sensed early / on time / late | lowering steps | \
+             not found / stalled |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
         );
         for r in results.runs.iter().filter(|r| r.experiment == e) {
             let c = &r.conditions;
@@ -392,7 +412,7 @@ pub fn markdown(results: &PaperResults, config: &PaperConfig) -> String {
             let v = c.drift_velocity;
             let _ = writeln!(
                 out,
-                "| {} | {:.2} @ {:.0}° | {:.3} | ({:.0}, {:.0}) | {} | {} | {:.2} | {:.2} | {} | {} | {} | {:.1} | {:.3} | {} / {} / {} | {} | {} / {} |",
+                "| {} | {:.2} @ {:.0}° | {:.3} | ({:.0}, {:.0}) | {} | {} | {:.2} | {:.2} | {} | {} | {} | {:.1} | {:.3} | {} | {} / {} / {} | {} | {} / {} |",
                 r.seed,
                 v[0].hypot(v[1]) * 1e3,
                 v[1].atan2(v[0]).to_degrees(),
@@ -408,6 +428,8 @@ pub fn markdown(results: &PaperResults, config: &PaperConfig) -> String {
                 m.touchdowns,
                 m.distance * 1e3,
                 m.distance_ratio,
+                r.time_to_goal
+                    .map_or("not reached".to_owned(), |t| format!("{t:.1}")),
                 r.touchdown.early,
                 r.touchdown.on_time,
                 r.touchdown.late,

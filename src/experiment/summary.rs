@@ -65,6 +65,10 @@ pub struct ExperimentSummary {
     pub commanded_distance: Stat,
     /// Travelled over commanded.
     pub distance_ratio: Stat,
+    /// Runs whose body passed the experiment's goal (the traversal completed).
+    pub completed: usize,
+    /// Time to the goal over the runs that reached it (s; worst: longest).
+    pub time_to_goal: Stat,
 }
 
 impl ExperimentSummary {
@@ -85,6 +89,8 @@ impl ExperimentSummary {
             distance: stat(&|r| r.metrics.distance, Min),
             commanded_distance: stat(&|r| r.metrics.commanded_distance, Min),
             distance_ratio: stat(&|r| r.metrics.distance_ratio, Min),
+            completed: runs.iter().filter(|r| r.time_to_goal.is_some()).count(),
+            time_to_goal: Stat::of(runs.iter().filter_map(|r| r.time_to_goal), Max),
         }
     }
 }
