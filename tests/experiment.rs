@@ -372,7 +372,7 @@ fn runs_end_when_the_body_passes_the_goal() {
             "the run ends at the goal"
         );
         let x = *run.trace.body_x.last().unwrap();
-        assert!(x >= 0.02 && x < 0.021, "{x}");
+        assert!((0.02..0.021).contains(&x), "{x}");
     }
     assert!(r.summaries.iter().all(|s| s.completed == 1));
 }
