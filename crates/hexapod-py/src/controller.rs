@@ -12,6 +12,7 @@ use crate::terrain_fit::FitReport;
 use hexapod_core::gait::{GaitKind, LegPhase};
 use hexapod_core::platform::Feedback;
 use hexapod_core::terrain::TerrainModel;
+use hexapod_core::touchdown::{FootContact, TouchdownConfig};
 use hexapod_core::{
     Command, Controller as CoreController, ControllerConfig, ControllerData, HexapodModel,
     Isometry3, LegId, Matrix3, Rotation3, TickInput, UnitQuaternion, Vector3,
@@ -185,6 +186,9 @@ fn feedback(dict: Option<&Bound<'_, PyDict>>) -> PyResult<Feedback> {
 /// The kinematic controller of a robot on a terrain, with its per-tick state: starts
 /// standing at world `start` (x, y) (m) with the feet on the terrain under their neutral
 /// endpoints. `tick(command, dt)` returns the 18 joint targets (rad, leg-major).
+/// `touchdown=True` (or a dict of settings) switches on the closed loop of the paper's
+/// Algorithm 1, which reads the `feedback` given to `tick`; the default is the stock
+/// open-loop controller.
 #[pyclass(module = "hexapod", name = "Controller")]
 #[derive(Clone, Debug)]
 pub struct Controller {
@@ -197,7 +201,7 @@ pub struct Controller {
 #[pymethods]
 impl Controller {
     #[new]
-    #[pyo3(signature = (robot = None, terrain = None, *, start = (0.0, 0.0), command = None, q_ter = None))]
+    #[pyo3(signature = (robot = None, terrain = None, *, start = (0.0, 0.0), command = None, q_ter = None, touchdown = None))]
     fn new(
         py: Python<'_>,
         robot: Option<PyRef<'_, Robot>>,
@@ -205,6 +209,7 @@ impl Controller {
         start: (f64, f64),
         command: Option<&Bound<'_, PyDict>>,
         q_ter: Option<&Bound<'_, PyAny>>,
+        touchdown: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         guard(py, || {
             let model = robot.map_or_else(HexapodModel::phantomx, |r| r.model.clone());
@@ -213,6 +218,7 @@ impl Controller {
             let q_ter = self::q_ter(q_ter)?;
             let controller = CoreController::new(ControllerConfig {
                 start: [start.0, start.1],
+                touchdown: touchdown_config(touchdown)?,
                 ..ControllerConfig::default()
             })
             .map_err(|e| controller_error(py, &e))?;
@@ -309,6 +315,52 @@ impl Controller {
         (t.vx, t.vy, t.yaw_rate)
     }
 
+    /// The dynamic model's joint torques (53) at the last tick's feedback (18,) (N·m,
+    /// leg-major), for the stance set the controller believes in; None without valid
+    /// feedback.
+    #[getter]
+    fn model_torques<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyArrayDyn<f64>>>> {
+        self.data
+            .model_torques()
+            .map(|m| to_numpy(py, m.tau.as_slice().to_vec(), None, &[18]))
+            .transpose()
+    }
+
+    /// The closed loop's state of each leg (Algorithm 1), in leg order: "stance", "swing",
+    /// "lowering", "held" (contact sensed, stopped) or "searching" (lowered below the planned
+    /// touchdown). Always "stance" with the stock controller.
+    #[getter]
+    fn touchdown_states<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
+        PyTuple::new(
+            py,
+            LegId::ALL.map(|leg| contact_name(self.data.touchdown(leg).contact)),
+        )
+    }
+
+    /// The closed loop's event counts: early, on_time, late, steps, not_found, stalled.
+    #[getter]
+    fn touchdown_counts<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let c = self.data.touchdown_counts();
+        let d = PyDict::new(py);
+        for (k, v) in [
+            ("early", c.early),
+            ("on_time", c.on_time),
+            ("late", c.late),
+            ("steps", c.steps),
+            ("not_found", c.not_found),
+            ("stalled", c.stalled),
+        ] {
+            d.set_item(k, v)?;
+        }
+        Ok(d)
+    }
+
+    /// True if the last tick's gait waited for a leg searching for the ground.
+    #[getter]
+    fn waiting(&self) -> bool {
+        self.data.waiting()
+    }
+
     /// The legs whose last inverse kinematics failed, with the message, e.g.
     /// `{"lf": "..."}` (empty when every foot was reached).
     #[getter]
@@ -320,6 +372,61 @@ impl Controller {
             }
         }
         Ok(d)
+    }
+}
+
+/// The closed-loop settings from Python: None or False for the stock open-loop controller,
+/// True for the defaults, or a dict of `TouchdownConfig` fields (SI units) over the defaults.
+fn touchdown_config(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Option<TouchdownConfig>> {
+    let Some(obj) = obj else { return Ok(None) };
+    if obj.is_none() {
+        return Ok(None);
+    }
+    if let Ok(on) = obj.extract::<bool>() {
+        return Ok(on.then(TouchdownConfig::default));
+    }
+    let dict = obj
+        .cast::<PyDict>()
+        .map_err(|_| value_error("touchdown must be None, a bool or a dict of settings"))?;
+    let mut c = TouchdownConfig::default();
+    for (key, value) in dict.iter() {
+        let key: String = key.extract()?;
+        let number = |v: &Bound<'_, PyAny>| -> PyResult<f64> {
+            v.extract::<f64>()
+                .map_err(|_| value_error(format!("touchdown.{key} must be a number, not {v}")))
+        };
+        match key.as_str() {
+            "load_noise" => c.load_noise = number(&value)?,
+            "model_error" => c.model_error = number(&value)?,
+            "threshold" => c.threshold = number(&value)?,
+            "min_ticks" => {
+                c.min_ticks = value.extract::<u32>().map_err(|_| {
+                    value_error(format!(
+                        "touchdown.min_ticks must be a positive int, not {value}"
+                    ))
+                })?;
+            }
+            "start_progress" => c.start_progress = number(&value)?,
+            "step" => c.step = number(&value)?,
+            "search_speed" => c.search_speed = number(&value)?,
+            "max_depth" => c.max_depth = number(&value)?,
+            "stop_speed" => c.stop_speed = number(&value)?,
+            "stop_error" => c.stop_error = number(&value)?,
+            "step_timeout" => c.step_timeout = number(&value)?,
+            _ => return Err(value_error(format!("touchdown: unknown setting `{key}`"))),
+        }
+    }
+    Ok(Some(c))
+}
+
+/// The closed loop's per-leg state as a name.
+fn contact_name(c: FootContact) -> &'static str {
+    match c {
+        FootContact::Stance => "stance",
+        FootContact::Swing => "swing",
+        FootContact::Lowering => "lowering",
+        FootContact::Held => "held",
+        FootContact::Searching { .. } => "searching",
     }
 }
 

@@ -117,8 +117,61 @@ def test_feedback_is_accepted_as_the_tick_input_has_it(robot: hexapod.Robot) -> 
         "valid": [True] * 18,
     }
     a, b = hexapod.Controller(robot), hexapod.Controller(robot)
-    # The kinematic controller does not read the feedback yet (Algorithm 1 will).
+    # The stock controller's targets do not depend on the feedback; the model torques do.
     np.testing.assert_array_equal(a.tick({}, 0.02, feedback=feedback), b.tick({}, 0.02))
+    assert b.model_torques is None  # no valid feedback
+    tau = a.model_torques
+    assert tau is not None and tau.shape == (18,)
+    # Standing on six feet: the femurs (index 1 of each leg) hold the body up.
+    assert np.all(tau.reshape(6, 3)[:, 1] > 0.05)
+    assert a.touchdown_states == ("stance",) * 6
+
+
+def test_the_closed_loop_lowers_a_leg_that_finds_no_ground(robot: hexapod.Robot) -> None:
+    # Feedback that tracks the targets exactly and never shows any load: every lowering leg
+    # of the closed loop searches below its planned touchdown while the gait waits; the
+    # stock controller walks on.
+    walk = {"vx": 0.04, "gait": "tripod"}
+    closed = hexapod.Controller(robot, touchdown={"max_depth": 0.02})
+    stock = hexapod.Controller(robot)
+    states: set[str] = set()
+    waited = 0
+    for ctl in (closed, stock):
+        targets = robot.neutral_joints().reshape(18)
+        for k in range(100):
+            feedback = {
+                "time": 0.02 * k,
+                "position": targets,
+                "velocity": np.zeros(18),
+                "load": np.zeros(18),
+                "valid": [True] * 18,
+            }
+            targets = ctl.tick(walk, 0.02, feedback=feedback)
+            if ctl is closed:
+                states.update(ctl.touchdown_states)
+                waited += ctl.waiting
+    counts = closed.touchdown_counts
+    assert {"lowering", "searching"} <= states
+    assert waited > 0 and counts["steps"] >= 2 and counts["not_found"] >= 1
+    assert stock.touchdown_counts == dict.fromkeys(counts, 0)
+    assert stock.time == closed.time
+
+
+@pytest.mark.parametrize(
+    "touchdown, error, match",
+    [
+        ({"threshold": -1.0}, hexapod.ControllerError, "threshold"),
+        ({"min_ticks": 0}, hexapod.ControllerError, "min_ticks"),
+        ({"treshold": 8.0}, ValueError, "unknown setting `treshold`"),
+        ({"step": "far"}, ValueError, "touchdown.step"),
+        ("yes", ValueError, "touchdown must be"),
+    ],
+)
+def test_bad_touchdown_settings_are_named(
+    robot: hexapod.Robot, touchdown: object, error: type[Exception], match: str
+) -> None:
+    with pytest.raises(error, match=match):
+        hexapod.Controller(robot, touchdown=touchdown)  # type: ignore[arg-type]
 
 
 @pytest.mark.parametrize(

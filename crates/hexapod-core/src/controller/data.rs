@@ -110,8 +110,8 @@ impl ControllerData {
     }
 
     /// The closed loop's state of `leg` (Algorithm 1): contact state and last evidence.
-    /// Always [`crate::touchdown::FootContact::Stance`]/`Swing`-free defaults with the stock
-    /// controller.
+    /// Always the default ([`crate::touchdown::FootContact::Stance`], no evidence) with the
+    /// stock controller.
     pub fn touchdown(&self, leg: LegId) -> &LegTouchdown {
         &self.touchdown[leg]
     }
