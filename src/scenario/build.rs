@@ -134,15 +134,12 @@ impl Scenario {
             }
         };
         let terrain = build_terrain(self, "terrain", &self.terrain, &dir)?;
-        let ground = match &self.terrain {
-            TerrainDesc::Flat(f) => Ground::flat(f.height),
-            _ => {
-                let g = &self.ground;
-                let rect = Rect::new(g.min[0], g.min[1], g.max[0], g.max[1]);
-                Ground::from_terrain(&terrain, rect, g.resolution)
-                    .map_err(|e| terrain_error(self, "ground", e))?
-            }
-        };
+        // Exact convex pieces where the terrain has them, else a heightfield over the
+        // `ground` rectangle (Ground::for_terrain).
+        let g = &self.ground;
+        let rect = Rect::new(g.min[0], g.min[1], g.max[0], g.max[1]);
+        let ground = Ground::for_terrain(&terrain, rect, g.resolution)
+            .map_err(|e| terrain_error(self, "ground", e))?;
         let believed_base = match &self.controller.terrain {
             Some(desc) => build_terrain(self, "controller.terrain", desc, &dir)?,
             None => terrain.clone(),

@@ -35,7 +35,7 @@ impl Default for SimConfig {
         SimConfig {
             physics_rate: 1000.0,
             solver_iterations: 1,
-            pgs_iterations: 8,
+            pgs_iterations: 4,
             contact: ContactParams::default(),
             geometry: CollisionGeometry::default(),
             spawn: Spawn::default(),
@@ -59,6 +59,13 @@ pub struct ContactParams {
     pub natural_frequency: f64,
     /// Damping ratio of the contact regularisation.
     pub damping_ratio: f64,
+    /// Distance (m) below which rapier generates (predictive) contact points between two
+    /// shapes. 2 mm: more than a foot can move in one 1 kHz step (at most ~1.3 mm, the
+    /// servos' no-load speed on the leg's lever), so no touchdown is missed, and a tenth of
+    /// rapier's 20 mm default, which is sized for metre-scale bodies: at 20 mm every
+    /// heightfield triangle within 2.5 foot radii of a foot became a contact constraint
+    /// (crate docs, "Speed").
+    pub prediction_distance: f64,
 }
 
 impl Default for ContactParams {
@@ -68,6 +75,7 @@ impl Default for ContactParams {
             restitution: 0.0,
             natural_frequency: 60.0,
             damping_ratio: 10.0,
+            prediction_distance: 0.002,
         }
     }
 }
@@ -92,6 +100,12 @@ pub struct CollisionGeometry {
     /// Gap (m) between the tibia capsule's end and the foot endpoint, so that only the foot
     /// sphere touches flat ground.
     pub tibia_clearance: f64,
+    /// Whether the link capsules collide with flat ground. Off by default: on a plane a coxa
+    /// or femur capsule can only reach the ground after the body box has (a fall), and the
+    /// tibia capsule only with the tibia within 5° of horizontal, a collapsed stance; the
+    /// 18 capsule-plane pairs cost ~4 % of a step. Links always collide with obstacles and
+    /// with any other ground (a tibia can strike a step's edge).
+    pub links_touch_flat_ground: bool,
 }
 
 impl Default for CollisionGeometry {
@@ -103,6 +117,7 @@ impl Default for CollisionGeometry {
             femur_radius: 0.017,
             tibia_radius: 0.010,
             tibia_clearance: 0.025,
+            links_touch_flat_ground: false,
         }
     }
 }
@@ -200,6 +215,12 @@ impl SimConfig {
             "contact.damping_ratio",
             c.damping_ratio,
             "must be >= 0",
+        )?;
+        check(
+            pos(c.prediction_distance),
+            "contact.prediction_distance",
+            c.prediction_distance,
+            "must be > 0",
         )?;
         let g = &self.geometry;
         check(

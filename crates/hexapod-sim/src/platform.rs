@@ -24,6 +24,10 @@ pub struct SimPlatform {
     /// Platform time the caller has advanced to (s).
     target_time: f64,
     drives: [Drive; 18],
+    /// Joint positions (rad) and velocities (rad/s) of the world's current state: what the
+    /// servos observed after the last step is what they sense before the next one, so each
+    /// step reads the joint state from rapier once.
+    joint_state: ([f64; 18], [f64; 18]),
 }
 
 impl SimPlatform {
@@ -35,6 +39,7 @@ impl SimPlatform {
     pub fn new(model: &HexapodModel, config: &SimConfig, scene: &Scene) -> Result<Self, SimError> {
         let world = SimWorld::new(model, config, scene)?;
         let q = world.joint_positions();
+        let joint_state = (q, world.joint_velocities());
         let servos = q
             .iter()
             .map(|&a| Ax12::new(config.servo, a))
@@ -45,6 +50,7 @@ impl SimPlatform {
             rng: SplitMix64::new(config.seed),
             target_time: 0.0,
             drives: [Drive::default(); 18],
+            joint_state,
         })
     }
 
@@ -80,14 +86,13 @@ impl SimPlatform {
     /// [`SimError::Diverged`] if the physics becomes non-finite.
     pub fn step(&mut self) -> Result<(), SimError> {
         let dt = self.world.physics_dt();
-        let q = self.world.joint_positions();
-        let v = self.world.joint_velocities();
+        let (q, v) = &self.joint_state;
         for k in 0..18 {
             self.drives[k] = self.servos[k].control(dt, q[k], v[k]);
         }
         self.world.step(&self.drives)?;
-        let q = self.world.joint_positions();
-        let v = self.world.joint_velocities();
+        self.joint_state = (self.world.joint_positions(), self.world.joint_velocities());
+        let (q, v) = &self.joint_state;
         for k in 0..18 {
             self.servos[k].observe(dt, q[k], v[k]);
         }

@@ -78,8 +78,8 @@ fn neutral_stance_settles_level_at_the_expected_height() {
         // Sphere centre one radius above the ground, up to 0.5 mm of (soft-contact) penetration.
         let pen = config.geometry.foot_radius - feet[leg].position.z;
         assert!((0.0..5e-4).contains(&pen), "{leg} penetration {pen}");
-        // No slip over the second second (the solver's creep is ~0.01 mm/s with the default
-        // 8 PGS sweeps; ~0.2 mm/s with 1).
+        // No slip over the second second (the solver's creep is ~0.05 mm/s with the default
+        // 4 PGS sweeps, 0.02 mm/s with 8, 0.1 mm/s with 3, ~0.2 mm/s with 1).
         let slip = (feet[leg].position.xy() - feet_at_1s[leg].position.xy()).norm();
         assert!(slip < 1e-4, "{leg} slipped {slip} m");
     }

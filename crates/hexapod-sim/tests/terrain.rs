@@ -94,6 +94,63 @@ fn heightfield_collider_reproduces_the_terrain() {
 }
 
 #[test]
+fn ramps_and_stairs_are_exact_convex_pieces() {
+    use hexapod_core::terrain::{Ramp, Steps, TerrainModel};
+    let rect = Rect::new(-0.5, -0.6, 1.6, 0.6);
+    let ramp = Ramp::new(10f64.to_radians(), [0.35, 0.0], 0.0, 0.0).unwrap();
+    let stairs = Steps::new([0.35, 0.0], 0.0, 0.02, 0.15, 3, 0.0).unwrap();
+    for terrain in [TerrainModel::Ramp(ramp), TerrainModel::Steps(stairs)] {
+        let ground = Ground::for_terrain(&terrain, rect, 0.01).unwrap();
+        assert!(matches!(ground, Ground::Solids(_)), "{ground:?}");
+        let w = world_on(ground, vec![]);
+        // Either side of the crease and of every riser, 1 mm away: no cell-wide smoothing.
+        for x in [-0.3, 0.349, 0.351, 0.499, 0.501, 0.649, 0.651, 0.9, 1.5] {
+            for y in [-0.3, 0.0, 0.55] {
+                let h = w.surface_height(x, y).expect("ground below");
+                let want = terrain.height(x, y);
+                assert!((h - want).abs() < 1e-5, "({x}, {y}): {h} vs {want}");
+            }
+        }
+    }
+    // A descending ramp is no union of half-spaces: it is sampled.
+    let down = Ramp::new(-0.1, [0.0, 0.0], 0.0, 0.0).unwrap();
+    let g = Ground::for_terrain(&TerrainModel::Ramp(down), rect, 0.05).unwrap();
+    assert!(matches!(g, Ground::Heightfield(_)));
+}
+
+#[test]
+fn sine_heightfield_stays_within_its_interpolation_bound() {
+    use hexapod_core::terrain::{Sine, TerrainModel};
+    // The sine_terrain scenario's surface: h = A (sin(x/λ) + cos(y/λ)), |∇²h|₂ ≤ κ = A/λ².
+    let (a, lambda, d) = (0.015, 0.1, 0.02);
+    let sine = TerrainModel::Sine(Sine::new(a, lambda).unwrap());
+    let rect = Rect::new(-0.6, -0.6, 1.4, 0.6);
+    let ground = Ground::for_terrain(&sine, rect, d).unwrap();
+    let Ground::Heightfield(grid) = &ground else {
+        panic!("sine must be a heightfield");
+    };
+    let s = grid.spacing();
+    let bound = HeightGrid::interpolation_bound(a / (lambda * lambda), s.x, s.y);
+    assert!((bound - 0.15e-3).abs() < 0.01e-3, "bound {bound}");
+    let w = world_on(ground, vec![]);
+    let mut worst = 0.0f64;
+    for i in 0..200 {
+        for j in 0..20 {
+            let (x, y) = (
+                -0.5 + 1.8 * f64::from(i) / 199.0,
+                -0.5 + f64::from(j) / 19.0,
+            );
+            let h = w.surface_height(x, y).expect("ground below");
+            worst = worst.max((h - sine.height(x, y)).abs());
+        }
+    }
+    // f32 heights add ~1 µm; the bound is attained to within a factor 2 (it is sharp for
+    // the worst cell).
+    assert!(worst < bound + 2e-6, "worst {worst} vs bound {bound}");
+    assert!(worst > 0.4 * bound, "worst {worst} vs bound {bound}");
+}
+
+#[test]
 fn obstacles_are_in_the_physics_whether_hidden_or_not() {
     let block = Obstacle::on_ground(0.5, 0.0, 0.0, [0.1, 0.2, 0.03]).hidden();
     let visible = Obstacle {
@@ -190,7 +247,7 @@ fn friction_holds_the_robot_on_a_ramp() {
     let after = sim.world().feet();
     for ((leg, a), b) in after.iter().zip(before.0.iter()) {
         assert!(a.in_contact, "{leg}");
-        // Over 0.5 s (measured ~0.02 mm with the default 8 PGS sweeps).
+        // Over 0.5 s (well inside the bound with the default 4 PGS sweeps).
         let slip = (a.position - b.position).norm();
         assert!(slip < 2e-4, "{leg} slipped {slip}");
     }

@@ -17,6 +17,45 @@ pub struct Rect {
 }
 
 impl Rect {
+    /// Checks that the corners are finite and max exceeds min on both axes.
+    ///
+    /// # Errors
+    /// [`SimError::InvalidParameter`] naming the bad corner (`heightfield.rect.max.x`, ...).
+    pub fn validate(&self) -> Result<(), SimError> {
+        let bad = |name, value, reason| SimError::InvalidParameter {
+            name,
+            value,
+            reason,
+        };
+        let corners = [
+            ("heightfield.rect.min.x", self.min.x),
+            ("heightfield.rect.min.y", self.min.y),
+            ("heightfield.rect.max.x", self.max.x),
+            ("heightfield.rect.max.y", self.max.y),
+        ];
+        for (name, v) in corners {
+            if !v.is_finite() {
+                return Err(bad(name, v, "must be finite"));
+            }
+        }
+        let size = self.max - self.min;
+        if size.x <= 0.0 {
+            return Err(bad(
+                "heightfield.rect.max.x",
+                self.max.x,
+                "must exceed min.x",
+            ));
+        }
+        if size.y <= 0.0 {
+            return Err(bad(
+                "heightfield.rect.max.y",
+                self.max.y,
+                "must exceed min.y",
+            ));
+        }
+        Ok(())
+    }
+
     /// The rectangle [x0, x1] × [y0, y1].
     pub fn new(x0: f64, y0: f64, x1: f64, y1: f64) -> Rect {
         Rect {
@@ -59,32 +98,8 @@ impl HeightGrid {
         if !(resolution.is_finite() && resolution > 0.0) {
             return Err(bad("heightfield.resolution", resolution, "must be > 0"));
         }
-        let corners = [
-            ("heightfield.rect.min.x", rect.min.x),
-            ("heightfield.rect.min.y", rect.min.y),
-            ("heightfield.rect.max.x", rect.max.x),
-            ("heightfield.rect.max.y", rect.max.y),
-        ];
-        for (name, v) in corners {
-            if !v.is_finite() {
-                return Err(bad(name, v, "must be finite"));
-            }
-        }
+        rect.validate()?;
         let size = rect.max - rect.min;
-        if size.x <= 0.0 {
-            return Err(bad(
-                "heightfield.rect.max.x",
-                rect.max.x,
-                "must exceed min.x",
-            ));
-        }
-        if size.y <= 0.0 {
-            return Err(bad(
-                "heightfield.rect.max.y",
-                rect.max.y,
-                "must exceed min.y",
-            ));
-        }
         let cells = |len: f64| (len / resolution).ceil().max(1.0);
         let (cx, cy) = (cells(size.x), cells(size.y));
         if (cx + 1.0) * (cy + 1.0) > MAX_SAMPLES as f64 {
@@ -115,6 +130,16 @@ impl HeightGrid {
             ny,
             heights,
         })
+    }
+
+    /// Largest height error (m) of the triangulated collider against a terrain whose
+    /// Hessian has spectral norm at most `curvature` (1/m), for cells `dx` × `dy` (m):
+    /// κ·(dx² + dy²)/8. On a triangle, f − I f = −½ Σ λᵢ (vᵢ − x)ᵀ H (vᵢ − x), and
+    /// Σ λᵢ |vᵢ − x|² ≤ R², R the circumradius, here half the cell diagonal. The paper's
+    /// sinusoid with A = 15 mm, λ = 100 mm (κ = A/λ² = 1.5 /m) on 2 cm cells: 0.15 mm, below
+    /// the contact's 0.1–0.4 mm penetration.
+    pub fn interpolation_bound(curvature: f64, dx: f64, dy: f64) -> f64 {
+        curvature * (dx * dx + dy * dy) / 8.0
     }
 
     /// World (x, y) of sample (0, 0) (m).

@@ -1,14 +1,18 @@
-//! What the robot stands on: the ground (flat, or a heightfield sampled from any
-//! [`hexapod_core::Terrain`]) and box obstacles, some of them hidden from the controller.
+//! What the robot stands on: the ground (flat, exact convex pieces for ramps, steps and
+//! blocks, or a heightfield sampled from any [`hexapod_core::Terrain`]) and box obstacles,
+//! some of them hidden from the controller.
 
 mod heightfield;
 mod obstacle;
+pub mod solids;
 
 pub use heightfield::{HeightGrid, Rect};
 pub use obstacle::Obstacle;
+pub use solids::Solid;
 
 use crate::error::SimError;
 use hexapod_core::Terrain;
+use hexapod_core::terrain::TerrainModel;
 
 /// The ground collider.
 #[derive(Clone, Debug, PartialEq)]
@@ -18,6 +22,9 @@ pub enum Ground {
         /// Ground height (m).
         height: f64,
     },
+    /// The union of convex pieces (half-spaces and boxes): ramps, staircases and blocks,
+    /// exactly (see [`solids`]).
+    Solids(Vec<Solid>),
     /// A heightfield: any terrain (ramps, sinusoids, steps, heightmaps) sampled on a grid.
     Heightfield(HeightGrid),
 }
@@ -40,11 +47,73 @@ impl Ground {
         HeightGrid::sample(terrain, rect, resolution).map(Ground::Heightfield)
     }
 
+    /// The ground for `terrain`, exact where a few convex pieces are: flat ground as a
+    /// half-space, an ascending ramp as two half-spaces, a staircase as a half-space and one
+    /// box per level over `rect`, blocks on a plane (no pits) as a half-space and boxes.
+    /// Anything else (sinusoids, heightmaps, descending ramps, pits) is sampled over `rect`
+    /// every `resolution` metres ([`HeightGrid::sample`]). The exact pieces extend beyond
+    /// `rect` (half-spaces are unbounded, the boxes reach its edges).
+    ///
+    /// # Errors
+    /// As [`HeightGrid::sample`] when a heightfield is sampled; [`Rect::validate`] for a
+    /// staircase.
+    pub fn for_terrain(
+        terrain: &TerrainModel,
+        rect: Rect,
+        resolution: f64,
+    ) -> Result<Ground, SimError> {
+        let exact = match terrain {
+            TerrainModel::Flat(f) => return Ok(Ground::flat(f.height)),
+            TerrainModel::Ramp(r) => solids::ramp(r),
+            TerrainModel::Steps(s) => {
+                rect.validate()?;
+                Some(solids::steps(s, &rect))
+            }
+            TerrainModel::Boxes(b) => solids::boxes(b),
+            TerrainModel::Sine(_) | TerrainModel::Grid(_) => None,
+        };
+        match exact {
+            Some(pieces) => Ok(Ground::Solids(pieces)),
+            None => Ground::from_terrain(terrain, rect, resolution),
+        }
+    }
+
+    /// Checks the pieces of a [`Ground::Solids`] (at least one, each valid) and a flat
+    /// height.
+    ///
+    /// # Errors
+    /// [`SimError::InvalidParameter`] naming the bad field.
+    pub fn validate(&self) -> Result<(), SimError> {
+        match self {
+            Ground::Flat { height } if !height.is_finite() => Err(SimError::InvalidParameter {
+                name: "ground.height",
+                value: *height,
+                reason: "must be finite",
+            }),
+            Ground::Solids(pieces) => {
+                if pieces.is_empty() {
+                    return Err(SimError::InvalidParameter {
+                        name: "ground.solids",
+                        value: 0.0,
+                        reason: "must hold at least one piece",
+                    });
+                }
+                pieces.iter().try_for_each(Solid::validate)
+            }
+            _ => Ok(()),
+        }
+    }
+
     /// Ground height at world (x, y) (m), as the collider has it (the triangulated surface for
-    /// a heightfield; the edge value outside its rectangle).
+    /// a heightfield; the edge value outside its rectangle; the highest piece of a
+    /// [`Ground::Solids`], −∞ where none covers (x, y)).
     pub fn height_at(&self, x: f64, y: f64) -> f64 {
         match self {
             Ground::Flat { height } => *height,
+            Ground::Solids(pieces) => pieces
+                .iter()
+                .filter_map(|p| p.top_at(x, y))
+                .fold(f64::NEG_INFINITY, f64::max),
             Ground::Heightfield(grid) => grid.height_at(x, y),
         }
     }

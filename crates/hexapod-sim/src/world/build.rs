@@ -2,7 +2,7 @@
 
 use super::convert::{pose_to_rapier, to_rapier};
 use crate::config::SimConfig;
-use crate::ground::{Ground, HeightGrid, Obstacle};
+use crate::ground::{Ground, HeightGrid, Obstacle, Solid};
 use hexapod_core::{Inertial, Isometry3, Joint, LegModel, UnitQuaternion, Vector3};
 use rapier3d::math::{Pose, Rotation, Vector};
 use rapier3d::parry::utils::Array2;
@@ -12,19 +12,38 @@ use rapier3d::prelude::{
     RigidBodyHandle,
 };
 
-/// Collision group of the robot's colliders.
+/// Collision group of every robot collider.
 const ROBOT: Group = Group::GROUP_1;
-/// Collision group of the environment's colliders.
-const ENVIRONMENT: Group = Group::GROUP_2;
+/// Collision group of the ground's colliders, unless the ground is flat.
+const GROUND: Group = Group::GROUP_2;
+/// Collision group of the obstacles' colliders.
+const OBSTACLE: Group = Group::GROUP_3;
+/// Collision group of flat ground.
+const FLAT_GROUND: Group = Group::GROUP_4;
 
-/// The robot touches only the environment: no self-collisions.
-pub fn robot_groups() -> InteractionGroups {
-    InteractionGroups::new(ROBOT, ENVIRONMENT, InteractionTestMode::And)
+/// Which part of the robot a collider belongs to, for its collision filter.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RobotPart {
+    /// The body box and the foot spheres: they touch the ground and the obstacles.
+    BodyOrFoot,
+    /// A coxa, femur or tibia capsule: it touches the obstacles and any ground but flat
+    /// ground, which it touches only if `CollisionGeometry::links_touch_flat_ground`.
+    Link,
 }
 
-/// The environment touches only the robot.
-pub fn environment_groups() -> InteractionGroups {
-    InteractionGroups::new(ENVIRONMENT, ROBOT, InteractionTestMode::And)
+/// The robot touches only the environment (no self-collisions); links touch flat ground
+/// only if `links_touch_flat_ground`.
+pub fn robot_groups(part: RobotPart, links_touch_flat_ground: bool) -> InteractionGroups {
+    let filter = match part {
+        RobotPart::Link if !links_touch_flat_ground => GROUND | OBSTACLE,
+        _ => GROUND | OBSTACLE | FLAT_GROUND,
+    };
+    InteractionGroups::new(ROBOT, filter, InteractionTestMode::And)
+}
+
+/// The ground and obstacles touch only the robot.
+fn environment_groups(membership: Group) -> InteractionGroups {
+    InteractionGroups::new(membership, ROBOT, InteractionTestMode::And)
 }
 
 /// Rapier mass properties of a link's inertia (CoM and tensor in the link frame).
@@ -129,13 +148,14 @@ pub fn robot_collider(
     world: &mut PhysicsWorld,
     body: RigidBodyHandle,
     builder: ColliderBuilder,
+    part: RobotPart,
     config: &SimConfig,
 ) -> ColliderHandle {
     let c = builder
         .density(0.0)
         .friction(config.contact.friction as f32)
         .restitution(config.contact.restitution as f32)
-        .collision_groups(robot_groups())
+        .collision_groups(robot_groups(part, config.geometry.links_touch_flat_ground))
         .build();
     world
         .colliders
@@ -153,27 +173,63 @@ pub fn capsule_x(x0: f64, x1: f64, r: f64, offset: &Vector3<f64>) -> ColliderBui
     .translation(to_rapier(&-offset))
 }
 
-fn environment(builder: ColliderBuilder, config: &SimConfig) -> ColliderBuilder {
+fn environment(builder: ColliderBuilder, membership: Group, config: &SimConfig) -> ColliderBuilder {
     builder
         .friction(config.contact.friction as f32)
         .restitution(config.contact.restitution as f32)
-        .collision_groups(environment_groups())
+        .collision_groups(environment_groups(membership))
 }
 
-/// Inserts the ground collider (fixed, no body).
+/// Inserts the ground colliders (fixed, no body): one per piece of a [`Ground::Solids`].
 pub fn insert_ground(
     world: &mut PhysicsWorld,
     ground: &Ground,
     config: &SimConfig,
-) -> ColliderHandle {
-    let builder = match ground {
-        Ground::Flat { height } => {
-            ColliderBuilder::halfspace(rapier3d::na::Unit::new_unchecked(Vector::Z))
-                .translation(Vector::new(0.0, 0.0, *height as f32))
-        }
-        Ground::Heightfield(grid) => heightfield(grid),
+) -> Vec<ColliderHandle> {
+    let (builders, group) = match ground {
+        Ground::Flat { height } => (
+            vec![half_space(&Vector3::new(0.0, 0.0, *height), &Vector3::z())],
+            FLAT_GROUND,
+        ),
+        Ground::Solids(pieces) => (
+            pieces
+                .iter()
+                .map(|p| match p {
+                    Solid::HalfSpace { point, normal } => half_space(point, normal),
+                    Solid::Box(o) => cuboid(o),
+                })
+                .collect(),
+            GROUND,
+        ),
+        Ground::Heightfield(grid) => (vec![heightfield(grid)], GROUND),
     };
-    world.colliders.insert(environment(builder, config).build())
+    builders
+        .into_iter()
+        .map(|b| {
+            world
+                .colliders
+                .insert(environment(b, group, config).build())
+        })
+        .collect()
+}
+
+/// The half-space below the plane through `point` with the upward unit `normal`.
+fn half_space(point: &Vector3<f64>, normal: &Vector3<f64>) -> ColliderBuilder {
+    ColliderBuilder::halfspace(rapier3d::na::Unit::new_unchecked(to_rapier(
+        &normal.normalize(),
+    )))
+    .translation(to_rapier(point))
+}
+
+/// The cuboid of a box.
+fn cuboid(o: &Obstacle) -> ColliderBuilder {
+    let [sx, sy, sz] = o.size;
+    ColliderBuilder::cuboid(0.5 * sx as f32, 0.5 * sy as f32, 0.5 * sz as f32).position(
+        Pose::from_parts(
+            Vector::new(o.center[0] as f32, o.center[1] as f32, o.center[2] as f32),
+            Rotation::from_rotation_z(o.yaw as f32),
+        ),
+    )
 }
 
 /// The heightfield collider of `grid`. Parry's heightfield is y-up with rows along its local
@@ -205,11 +261,7 @@ pub fn insert_obstacle(
     o: &Obstacle,
     config: &SimConfig,
 ) -> ColliderHandle {
-    let [sx, sy, sz] = o.size;
-    let builder = ColliderBuilder::cuboid(0.5 * sx as f32, 0.5 * sy as f32, 0.5 * sz as f32)
-        .position(Pose::from_parts(
-            Vector::new(o.center[0] as f32, o.center[1] as f32, o.center[2] as f32),
-            Rotation::from_rotation_z(o.yaw as f32),
-        ));
-    world.colliders.insert(environment(builder, config).build())
+    world
+        .colliders
+        .insert(environment(cuboid(o), OBSTACLE, config).build())
 }

@@ -73,6 +73,7 @@ impl SimWorld {
     /// [`SimError::InvalidParameter`] if `config` or an obstacle does not validate.
     pub fn new(model: &HexapodModel, config: &SimConfig, scene: &Scene) -> Result<Self, SimError> {
         config.validate()?;
+        scene.ground.validate()?;
         for o in &scene.obstacles {
             o.validate()?;
         }
@@ -89,6 +90,7 @@ impl SimWorld {
             &mut physics,
             body,
             ColliderBuilder::cuboid(hx as f32, hy as f32, hz as f32),
+            build::RobotPart::BodyOrFoot,
             config,
         );
 
@@ -120,6 +122,7 @@ impl SimWorld {
                     &mut physics,
                     child,
                     build::capsule_x(0.0, lengths[j], radii[j], &offset),
+                    build::RobotPart::Link,
                     config,
                 );
                 let revolute = build::revolute(lm, joint, &parent_offset, &offset);
@@ -141,10 +144,11 @@ impl SimWorld {
                 ColliderBuilder::ball(g.foot_radius as f32).translation(to_rapier(
                     &(Vector3::new(lm.tibia_length, 0.0, 0.0) - parent_offset),
                 )),
+                build::RobotPart::BodyOrFoot,
                 config,
             );
         }
-        let mut environment = vec![build::insert_ground(&mut physics, &scene.ground, config)];
+        let mut environment = build::insert_ground(&mut physics, &scene.ground, config);
         for o in &scene.obstacles {
             environment.push(build::insert_obstacle(&mut physics, o, config));
         }
@@ -506,6 +510,11 @@ fn integration_parameters(config: &SimConfig) -> IntegrationParameters {
         // solved only in the relax pass it acts after the positions were integrated, and
         // stance feet creep (flat walk: 2.7 instead of 9 mm/s mean sliding speed).
         friction_in_bias_pass: false,
+        normalized_prediction_distance: config.contact.prediction_distance as f32,
+        // No CCD: the fastest body, a swinging foot (at most ~1.3 m/s: the servos' 59 rpm
+        // no-load speed on a ~0.2 m lever), moves at most 1.3 mm per step, inside the
+        // prediction distance and the foot radius; the per-body fast-motion test costs ~1 %.
+        max_ccd_substeps: 0,
         ..IntegrationParameters::default()
     };
     let soft = SpringCoefficients::new(
