@@ -11,7 +11,8 @@
 //!   ([`world::truth`]) for metrics and `/tf`.
 //! - [`servo`]: the AX-12A model (compliance margin/slope/punch, speed–torque curve,
 //!   Moving Speed, 10-bit quantisation, Present Load with noise, overload shutdown).
-//! - [`ground`]: flat ground, heightfields sampled from any `hexapod_core::Terrain`, and box
+//! - [`ground`]: flat ground, exact convex pieces for ramps, staircases and blocks
+//!   ([`ground::solids`]), heightfields sampled from any `hexapod_core::Terrain`, and box
 //!   [`Obstacle`]s that can be hidden from the controller.
 //! - [`SimPlatform`]: 18 servos on the world, implementing `Platform`; the control rate is
 //!   the caller's, the physics rate [`SimConfig::physics_rate`] (default 1 kHz).
@@ -46,12 +47,27 @@
 //! **Contacts.** Foot spheres (8 mm, the URDF's) on the ground; Coulomb friction μ = 0.8
 //! [assumption], no restitution; rapier's soft contact at 60 Hz / ζ = 10 (penetration
 //! 0.1–0.4 mm when standing); contact recycling off (it keeps stale contacts over 5 cm of
-//! drift). Link capsules and the body box collide with the environment only: self-collisions
-//! are off (collision groups, joint contacts disabled). Solver: 1 substep and 8 PGS sweeps
-//! per 1 ms step (sweeps are cheap; substeps rebuild the mass matrices): with 1 sweep feet
-//! creep ~0.2 mm/s on flat ground and ~5 mm/s on a 5° ramp, with 8 about 0.01–0.02 mm/s.
-//! Friction is solved in the relax pass only (rapier's default): solving it in the biased pass
-//! too lowers walking creep a little but makes a standing robot creep (see `world`).
+//! drift); contact points generated within 2 mm ([`config::ContactParams::prediction_distance`],
+//! more than a foot moves in one step). The body box collides with the ground and obstacles;
+//! the link capsules with obstacles and any non-flat ground, not with flat ground, which
+//! they can only reach after the body has (a fall) or with the tibia within 5° of
+//! horizontal (`geometry.links_touch_flat_ground` turns them on). Self-collisions are off
+//! (collision groups, joint contacts disabled). No CCD: nothing moves more than 1.3 mm per
+//! step. Solver: 1 substep and 4 PGS sweeps per 1 ms step (sweeps are cheap; substeps
+//! rebuild the mass matrices). Standing creep with 1, 3, 4, 8 sweeps: ~0.2, 0.10, 0.045,
+//! 0.019 mm/s (coxa anchor error 34, 15, 2.5 µm for 3, 4, 8); walking metrics are the same
+//! to 0.1 % from 4 to 8 sweeps; 4 instead of 8 saves 9 % of a step, 2 would save 14 % but
+//! let a standing robot creep past the 0.1 mm/s bound. Friction is solved in the relax pass
+//! only (rapier's default): solving it in the biased pass too lowers walking creep a little
+//! but makes a standing robot creep (see `world`).
+//!
+//! **Ground.** [`Ground::for_terrain`] builds the collider the terrain calls for: flat ground
+//! is a half-space; an ascending ramp the union of two half-spaces; a staircase a half-space
+//! and one box per level; blocks on a plane a half-space and boxes ([`ground::solids`]).
+//! These are exact (sharp risers and creases). Other terrains (the sinusoid, heightmaps,
+//! descending ramps, pits) are heightfields, whose triangles deviate from a terrain of
+//! curvature κ by at most κ·(dx² + dy²)/8 ([`HeightGrid::interpolation_bound`]): the
+//! sine scenario's 2 cm cells give 0.15 mm.
 //!
 //! **Body height.** The paper's kinematics put the foot endpoint on the ground; the foot
 //! sphere puts it one radius above, so the body stands at `Stance::body_height` +
@@ -62,6 +78,35 @@
 //!
 //! Not modelled: rotor inertia (no source gives it, and an impulse-jointed coxa cannot carry
 //! a reflected inertia), gear friction and backlash, supply voltage, temperature, bus timing.
+//!
+//! ## Speed
+//! Measured on the 2-core x86_64 development machine, shared with other builds (load 3–5),
+//! with perf, callgrind instruction counts (load-independent) and the root crate's
+//! `sim_step` criterion bench. Where the time goes, walking on flat ground: 95 % in rapier's
+//! step, ~2 % in this crate's per-step code (servo model 0.4 %, joint-state read 0.5 %,
+//! drives), ~2 % the MCAP recorder (plus its compression thread), under 1 % the controller,
+//! terrain fit, metrics and run loop. Inside rapier: the legs' multibody mass matrices,
+//! their LU factorisation and Jacobians (~45 %), the six coxa impulse joints, which are
+//! generic constraints against the multibody roots (~30 %, mostly PGS sweeps), collision
+//! detection (~5 %). On terrain, contacts dominated: with rapier's 20 mm default prediction
+//! distance a foot on the 1 cm sine grid met ~80 triangles (450 manifolds, 160 contact
+//! constraints per step, each with a Jacobian solve against its leg's multibody), on the
+//! 5 mm stairs grid ~280.
+//!
+//! What changed, each kept only with the tests and the scenario metrics unchanged (flat walk
+//! distance ratio 0.974 → 0.973, foot slip 123 → 123 mm): the 2 mm prediction distance
+//! (5–10× fewer terrain contacts; 3.5× faster on sine, 6× on stairs, same metrics); exact
+//! convex ground for ramps, steps and blocks (one manifold per foot and piece: the terrain
+//! scenarios now run as fast as flat ground); 2 cm sine cells (error bound above); 4 PGS
+//! sweeps instead of 8 (−9 % instructions on flat ground); link capsules off flat ground
+//! (−3.6 %); no CCD (−0.6 %); one joint-state read per step instead of two. Flat ground:
+//! −13 % instructions per step in all.
+//!
+//! Tried and not kept: warm-started joints (no effect: the coxa joints are generic multibody
+//! constraints), no stabilisation pass (−1.4 %, but it changes the friction model), 2 PGS
+//! sweeps (−14 %, standing creep above 0.1 mm/s), 3 cm sine cells (0.34 mm error for
+//! another ~15 %). Not changed: the physics rate (1 kHz) and substeps (1); the remaining
+//! cost is rapier's dense multibody algebra, fixed per leg and step.
 pub mod config;
 pub mod error;
 pub mod ground;
