@@ -60,6 +60,11 @@
 //! let a standing robot creep past the 0.1 mm/s bound. Friction is solved in the relax pass
 //! only (rapier's default): solving it in the biased pass too lowers walking creep a little
 //! but makes a standing robot creep (see `world`).
+//! The walking "creep" of stance feet (3–4.5 mm/s, measured on the foot-sphere centre, the
+//! flat-walk test's measure) is rolling, not sliding: the sphere rolls r·Δθ as the tibia
+//! pitches through the stance. Integrating the contact material point's velocity
+//! ([`world::truth::FootState::slip_velocity`]) over each loaded contact of the flat walk
+//! gives 0.10 mm/s of true slip against 4.5 mm/s of centre travel.
 //!
 //! **Ground.** [`Ground::for_terrain`] builds the collider the terrain calls for: flat ground
 //! is a half-space; an ascending ramp the union of two half-spaces; a staircase a half-space
@@ -105,7 +110,9 @@
 //! Tried and not kept: warm-started joints (no effect: the coxa joints are generic multibody
 //! constraints), no stabilisation pass (−1.4 %, but it changes the friction model), 2 PGS
 //! sweeps (−14 %, standing creep above 0.1 mm/s), 3 cm sine cells (0.34 mm error for
-//! another ~15 %). Not changed: the physics rate (1 kHz) and substeps (1); the remaining
+//! another ~15 %), the coxa's back-EMF damping as an explicit torque instead of the
+//! implicit motor row (−3.3 %, but an explicit step of a 3.5 ms time constant on a swinging
+//! leg, and Present Load would no longer be the torque rapier applied). Not changed: the physics rate (1 kHz) and substeps (1); the remaining
 //! cost is rapier's dense multibody algebra, fixed per leg and step.
 pub mod config;
 pub mod error;
