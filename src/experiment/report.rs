@@ -386,12 +386,18 @@ pub fn markdown(results: &PaperResults, config: &PaperConfig) -> String {
                     cl.completed,
                     cl.runs
                 );
-                row(
-                    &mut out,
-                    "time to the goal (s)",
-                    [st.time_to_goal, cl.time_to_goal],
-                    1.0,
-                    1,
+                let time = |s: &super::ExperimentSummary| {
+                    if s.completed == 0 {
+                        "— | —".to_owned()
+                    } else {
+                        format!("{:.1} | {:.1}", s.time_to_goal.mean, s.time_to_goal.worst)
+                    }
+                };
+                let _ = writeln!(
+                    out,
+                    "| time to the goal (s) | {} | {} |",
+                    time(st),
+                    time(cl)
                 );
             }
             out.push('\n');
