@@ -1,9 +1,10 @@
 //! One full kinematic control tick: command limiting, gait engine, transform chain (8)-(18)
 //! and 18-joint IK (2)-(7), walking steadily (tripod, 0.05 m/s forward while turning) at
-//! 100 Hz on flat ground and on a sinusoid.
+//! 100 Hz on flat ground and on a sinusoid; and the same with the closed loop of Algorithm 1.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use hexapod::core::terrain::{Flat, Terrain};
+use hexapod::core::touchdown::TouchdownConfig;
 use hexapod::core::{
     Command, Controller, ControllerConfig, Feedback, GaitKind, HexapodModel, Isometry3, TickInput,
     Twist, Vector2,
@@ -55,6 +56,50 @@ fn bench_tick<T: Terrain>(c: &mut Criterion, name: &str, terrain: &T) {
     });
 }
 
+/// The closed loop of Algorithm 1 on flat ground: valid feedback that tracks the targets,
+/// so each tick also evaluates the dynamic model (56)-(57), (53) for the stance set and the
+/// touchdown hypothesis of every lowering leg.
+fn bench_closed_loop(c: &mut Criterion) {
+    let model = HexapodModel::phantomx();
+    let controller = Controller::new(ControllerConfig {
+        touchdown: Some(TouchdownConfig::default()),
+        ..ControllerConfig::default()
+    })
+    .unwrap();
+    let cmd = Command {
+        twist: Twist::new(0.05, 0.0, 0.2),
+        gait: GaitKind::Tripod.gait(),
+        ..Command::default()
+    };
+    let terrain = Flat::default();
+    let q_ter = Isometry3::identity();
+    let mut data = controller.init(&model, &cmd, &q_ter, &terrain).unwrap();
+    let mut feedback = Feedback {
+        valid: [true; 18],
+        ..Feedback::default()
+    };
+    let mut tick = |data: &mut hexapod::core::ControllerData, feedback: &mut Feedback| {
+        feedback.position = data.targets().position;
+        if let Some(m) = data.model_torques() {
+            feedback.load.copy_from_slice(m.tau.as_slice());
+        }
+        let input = TickInput {
+            command: &cmd,
+            feedback,
+            q_ter: &q_ter,
+            terrain: &terrain,
+            dt: 0.01,
+        };
+        controller.tick(&model, data, black_box(&input)).unwrap();
+    };
+    for _ in 0..200 {
+        tick(&mut data, &mut feedback);
+    }
+    c.bench_function("control_tick_closed_loop_flat", |b| {
+        b.iter(|| tick(&mut data, &mut feedback))
+    });
+}
+
 /// 18-joint IK alone, measured in the same run, so the tick can be read relative to it on
 /// a loaded machine.
 fn ik_reference(c: &mut Criterion) {
@@ -72,6 +117,7 @@ fn ik_reference(c: &mut Criterion) {
 fn control_tick(c: &mut Criterion) {
     bench_tick(c, "control_tick_flat", &Flat::default());
     bench_tick(c, "control_tick_sine", &Sine);
+    bench_closed_loop(c);
     ik_reference(c);
 }
 
