@@ -78,7 +78,7 @@ fn bench_closed_loop(c: &mut Criterion) {
         valid: [true; 18],
         ..Feedback::default()
     };
-    let mut tick = |data: &mut hexapod::core::ControllerData, feedback: &mut Feedback| {
+    let tick = |data: &mut hexapod::core::ControllerData, feedback: &mut Feedback| {
         feedback.position = data.targets().position;
         if let Some(m) = data.model_torques() {
             feedback.load.copy_from_slice(m.tau.as_slice());
