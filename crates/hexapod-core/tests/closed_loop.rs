@@ -11,7 +11,7 @@ use hexapod_core::terrain::{Block, Boxes, Flat};
 use hexapod_core::touchdown::{FootContact, TouchdownConfig};
 use hexapod_core::{
     Command, Controller, ControllerConfig, ControllerData, Feedback, GaitKind, HexapodModel,
-    Isometry3, LegId, PerLeg, Point3, Terrain, TickInput, Twist, Vector3,
+    Isometry3, LegId, PerLeg, Point3, Terrain, TickInput, Twist,
 };
 use nalgebra::Vector6;
 
@@ -70,6 +70,16 @@ struct Run {
 /// Walks 3 s of tripod at 0.04 m/s on `ground`, believing it flat; watches `watch`'s goals
 /// in the lowering half of its swings while they are at least 15 mm past world x = `from`.
 fn walk(touchdown: Option<TouchdownConfig>, ground: &dyn Terrain, watch: LegId, from: f64) -> Run {
+    walk_with(touchdown, &|m, d| plant(m, d, ground), watch, from)
+}
+
+/// [`walk`] with the feedback made by `sense` from the controller's data.
+fn walk_with(
+    touchdown: Option<TouchdownConfig>,
+    sense: &dyn Fn(&HexapodModel, &ControllerData) -> Feedback,
+    watch: LegId,
+    from: f64,
+) -> Run {
     let seconds = 3.0;
     let model = HexapodModel::phantomx();
     let controller = Controller::new(ControllerConfig {
@@ -89,7 +99,7 @@ fn walk(touchdown: Option<TouchdownConfig>, ground: &dyn Terrain, watch: LegId, 
     let mut waiting = 0;
     let mut held = [f64::INFINITY, f64::NEG_INFINITY];
     for _ in 0..(seconds / DT).round() as usize {
-        let feedback = plant(&model, &data, ground);
+        let feedback = sense(&model, &data);
         controller
             .tick(
                 &model,
@@ -124,6 +134,26 @@ fn walk(touchdown: Option<TouchdownConfig>, ground: &dyn Terrain, watch: LegId, 
     }
 }
 
+/// A strip of ground at height `top` (m) from `behind` m behind the right-front foot's
+/// neutral endpoint to 0.5 m ahead of it, 0.1 m wide; flat at 0 elsewhere. Returns the strip
+/// and its rear edge x (m).
+fn strip_under_rf(top: f64, behind: f64) -> (Boxes, f64) {
+    let rf = HexapodModel::phantomx().neutral_foot(LegId::RF);
+    let from = rf.x - behind;
+    let length = rf.x + 0.5 - from;
+    let strip = Boxes::new(
+        0.0,
+        vec![Block {
+            center: [from + 0.5 * length, rf.y],
+            size: [length, 0.1],
+            yaw: 0.0,
+            top,
+        }],
+    )
+    .unwrap();
+    (strip, from)
+}
+
 fn body_height(run: &Run) -> f64 {
     run.data.locomotion().t_gb().translation.vector.z
 }
@@ -131,19 +161,7 @@ fn body_height(run: &Run) -> f64 {
 #[test]
 fn a_foot_stops_on_ground_higher_than_believed() {
     // A 20 mm slab under the whole walk ahead of the right-front foot's start.
-    let model = HexapodModel::phantomx();
-    let rf = model.neutral_foot(LegId::RF);
-    let slab = Boxes::new(
-        0.0,
-        vec![Block {
-            center: [rf.x + 0.26, rf.y],
-            size: [0.5, 0.1],
-            yaw: 0.0,
-            top: 0.02,
-        }],
-    )
-    .unwrap();
-    let from = rf.x + 0.01;
+    let (slab, from) = strip_under_rf(0.02, -0.01);
     let closed = walk(Some(TouchdownConfig::default()), &slab, LegId::RF, from);
     let stock = walk(None, &slab, LegId::RF, from);
     let counts = closed.data.touchdown_counts();
@@ -173,20 +191,8 @@ fn a_foot_stops_on_ground_higher_than_believed() {
 fn a_foot_is_lowered_to_ground_lower_than_believed() {
     // The ground is 25 mm lower everywhere the right-front foot can step after its first
     // lift-off: a pit under its swing targets.
-    let model = HexapodModel::phantomx();
-    let rf = model.neutral_foot(LegId::RF);
-    let pit = Boxes::new(
-        0.0,
-        vec![Block {
-            center: [rf.x + 0.24, rf.y],
-            size: [0.52, 0.12],
-            yaw: 0.0,
-            top: -0.025,
-        }],
-    )
-    .unwrap();
+    let (pit, from) = strip_under_rf(-0.025, 0.02);
     let config = TouchdownConfig::default();
-    let from = rf.x - 0.02;
     let closed = walk(Some(config), &pit, LegId::RF, from);
     let counts = closed.data.touchdown_counts();
     // Three 10 mm steps reach the pit floor; the gait waited meanwhile.
@@ -211,23 +217,12 @@ fn a_foot_is_lowered_to_ground_lower_than_believed() {
 
 #[test]
 fn ground_out_of_reach_ends_the_search_at_the_depth_limit() {
-    let model = HexapodModel::phantomx();
-    let rf = model.neutral_foot(LegId::RF);
-    let cliff = Boxes::new(
-        0.0,
-        vec![Block {
-            center: [rf.x + 0.24, rf.y],
-            size: [0.52, 0.12],
-            yaw: 0.0,
-            top: -0.5,
-        }],
-    )
-    .unwrap();
+    let (cliff, from) = strip_under_rf(-0.5, 0.02);
     let config = TouchdownConfig {
         max_depth: 0.03,
         ..TouchdownConfig::default()
     };
-    let run = walk(Some(config), &cliff, LegId::RF, rf.x - 0.02);
+    let run = walk(Some(config), &cliff, LegId::RF, from);
     let counts = run.data.touchdown_counts();
     assert!(counts.not_found >= 1, "{counts:?}");
     assert!(run.lowest_goal > -0.03 - 1e-9 && run.lowest_goal < -0.03 + 1e-3);
@@ -258,32 +253,16 @@ fn on_flat_ground_every_touchdown_is_sensed_where_planned() {
 
 #[test]
 fn invalid_feedback_lands_open_loop() {
-    let model = HexapodModel::phantomx();
-    let controller = Controller::new(ControllerConfig {
-        touchdown: Some(TouchdownConfig::default()),
-        ..ControllerConfig::default()
-    })
-    .unwrap();
-    let flat = Flat::default();
-    let q_ter = Isometry3::identity();
-    let cmd = Command {
-        twist: Twist::new(0.04, 0.0, 0.0),
-        ..Command::default()
-    };
-    let mut data = controller.init(&model, &cmd, &q_ter, &flat).unwrap();
-    let feedback = Feedback::default(); // nothing valid
-    for _ in 0..150 {
-        let input = TickInput {
-            command: &cmd,
-            feedback: &feedback,
-            q_ter: &q_ter,
-            terrain: &flat,
-            dt: DT,
-        };
-        controller.tick(&model, &mut data, &input).unwrap();
-        assert!(!data.waiting());
-    }
-    assert!(data.model_torques().is_none());
-    assert_eq!(*data.touchdown_counts(), Default::default());
-    let _ = Vector3::<f64>::zeros();
+    // No joint reading is valid: the closed loop cannot sense, so every leg lands where
+    // planned and the gait never waits.
+    let run = walk_with(
+        Some(TouchdownConfig::default()),
+        &|_, _| Feedback::default(),
+        LegId::RF,
+        -1.0,
+    );
+    assert_eq!(run.waiting, 0);
+    assert!(run.data.model_torques().is_none());
+    assert_eq!(*run.data.touchdown_counts(), Default::default());
+    assert!(run.lowest_goal > -1e-9);
 }
