@@ -50,7 +50,7 @@ fn main() {
     .expect("controller");
     let i = leg.index();
     println!(
-        "t progress state llr frac sep | sensed φ ψ | model φ ψ | contact waiting | ground offset, true − planned body z (mm)"
+        "t progress state llr frac sep | sensed φ ψ | model φ ψ | contact waiting | true − planned body x, z (mm)"
     );
     let out = runtime::run(parts, &AtomicBool::new(false), |v| {
         let Some(t) = v.truth else { return };
@@ -102,7 +102,7 @@ fn main() {
             model[1],
             u8::from(t.contact[i]),
             u8::from(v.data.waiting()),
-            0.0,
+            (t.body.translation.vector.x - v.data.locomotion().t_gb().translation.vector.x) * 1e3,
             (t.body.translation.vector.z - v.data.locomotion().t_gb().translation.vector.z) * 1e3,
         );
     })
