@@ -266,3 +266,52 @@ fn invalid_feedback_lands_open_loop() {
     assert_eq!(*run.data.touchdown_counts(), Default::default());
     assert!(run.lowest_goal > -1e-9);
 }
+
+#[test]
+fn ground_lower_everywhere_is_followed_by_the_body() {
+    // The whole ground is 20 mm lower than believed (a mismodelled height). The first
+    // touchdowns are found by lowering; the sensed offset then carries the body down and the
+    // later touchdowns land where planned.
+    let ground = Boxes::new(
+        -0.02,
+        vec![Block {
+            center: [5.0, 5.0],
+            size: [0.1, 0.1],
+            yaw: 0.0,
+            top: -0.02,
+        }],
+    )
+    .unwrap();
+    let early = walk(Some(TouchdownConfig::default()), &ground, LegId::RF, -1.0);
+    let offset = early.data.ground_offset();
+    assert!((offset + 0.02).abs() < 2e-3, "ground offset {offset}");
+    let stock = walk(None, &ground, LegId::RF, -1.0);
+    assert_eq!(stock.data.ground_offset(), 0.0);
+    // The planned body came down with the ground.
+    let drop = body_height(&stock) - body_height(&early);
+    assert!((drop - 0.02).abs() < 2e-3, "body lowered by {drop}");
+    let counts = early.data.touchdown_counts();
+    assert!(counts.late >= 1 && counts.on_time >= 6, "{counts:?}");
+}
+
+#[test]
+fn a_held_foot_whose_support_gives_way_is_released_and_lowered() {
+    // A slab under the right-front foot that collapses (becomes flat ground) as soon as the
+    // foot is held on it: the foot must be released and lowered to the ground instead of
+    // hanging where the slab was.
+    let (slab, from) = strip_under_rf(0.025, -0.01);
+    let flat = Flat::default();
+    let held_ticks = std::cell::Cell::new(0u32);
+    let sense = |m: &HexapodModel, d: &ControllerData| {
+        if d.touchdown(LegId::RF).contact == FootContact::Held {
+            held_ticks.set(held_ticks.get() + 1);
+        }
+        let ground: &dyn Terrain = if held_ticks.get() > 0 { &flat } else { &slab };
+        plant(m, d, ground)
+    };
+    let run = walk_with(Some(TouchdownConfig::default()), &sense, LegId::RF, from);
+    let counts = run.data.touchdown_counts();
+    assert!(counts.released >= 1, "{counts:?}");
+    // Lowered to the flat ground after the release.
+    assert!(run.lowest_goal < 0.002, "lowest goal {}", run.lowest_goal);
+}

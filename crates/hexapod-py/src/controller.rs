@@ -337,7 +337,8 @@ impl Controller {
         )
     }
 
-    /// The closed loop's event counts: early, on_time, late, steps, not_found, stalled.
+    /// The closed loop's event counts: early, on_time, late, steps, not_found, released,
+    /// stalled.
     #[getter]
     fn touchdown_counts<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let c = self.data.touchdown_counts();
@@ -348,11 +349,19 @@ impl Controller {
             ("late", c.late),
             ("steps", c.steps),
             ("not_found", c.not_found),
+            ("released", c.released),
             ("stalled", c.stalled),
         ] {
             d.set_item(k, v)?;
         }
         Ok(d)
+    }
+
+    /// The sensed ground height offset from the believed terrain the closed loop plans with
+    /// (m); 0 with the stock controller.
+    #[getter]
+    fn ground_offset(&self) -> f64 {
+        self.data.ground_offset()
     }
 
     /// True if the last tick's gait waited for a leg searching for the ground.

@@ -9,7 +9,8 @@ use crate::locomotion::FootMode;
 use crate::math;
 use crate::model::HexapodModel;
 use crate::platform::Feedback;
-use crate::touchdown::{FootContact, Hypotheses, TouchdownConfig, correspondence};
+use crate::terrain::Terrain;
+use crate::touchdown::{Evidence, FootContact, Hypotheses, TouchdownConfig, correspondence};
 use nalgebra::{Point3, Vector3, Vector6};
 
 /// X_b = [x, y, z, rot_x, rot_y, rot_z] of the controller's body pose T_gb (m, rad), with
@@ -89,17 +90,21 @@ pub(super) fn sense(
             LegPhase::Swing(s) => s,
         };
         let state = &mut data.touchdown[leg];
-        if state.contact == FootContact::Held {
-            continue;
-        }
-        if !have_model || !leg_valid(feedback, leg) || swing.progress() < config.start_progress {
+        let held = state.contact == FootContact::Held;
+        if !held
+            && (!have_model
+                || !leg_valid(feedback, leg)
+                || swing.progress() < config.start_progress)
+        {
             state.contact = FootContact::Swing;
             state.evidence = Default::default();
             continue;
         }
         let i = 3 * leg.index();
         let Ok(touchdown) = data.dynamics.touchdown(&ip, leg) else {
-            state.contact = FootContact::Swing;
+            if !held {
+                state.contact = FootContact::Swing;
+            }
             continue;
         };
         let q = measured_angles(feedback, leg);
@@ -116,6 +121,23 @@ pub(super) fn sense(
         };
         let sensed = Vector3::from_column_slice(&feedback.load[i..i + 3]);
         state.evidence = correspondence(&sensed, &hypotheses, config);
+        if held {
+            // A held foot that loses its support before the gait lands it (it slid off an
+            // edge it was stopped on): the same test with the hypotheses swapped releases it,
+            // and it lowers again along its planned swing.
+            let lost = Evidence {
+                llr: -state.evidence.llr,
+                ..state.evidence
+            };
+            if have_model && leg_valid(feedback, leg) && state.release.update(&lost, config) {
+                state.contact = FootContact::Lowering;
+                state.trigger.reset();
+                state.release.reset();
+                data.counts.released += 1;
+                data.chain.set_foot_mode(leg, FootMode::Planned);
+            }
+            continue;
+        }
         if state.trigger.update(&state.evidence, config) {
             match state.contact {
                 FootContact::Searching { depth, .. } if depth > 0.0 => data.counts.late += 1,
@@ -228,6 +250,34 @@ fn stance_sag(model: &HexapodModel, data: &ControllerData, feedback: &Feedback) 
         n += 1.0;
     }
     (n > 0.0).then(|| sum / n)
+}
+
+/// The height offset of the ground under the stance feet from the believed terrain (m): the
+/// median over the stance legs of (foot z − h(foot x, foot y)), world frame. With the stock
+/// controller the stance feet stand where planned and it is 0; the closed loop puts them
+/// where the ground was sensed. The median ignores one foot on an unmodelled obstacle and
+/// follows an offset all the feet share (terrain mismodelling, a body that rode up).
+/// `None` with no stance leg.
+pub(super) fn sensed_ground_offset<T: Terrain + ?Sized>(
+    data: &ControllerData,
+    terrain: &T,
+) -> Option<f64> {
+    let mut offsets = [0.0; 6];
+    let mut n = 0;
+    for leg in LegId::ALL {
+        if !data.gait.leg(leg).is_swing() {
+            let p = data.chain.foot_world(leg);
+            offsets[n] = p.z - terrain.height(p.x, p.y);
+            n += 1;
+        }
+    }
+    let v = &mut offsets[..n];
+    v.sort_unstable_by(f64::total_cmp);
+    match n {
+        0 => None,
+        _ if n % 2 == 1 => Some(v[n / 2]),
+        _ => Some(0.5 * (v[n / 2 - 1] + v[n / 2])),
+    }
 }
 
 /// The measured angles of `leg` (rad).

@@ -34,6 +34,8 @@ pub struct ControllerData {
     pub(super) counts: TouchdownCounts,
     /// True if the last tick's gait waited for a searching leg.
     pub(super) waiting: bool,
+    /// The sensed ground height offset the closed loop plans with (m).
+    pub(super) ground_offset: f64,
 }
 
 impl ControllerData {
@@ -125,6 +127,13 @@ impl ControllerData {
     /// touchdown (Algorithm 1, line 14).
     pub fn waiting(&self) -> bool {
         self.waiting
+    }
+
+    /// The height offset of the sensed ground from the believed terrain that the closed loop
+    /// plans with (m, world z): the body is kept SP_z above the believed terrain raised by
+    /// it, and swing touchdowns are planned on it. Always 0 with the stock controller.
+    pub fn ground_offset(&self) -> f64 {
+        self.ground_offset
     }
 
     /// The joint targets of the last tick.

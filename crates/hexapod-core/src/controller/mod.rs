@@ -25,7 +25,7 @@ use crate::leg::LegId;
 use crate::locomotion::{ChainInput, Locomotion, gait_increment};
 use crate::model::HexapodModel;
 use crate::platform::{Feedback, JointTargets};
-use crate::terrain::Terrain;
+use crate::terrain::{Raised, Terrain};
 use crate::touchdown::{TouchdownConfig, TouchdownConfigError};
 use nalgebra::{Isometry3, Vector6};
 
@@ -169,6 +169,7 @@ impl Controller {
             touchdown: Default::default(),
             counts: Default::default(),
             waiting: false,
+            ground_offset: 0.0,
             time: 0.0,
             command: CommandState {
                 lift_height: command.lift_height,
@@ -223,6 +224,19 @@ impl Controller {
             Some(config) => closed_loop::sense(config, model, data, input.feedback, dt),
             None => false,
         };
+        if self.config.touchdown.is_some()
+            && let Some(target) = closed_loop::sensed_ground_offset(data, input.terrain)
+        {
+            // Follow the sensed ground at the body's speed limit: the body keeps SP_z above
+            // the ground the feet stand on, and swings plan their touchdowns on it.
+            let step = self.config.limits.max_body_speed * dt;
+            data.ground_offset += (target - data.ground_offset).clamp(-step, step);
+        }
+        let q_ter = Isometry3::translation(0.0, 0.0, data.ground_offset) * input.q_ter;
+        let terrain = Raised {
+            terrain: input.terrain,
+            dz: data.ground_offset,
+        };
         // While a leg searches for the ground below its planned touchdown, the gait and the
         // body wait (Algorithm 1: legs "reach ground and stop right on before moving to the
         // push phase").
@@ -240,12 +254,12 @@ impl Controller {
         data.chain.step(&ChainInput {
             increment,
             twist,
-            q_ter: input.q_ter,
+            q_ter: &q_ter,
             pose: &data.command.pose,
             gait: data.gait.gait(),
             legs: data.gait.legs(),
             events: &events,
-            terrain: input.terrain,
+            terrain: &terrain,
         });
         for leg in LegId::ALL {
             match model.leg_ik(leg, &data.chain.feet()[leg]) {

@@ -29,6 +29,7 @@ mod grid;
 mod heightmap_file;
 #[cfg(feature = "alloc")]
 mod model;
+mod raised;
 mod ramp;
 mod sine;
 mod steps;
@@ -50,6 +51,7 @@ pub use model::{
     TerrainDesc,
     desc::{FlatDesc, TerrainDescError},
 };
+pub use raised::Raised;
 pub use ramp::Ramp;
 pub use sine::Sine;
 pub use steps::Steps;

@@ -42,6 +42,8 @@ pub struct LegTouchdown {
     pub contact_point: Option<Point3<f64>>,
     /// The evidence accumulator.
     pub(crate) trigger: ContactTrigger,
+    /// The accumulator of evidence against contact while held.
+    pub(crate) release: ContactTrigger,
     /// Time spent at the current search depth (s).
     pub(crate) dwell: f64,
 }
@@ -59,6 +61,8 @@ pub struct TouchdownCounts {
     pub steps: u32,
     /// Searches that reached `max_depth` without contact: the leg landed anyway.
     pub not_found: u32,
+    /// Held feet released because their support vanished before the push (slid off).
+    pub released: u32,
     /// Searches that stalled (the leg neither stopped nor sensed contact within the step
     /// timeout) and were taken as contact.
     pub stalled: u32,

@@ -28,6 +28,17 @@
 //!    contact; a leg that reaches the depth limit lands where it is. Both are counted
 //!    ([`TouchdownCounts`]).
 //!
+//! 5. **Release**: a held foot keeps being tested until the gait lands it; if the evidence
+//!    turns against contact (the same CUSUM with the hypotheses swapped), its support gave
+//!    way (it was stopped on an edge and slid off) and it is released to lower again.
+//! 6. **Follow the ground**: the body is kept SP_z above the believed terrain raised by the
+//!    median height of the stance feet above it ([`crate::ControllerData::ground_offset`],
+//!    followed at the body speed limit), and swings plan their touchdowns on that ground.
+//!    Re-reading each touchdown by FK re-bases the feet; without this the body would ride
+//!    up or sink with the sensing errors step after step, and a terrain mismodelled by a
+//!    constant offset would make every touchdown a search. The median ignores one foot on
+//!    an obstacle.
+//!
 //! A leg whose feedback is invalid in a tick (lost servo) is not tested: it swings and lands
 //! open loop, as the stock controller does.
 //!
