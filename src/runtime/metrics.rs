@@ -8,7 +8,10 @@ use serde::Serialize;
 /// Tilt beyond which the robot has fallen (rad): 30°.
 pub const FALL_TILT: f64 = std::f64::consts::PI / 6.0;
 /// A swing foot in contact while its commanded position is this far (m) below the true foot
-/// is being pushed into the ground: an overstep.
+/// is being pushed into the ground: an overstep. Both are taken relative to the body (the
+/// command in the controller's body frame, the true foot in the true body frame) and the
+/// depth along world vertical, so an error in the controller's estimate of where the body is
+/// (odometry, its sensed-ground offset) does not count as pushing.
 pub const OVERSTEP_DEPTH: f64 = 0.005;
 
 /// The summary of a run. Angles in rad, lengths in m, times in s.
@@ -118,8 +121,13 @@ impl Metrics {
                 self.overstepping[i] = false;
             }
             if swing && truth.contact[i] {
-                let planned = data.locomotion().foot_world(leg).z;
-                if planned < truth.feet[i].z - OVERSTEP_DEPTH && !self.overstepping[i] {
+                let commanded = data.locomotion().feet()[leg];
+                let actual = truth
+                    .body
+                    .inverse_transform_point(&truth.feet[i].into())
+                    .coords;
+                let depth = (truth.body.rotation * (actual - commanded)).z;
+                if depth > OVERSTEP_DEPTH && !self.overstepping[i] {
                     self.overstepping[i] = true;
                     r.oversteps += 1;
                 }
