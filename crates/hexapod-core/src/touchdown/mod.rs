@@ -15,19 +15,22 @@
 //!    [`TouchdownConfig::threshold`], each tick clipped so that at least
 //!    [`TouchdownConfig::min_ticks`] are needed) turns the scores into a decision.
 //! 3. **Stop** (lines 9-12): on contact the leg's endpoint becomes FK of its measured angles
-//!    (38)-(40), placed in the world by T_gb; the foot stays at that world point (as a
-//!    pushing foot does) until the gait lands it, and the push starts from there. This is
-//!    the overstepping case: the foot stops on the unmodelled obstacle.
+//!    (38)-(40), placed in the world by T_gb (the contact point); the foot stays there (as a
+//!    pushing foot does) until the gait lands it, and the push starts from there. Its goal
+//!    height is the contact point's lowered by the compliance sag the stance legs show, but
+//!    never below the goal it had when stopped; a contact at the planned touchdown keeps the
+//!    planned goal (the controller's `hold`, which documents why). This is the
+//!    overstepping case: the foot stops on the unmodelled obstacle.
 //! 4. **Lower** (lines 13-14): a leg whose swing is over without contact does not land.
 //!    The gait waits (its clock and the body stand still) while the foot is lowered below
-//!    its planned touchdown by [`TouchdownConfig::step`] each time the leg has stopped
+//!    its planned touchdown by [`TouchdownConfig::step`] (a ramp at
+//!    [`TouchdownConfig::search_speed`]) each time the leg has stopped
 //!    (joint speeds under [`TouchdownConfig::stop_speed`], position errors under
 //!    [`TouchdownConfig::stop_error`]), until contact is sensed, down to
 //!    [`TouchdownConfig::max_depth`]. This is the hanging case. A leg that stalls (neither
 //!    stops nor senses contact within [`TouchdownConfig::step_timeout`]) is taken as in
 //!    contact; a leg that reaches the depth limit lands where it is. Both are counted
 //!    ([`TouchdownCounts`]).
-//!
 //! 5. **Release**: a held foot keeps being tested until the gait lands it; if the evidence
 //!    turns against contact (the same CUSUM with the hypotheses swapped), its support gave
 //!    way (it was stopped on an edge and slid off) and it is released to lower again.
