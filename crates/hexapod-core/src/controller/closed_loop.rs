@@ -11,12 +11,11 @@ use crate::model::HexapodModel;
 use crate::platform::Feedback;
 use crate::terrain::Terrain;
 use crate::touchdown::{Evidence, FootContact, Hypotheses, TouchdownConfig, correspondence};
-use nalgebra::{Point3, Vector3, Vector6};
+use nalgebra::{Isometry3, Point3, Vector3, Vector6};
 
-/// X_b = [x, y, z, rot_x, rot_y, rot_z] of the controller's body pose T_gb (m, rad), with
+/// X_b = [x, y, z, rot_x, rot_y, rot_z] of a body pose T_gb (m, rad), with
 /// R = Rz(rot_z)·Ry(rot_y)·Rx(rot_x) as in (8).
-fn body_coordinates(data: &ControllerData) -> Vector6<f64> {
-    let t = data.chain.t_gb();
+pub(super) fn body_coordinates(t: &Isometry3<f64>) -> Vector6<f64> {
     let (rx, ry, rz) = t.rotation.euler_angles();
     let p = t.translation.vector;
     Vector6::new(p.x, p.y, p.z, rx, ry, rz)
@@ -38,14 +37,16 @@ fn leg_valid(feedback: &Feedback, leg: LegId) -> bool {
 
 /// Algorithm 1, line 1: τ_a, τ_b of (56)-(57) for the estimated state, and the model
 /// torques (53) for the believed stance set, stored in `data`. With any joint reading
-/// invalid the estimate is skipped (`model_torques` becomes `None`).
+/// invalid the estimate is skipped (`model_torques` becomes `None`). Returns that stance set
+/// (ip of (49)-(50)).
 pub(super) fn estimate(
     model: &HexapodModel,
     data: &mut ControllerData,
     feedback: &Feedback,
     dt: f64,
-) {
-    let body = body_coordinates(data);
+) -> PerLeg<bool> {
+    let ip = stance_flags(data);
+    let body = body_coordinates(data.chain.t_gb());
     let mut rate = (body - data.body_prev) / dt;
     for k in 3..6 {
         rate[k] = math::wrap_angle(body[k] - data.body_prev[k]) / dt;
@@ -53,7 +54,7 @@ pub(super) fn estimate(
     data.body_prev = body;
     if !feedback.valid.iter().all(|&v| v) {
         data.model_torques = None;
-        return;
+        return ip;
     }
     let mut state = State::default();
     state.body.q = body;
@@ -63,22 +64,23 @@ pub(super) fn estimate(
 
     let dynamics = DynamicsModel::new(model);
     data.model_torques = match data.dynamics.update(&dynamics, &state) {
-        Ok(()) => data.dynamics.torques(&stance_flags(data)).ok(),
+        Ok(()) => data.dynamics.torques(&ip).ok(),
         Err(_) => None,
     };
+    ip
 }
 
 /// Algorithm 1, lines 3-18, for every swinging leg, before the gait advances. Returns true
 /// if a leg is searching for the ground below its planned touchdown: the gait must then
-/// wait (not advance) in this tick.
+/// wait (not advance) in this tick. `ip` is the stance set [`estimate`] used.
 pub(super) fn sense(
     config: &TouchdownConfig,
     model: &HexapodModel,
     data: &mut ControllerData,
     feedback: &Feedback,
+    ip: &PerLeg<bool>,
     dt: f64,
 ) -> bool {
-    let ip = stance_flags(data);
     let have_model = data.model_torques.is_some();
     let mut waiting = false;
     for leg in LegId::ALL {
@@ -101,7 +103,7 @@ pub(super) fn sense(
             continue;
         }
         let i = 3 * leg.index();
-        let Ok(touchdown) = data.dynamics.touchdown(&ip, leg) else {
+        let Ok(touchdown) = data.dynamics.touchdown(ip, leg) else {
             if !held {
                 state.contact = FootContact::Swing;
             }

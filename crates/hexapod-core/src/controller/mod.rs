@@ -27,7 +27,7 @@ use crate::model::HexapodModel;
 use crate::platform::{Feedback, JointTargets};
 use crate::terrain::{Raised, Terrain};
 use crate::touchdown::{TouchdownConfig, TouchdownConfigError};
-use nalgebra::{Isometry3, Vector6};
+use nalgebra::Isometry3;
 
 /// Why a tick (or the initialisation) was refused. A refused tick leaves the data unchanged.
 #[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
@@ -158,13 +158,10 @@ impl Controller {
             position: joints.to_array(),
             ..JointTargets::default()
         };
-        let t_gb = chain.t_gb();
-        let (rx, ry, rz) = t_gb.rotation.euler_angles();
-        let p = t_gb.translation.vector;
         Ok(ControllerData {
             dynamics: DynamicsData::new(&DynamicsModel::new(model)),
             model_torques: None,
-            body_prev: Vector6::new(p.x, p.y, p.z, rx, ry, rz),
+            body_prev: closed_loop::body_coordinates(chain.t_gb()),
 
             touchdown: Default::default(),
             counts: Default::default(),
@@ -219,9 +216,9 @@ impl Controller {
         data.command
             .update(input.command, &self.config.limits, push_time, dt)?;
         let twist = data.command.twist;
-        closed_loop::estimate(model, data, input.feedback, dt);
+        let ip = closed_loop::estimate(model, data, input.feedback, dt);
         data.waiting = match &self.config.touchdown {
-            Some(config) => closed_loop::sense(config, model, data, input.feedback, dt),
+            Some(config) => closed_loop::sense(config, model, data, input.feedback, &ip, dt),
             None => false,
         };
         if self.config.touchdown.is_some()
