@@ -3,6 +3,9 @@
 //! truth; then the metrics and the closed loop's event counts. A tool to tune
 //! `TouchdownConfig`.
 //! `cargo run --release --example touchdown_probe -- scenarios/flat_walk.toml rf closed`
+//! With `TD_ALL` set it prints every leg's state, the body tilt and the sensed ground
+//! offset instead; with `TD_HOLDS`, each stance or held foot's body-relative height error
+//! (believed minus true, mm), which is what tilts the body.
 
 use hexapod::core::touchdown::TouchdownConfig;
 use hexapod::core::{Controller, ControllerConfig, LegId};
@@ -63,6 +66,28 @@ fn main() {
             .data
             .model_torques()
             .map_or([f64::NAN; 2], |m| [m.tau[3 * i + 1], m.tau[3 * i + 2]]);
+        if std::env::var("TD_HOLDS").is_ok() {
+            // Body-relative height error of every stance/held foot's believed point (mm):
+            // (believed foot − believed body) − (true foot − true body), world z.
+            let bb = v.data.locomotion().t_gb().translation.vector.z;
+            let tb = t.body.translation.vector.z;
+            let errs: Vec<String> = LegId::ALL
+                .iter()
+                .map(|&l| {
+                    let c = v.data.touchdown(l).contact;
+                    let tag = match c {
+                        hexapod::core::touchdown::FootContact::Stance => "S",
+                        hexapod::core::touchdown::FootContact::Held => "H",
+                        _ => return "   .  ".to_owned(),
+                    };
+                    let e = (v.data.locomotion().foot_world(l).z - bb) - (t.feet[l.index()].z - tb);
+                    format!("{tag}{:+5.1}", e * 1e3)
+                })
+                .collect();
+            let (r, p, _) = t.body.rotation.euler_angles();
+            println!("{:5.2} r {:+5.2} p {:+5.2} | {}", v.time, r.to_degrees(), p.to_degrees(), errs.join(" "));
+            return;
+        }
         if std::env::var("TD_ALL").is_ok() {
             let (r, p, _) = t.body.rotation.euler_angles();
             let states: Vec<String> = LegId::ALL
@@ -80,10 +105,13 @@ fn main() {
                 })
                 .collect();
             println!(
-                "{:5.2} roll {:+5.2} pitch {:+5.2} | {}",
+                "{:5.2} roll {:+5.2} pitch {:+5.2} off {:+5.1} bz {:5.1}/{:5.1} | {}",
                 v.time,
                 r.to_degrees(),
                 p.to_degrees(),
+                v.data.ground_offset() * 1e3,
+                v.data.locomotion().t_gb().translation.vector.z * 1e3,
+                t.body.translation.vector.z * 1e3,
                 states.join(" ")
             );
             return;

@@ -11,7 +11,7 @@ use hexapod_core::terrain::{Block, Boxes, Flat};
 use hexapod_core::touchdown::{FootContact, TouchdownConfig};
 use hexapod_core::{
     Command, Controller, ControllerConfig, ControllerData, Feedback, GaitKind, HexapodModel,
-    Isometry3, LegId, PerLeg, Point3, Terrain, TickInput, Twist,
+    Isometry3, JointAngles, LegId, PerLeg, Point3, Terrain, TickInput, Twist,
 };
 use nalgebra::Vector6;
 
@@ -20,13 +20,22 @@ const DT: f64 = 0.02;
 /// The plant's reading after the targets of the last tick: each foot where its target
 /// puts it, or on the true ground if that is higher; loads from (53) with the touching feet.
 fn plant(model: &HexapodModel, data: &ControllerData, ground: &dyn Terrain) -> Feedback {
+    plant_at(model, data, ground, *data.joints())
+}
+
+/// [`plant`] with the joints at `q` instead of at their targets (a plant that lags).
+fn plant_at(
+    model: &HexapodModel,
+    data: &ControllerData,
+    ground: &dyn Terrain,
+    mut q: PerLeg<JointAngles>,
+) -> Feedback {
     let t_gb = data.locomotion().t_gb();
     let mut fb = Feedback {
         valid: [true; 18],
         ..Feedback::default()
     };
     let mut touching = PerLeg([false; 6]);
-    let mut q = *data.joints();
     for leg in LegId::ALL {
         let mut p = t_gb * Point3::from(model.leg_fk(leg, &q[leg]));
         let h = ground.height(p.x, p.y);
@@ -185,6 +194,34 @@ fn a_foot_stops_on_ground_higher_than_believed() {
         stock.lowest_goal
     );
     assert_eq!(stock.data.touchdown_counts().early, 0);
+}
+
+#[test]
+fn a_lagging_foot_sensed_after_its_planned_touchdown_is_held_where_it_touched() {
+    // Joints that reach their targets three ticks late (60 ms, like loaded AX-12As at the
+    // end of a 0.2 s swing): the foot meets a 12 mm slab after its planned touchdown time,
+    // while its goal is already on the believed ground. It must be held on the slab (the
+    // ground is judged by height, not by time), not pushed 12 mm into it.
+    let (slab, from) = strip_under_rf(0.012, -0.01);
+    let history = std::cell::RefCell::new(std::collections::VecDeque::new());
+    let sense = |m: &HexapodModel, d: &ControllerData| {
+        let mut h = history.borrow_mut();
+        h.push_back(*d.joints());
+        let q = if h.len() > 3 {
+            h.pop_front().unwrap()
+        } else {
+            h[0]
+        };
+        plant_at(m, d, &slab, q)
+    };
+    let run = walk_with(Some(TouchdownConfig::default()), &sense, LegId::RF, from);
+    let counts = run.data.touchdown_counts();
+    assert!(counts.on_time + counts.late >= 1, "{counts:?}");
+    let [lo, hi] = run.held;
+    assert!(
+        (lo - 0.012).abs() < 1.5e-3 && (hi - 0.012).abs() < 1.5e-3,
+        "held at {lo}..{hi}"
+    );
 }
 
 #[test]

@@ -73,9 +73,10 @@ pub(super) fn estimate(
 /// Algorithm 1, lines 3-18, for every swinging leg, before the gait advances. Returns true
 /// if a leg is searching for the ground below its planned touchdown: the gait must then
 /// wait (not advance) in this tick. `ip` is the stance set [`estimate`] used.
-pub(super) fn sense(
+pub(super) fn sense<T: Terrain + ?Sized>(
     config: &TouchdownConfig,
     model: &HexapodModel,
+    terrain: &T,
     data: &mut ControllerData,
     feedback: &Feedback,
     ip: &PerLeg<bool>,
@@ -146,7 +147,7 @@ pub(super) fn sense(
                 FootContact::Searching { .. } => data.counts.on_time += 1,
                 _ => data.counts.early += 1,
             }
-            hold(model, data, feedback, leg);
+            hold(config, model, terrain, data, feedback, leg);
             continue;
         }
         // Not in contact (yet). Searching below the planned touchdown, or about to reach it?
@@ -183,14 +184,14 @@ pub(super) fn sense(
         }
         if !stopped {
             data.counts.stalled += 1;
-            hold(model, data, feedback, leg);
+            hold(config, model, terrain, data, feedback, leg);
             waiting = false;
             continue;
         }
         let next = target + config.step;
         if next > config.max_depth + 1e-12 {
             data.counts.not_found += 1;
-            hold(model, data, feedback, leg);
+            hold(config, model, terrain, data, feedback, leg);
             waiting = false;
             continue;
         }
@@ -211,23 +212,42 @@ pub(super) fn sense(
 /// The foot is then held fixed in the world at that horizontal position. Its goal height:
 /// a loaded servo sits behind its goal by the compliance deflection, so a goal at the
 /// measured height would unload the leg, and since every touchdown re-bases a foot the
-/// body would sink by that deflection step after step; a goal deeper than needed lifts the
-/// body instead. So the goal is the measured height lowered by the sag the stance legs
-/// show ([`stance_sag`]), but never below the goal the leg had when it was stopped
-/// ("stop_motors"); a contact at the planned touchdown (within half a lowering step) keeps
-/// its planned goal. Measured in the simulator (PhantomX, flat walk): holding at the
-/// measured height gave a 7 mm RMS body height error and growing; this rule 1.7 mm.
-fn hold(model: &HexapodModel, data: &mut ControllerData, feedback: &Feedback, leg: LegId) {
+/// body would sink by that deflection step after step. So the sensed ground height is the
+/// measured height lowered by the sag the stance legs show ([`stance_sag`]). If that is
+/// within half a lowering step (`step / 2`) of the believed ground `terrain` (the planned
+/// touchdown height at that point), the model was right and the foot is held on the
+/// believed ground, which re-anchors the belief to the plan at every such touchdown (as the
+/// stock controller does); otherwise it is held on the sensed ground. The test is on
+/// height, not on time: the servos lag their goals by up to ~30 mm at the end of a 0.2 s
+/// swing, so a foot stopped on a 30 mm block may be sensed after its planned touchdown
+/// time, and a searching foot is sensed a few ticks after it touched while its goal kept
+/// lowering (the sensed height, not that goal, is where the ground is).
+///
+/// Measured in the simulator (`hexapod experiment paper`, 10 seeds): the time-based rule
+/// this replaced held such feet 30 mm low on the block and let the belief run away by
+/// 90 mm (max tilt 4.48°, now 2.19°); on the ramp with perfect terrain knowledge it left
+/// searching feet 1-3 mm below the ground and tilted the body 1.9° (now 1.0°).
+fn hold<T: Terrain + ?Sized>(
+    config: &TouchdownConfig,
+    model: &HexapodModel,
+    terrain: &T,
+    data: &mut ControllerData,
+    feedback: &Feedback,
+    leg: LegId,
+) {
     let foot = model.leg_fk(leg, &measured_angles(feedback, leg));
     let measured: Point3<f64> = data.chain.t_gb() * Point3::from(foot);
-    let goal = data.chain.foot_world(leg).z;
-    let on_time = matches!(
-        data.touchdown[leg].contact,
-        FootContact::Searching { depth, .. } if depth == 0.0
-    );
     let z = match stance_sag(model, data, feedback) {
-        Some(sag) if !on_time => goal.max(measured.z - sag),
-        _ => goal,
+        Some(sag) => {
+            let contact = measured.z - sag;
+            let planned = terrain.height(measured.x, measured.y);
+            if (contact - planned).abs() <= 0.5 * config.step {
+                planned
+            } else {
+                contact
+            }
+        }
+        None => data.chain.foot_world(leg).z,
     };
     data.touchdown[leg].contact_point = Some(measured);
     let held = Point3::new(measured.x, measured.y, z);

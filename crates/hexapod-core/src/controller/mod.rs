@@ -218,7 +218,13 @@ impl Controller {
         let twist = data.command.twist;
         let ip = closed_loop::estimate(model, data, input.feedback, dt);
         data.waiting = match &self.config.touchdown {
-            Some(config) => closed_loop::sense(config, model, data, input.feedback, &ip, dt),
+            Some(config) => {
+                let believed = Raised {
+                    terrain: input.terrain,
+                    dz: data.ground_offset,
+                };
+                closed_loop::sense(config, model, &believed, data, input.feedback, &ip, dt)
+            }
             None => false,
         };
         if self.config.touchdown.is_some()

@@ -30,7 +30,9 @@ pub struct TouchdownConfig {
     /// Default 0.5.
     pub start_progress: f64,
     /// How far a foot that reached its planned touchdown without contact is lowered at a
-    /// time (m): paper footnote 4, 1 cm. Default 0.010.
+    /// time (m): paper footnote 4, 1 cm. Default 0.010. Half of it is also the tolerance
+    /// within which a sensed touchdown counts as on the believed ground (the foot is then
+    /// held at the planned height rather than the sensed one).
     pub step: f64,
     /// Speed at which the endpoint moves down during one lowering step (m/s, > 0): the step
     /// is a ramp, so that when contact is sensed the goal is at most a tick's travel below

@@ -17,9 +17,10 @@
 //! 3. **Stop** (lines 9-12): on contact the leg's endpoint becomes FK of its measured angles
 //!    (38)-(40), placed in the world by T_gb (the contact point); the foot stays there (as a
 //!    pushing foot does) until the gait lands it, and the push starts from there. Its goal
-//!    height is the contact point's lowered by the compliance sag the stance legs show, but
-//!    never below the goal it had when stopped; a contact at the planned touchdown keeps the
-//!    planned goal (the controller's `hold`, which documents why). This is the
+//!    height is the contact point's lowered by the compliance sag the stance legs show; a
+//!    contact within half a [`TouchdownConfig::step`] of the believed ground is held on the
+//!    believed ground (judged by height, not time: the servos lag; the controller's `hold`
+//!    documents why). This is the
 //!    overstepping case: the foot stops on the unmodelled obstacle.
 //! 4. **Lower** (lines 13-14): a leg whose swing is over without contact does not land.
 //!    The gait waits (its clock and the body stand still) while the foot is lowered below
