@@ -7,7 +7,7 @@
 //! offset instead; with `TD_HOLDS`, each stance or held foot's body-relative height error
 //! (believed minus true, mm), which is what tilts the body.
 
-use hexapod::core::touchdown::TouchdownConfig;
+use hexapod::core::touchdown::{FootContact, TouchdownConfig};
 use hexapod::core::{Controller, ControllerConfig, LegId};
 use hexapod::runtime;
 use hexapod::scenario::Scenario;
@@ -75,11 +75,10 @@ fn main() {
                 .iter()
                 .map(|&l| {
                     let c = v.data.touchdown(l).contact;
-                    let tag = match c {
-                        hexapod::core::touchdown::FootContact::Stance => "S",
-                        hexapod::core::touchdown::FootContact::Held => "H",
-                        _ => return "   .  ".to_owned(),
-                    };
+                    if !matches!(c, FootContact::Stance | FootContact::Held) {
+                        return "   .  ".to_owned();
+                    }
+                    let tag = contact_tag(c);
                     let e = (v.data.locomotion().foot_world(l).z - bb) - (t.feet[l.index()].z - tb);
                     format!("{tag}{:+5.1}", e * 1e3)
                 })
@@ -93,13 +92,7 @@ fn main() {
             let states: Vec<String> = LegId::ALL
                 .iter()
                 .map(|&l| {
-                    let c = match v.data.touchdown(l).contact {
-                        hexapod::core::touchdown::FootContact::Stance => "S",
-                        hexapod::core::touchdown::FootContact::Swing => "w",
-                        hexapod::core::touchdown::FootContact::Lowering => "l",
-                        hexapod::core::touchdown::FootContact::Held => "H",
-                        hexapod::core::touchdown::FootContact::Searching { .. } => "?",
-                    };
+                    let c = contact_tag(v.data.touchdown(l).contact);
                     let f = t.feet[l.index()];
                     format!("{c}{}{:+5.1}", u8::from(t.contact[l.index()]), (f.z - v.data.locomotion().foot_world(l).z) * 1e3)
                 })
@@ -140,4 +133,15 @@ fn main() {
     let planned = out.data.locomotion().t_gb().translation.vector;
     let truth = out.platform.world().body_pose().isometry.translation.vector;
     println!("body planned {planned:?}\nbody true    {truth:?}");
+}
+
+/// One letter per closed-loop foot state: Stance, sWing, lowering, Held, searching (?).
+fn contact_tag(c: FootContact) -> &'static str {
+    match c {
+        FootContact::Stance => "S",
+        FootContact::Swing => "w",
+        FootContact::Lowering => "l",
+        FootContact::Held => "H",
+        FootContact::Searching { .. } => "?",
+    }
 }
