@@ -7,7 +7,7 @@
 
 use hexapod_core::dynamics::{DynamicsData, DynamicsModel, State};
 use hexapod_core::gait::LegPhase;
-use hexapod_core::terrain::{Block, Boxes, Flat};
+use hexapod_core::terrain::{Block, Boxes, Flat, Ramp};
 use hexapod_core::touchdown::{FootContact, TouchdownConfig};
 use hexapod_core::{
     Command, Controller, ControllerConfig, ControllerData, Feedback, GaitKind, HexapodModel,
@@ -89,6 +89,17 @@ fn walk_with(
     watch: LegId,
     from: f64,
 ) -> Run {
+    walk_believing(touchdown, &Flat::default(), sense, watch, from)
+}
+
+/// [`walk_with`] believing the ground is `believed`.
+fn walk_believing(
+    touchdown: Option<TouchdownConfig>,
+    believed: &dyn Terrain,
+    sense: &dyn Fn(&HexapodModel, &ControllerData) -> Feedback,
+    watch: LegId,
+    from: f64,
+) -> Run {
     let seconds = 3.0;
     let model = HexapodModel::phantomx();
     let controller = Controller::new(ControllerConfig {
@@ -96,14 +107,13 @@ fn walk_with(
         ..ControllerConfig::default()
     })
     .unwrap();
-    let flat = Flat::default();
     let q_ter = Isometry3::identity();
     let cmd = Command {
         twist: Twist::new(0.04, 0.0, 0.0),
         gait: GaitKind::Tripod.gait(),
         ..Command::default()
     };
-    let mut data = controller.init(&model, &cmd, &q_ter, &flat).unwrap();
+    let mut data = controller.init(&model, &cmd, &q_ter, believed).unwrap();
     let mut lowest_goal = f64::INFINITY;
     let mut waiting = 0;
     let mut held = [f64::INFINITY, f64::NEG_INFINITY];
@@ -117,7 +127,7 @@ fn walk_with(
                     command: &cmd,
                     feedback: &feedback,
                     q_ter: &q_ter,
-                    terrain: &flat,
+                    terrain: believed,
                     dt: DT,
                 },
             )
@@ -351,4 +361,48 @@ fn a_held_foot_whose_support_gives_way_is_released_and_lowered() {
     assert!(counts.released >= 1, "{counts:?}");
     // Lowered to the flat ground after the release.
     assert!(run.lowest_goal < 0.002, "lowest goal {}", run.lowest_goal);
+}
+
+#[test]
+fn a_misplaced_ramp_is_found_where_the_feet_meet_it() {
+    // The controller believes a 10° ramp starts 50 mm before it really does (drifted
+    // odometry, a misplaced map). The front feet cross the real start line; from the feet
+    // on both sides of it the closed loop learns the misplacement (terrain-aided odometry)
+    // and ends planning on ground that matches the real one under every stance foot.
+    let angle = 10f64.to_radians();
+    let rf = HexapodModel::phantomx().neutral_foot(LegId::RF);
+    let start = rf.x + 0.03;
+    let truth = Ramp::new(angle, [start, 0.0], 0.0, 0.0).unwrap();
+    let believed = Ramp::new(angle, [start - 0.05, 0.0], 0.0, 0.0).unwrap();
+    let run = walk_believing(
+        Some(TouchdownConfig::default()),
+        &believed,
+        &|m, d| plant(m, d, &truth),
+        LegId::RF,
+        -1.0,
+    );
+    let shift = run.data.ground_shift();
+    // Measured: −53 mm.
+    assert!((shift.x + 0.05).abs() < 0.01, "shift {shift:?}");
+    assert!(shift.y.abs() < 1e-9, "shift {shift:?}");
+    let ground = run.data.believed_ground(&believed);
+    for leg in LegId::ALL {
+        if let LegPhase::Stance = run.data.leg_phase(leg) {
+            let p = run.data.locomotion().foot_world(leg);
+            let error = ground.height(p.x, p.y) - truth.height(p.x, p.y);
+            assert!(
+                error.abs() < 3e-3,
+                "{leg:?}: believed ground off by {error}"
+            );
+        }
+    }
+    // The stock controller learns nothing.
+    let stock = walk_believing(
+        None,
+        &believed,
+        &|m, d| plant(m, d, &truth),
+        LegId::RF,
+        -1.0,
+    );
+    assert_eq!(stock.data.ground_shift(), nalgebra::Vector2::zeros());
 }

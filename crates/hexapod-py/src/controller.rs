@@ -364,6 +364,15 @@ impl Controller {
         self.data.ground_offset()
     }
 
+    /// How far (m, world x, y; shape (2,)) the closed loop has sensed the believed terrain to
+    /// be misplaced: it plans on the terrain looked up this much further along. Zeros with
+    /// the stock controller and on flat terrain.
+    #[getter]
+    fn ground_shift<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let s = self.data.ground_shift();
+        to_numpy(py, vec![s.x, s.y], None, &[2])
+    }
+
     /// True if the last tick's gait waited for a leg searching for the ground.
     #[getter]
     fn waiting(&self) -> bool {

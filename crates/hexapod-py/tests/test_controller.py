@@ -155,6 +155,9 @@ def test_the_closed_loop_lowers_a_leg_that_finds_no_ground(robot: hexapod.Robot)
     assert waited > 0 and counts["steps"] >= 2 and counts["not_found"] >= 1
     assert stock.touchdown_counts == dict.fromkeys(counts, 0)
     assert stock.time == closed.time
+    # Flat believed terrain: nothing to learn a misplacement from.
+    assert closed.ground_shift.shape == (2,)
+    assert np.array_equal(closed.ground_shift, np.zeros(2))
 
 
 @pytest.mark.parametrize(

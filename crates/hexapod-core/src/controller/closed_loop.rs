@@ -11,7 +11,7 @@ use crate::model::HexapodModel;
 use crate::platform::Feedback;
 use crate::terrain::Terrain;
 use crate::touchdown::{Evidence, FootContact, Hypotheses, TouchdownConfig, correspondence};
-use nalgebra::{Isometry3, Point3, Vector3, Vector6};
+use nalgebra::{Isometry3, Matrix2, Point3, Vector2, Vector3, Vector6};
 
 /// X_b = [x, y, z, rot_x, rot_y, rot_z] of a body pose T_gb (m, rad), with
 /// R = Rz(rot_z)·Ry(rot_y)·Rx(rot_x) as in (8).
@@ -274,6 +274,15 @@ fn stance_sag(model: &HexapodModel, data: &ControllerData, feedback: &Feedback) 
     (n > 0.0).then(|| sum / n)
 }
 
+/// The world endpoints of the legs in stance (the gait's stance set): where the closed loop
+/// put the feet that carry the body (m).
+fn stance_feet(data: &ControllerData) -> impl Iterator<Item = Point3<f64>> + '_ {
+    LegId::ALL
+        .into_iter()
+        .filter(|&leg| !data.gait.leg(leg).is_swing())
+        .map(|leg| data.chain.foot_world(leg))
+}
+
 /// The height offset of the ground under the stance feet from the believed terrain (m): the
 /// median over the stance legs of (foot z − h(foot x, foot y)), world frame. With the stock
 /// controller the stance feet stand where planned and it is 0; the closed loop puts them
@@ -286,12 +295,9 @@ pub(super) fn sensed_ground_offset<T: Terrain + ?Sized>(
 ) -> Option<f64> {
     let mut offsets = [0.0; 6];
     let mut n = 0;
-    for leg in LegId::ALL {
-        if !data.gait.leg(leg).is_swing() {
-            let p = data.chain.foot_world(leg);
-            offsets[n] = p.z - terrain.height(p.x, p.y);
-            n += 1;
-        }
+    for p in stance_feet(data) {
+        offsets[n] = p.z - terrain.height(p.x, p.y);
+        n += 1;
     }
     let v = &mut offsets[..n];
     v.sort_unstable_by(f64::total_cmp);
@@ -300,6 +306,49 @@ pub(super) fn sensed_ground_offset<T: Terrain + ?Sized>(
         _ if n % 2 == 1 => Some(v[n / 2]),
         _ => Some(0.5 * (v[n / 2 - 1] + v[n / 2])),
     }
+}
+
+/// Prior weight of [`ground_shift_step`]'s normal equations (dimensionless, as a sum of
+/// squared slopes): a shift is only learnt from feet on slopes of a few degrees or more
+/// (three feet on a 10° ramp weigh 0.09).
+const SHIFT_PRIOR: f64 = 0.02;
+
+/// Residual scale of [`ground_shift_step`]'s Cauchy weights (m): a foot 10 mm off the
+/// believed ground counts half, one 30 mm off (on an unmodelled block) a tenth.
+const SHIFT_RESIDUAL_SCALE: f64 = 0.01;
+
+/// One Gauss-Newton step (m, world x, y) for the horizontal misplacement of the believed
+/// terrain (`data.ground_shift`): terrain-aided odometry from the feet. A drifting
+/// odometry (the paper's "desync between expected and actual motion", §IV) or a
+/// misplaced map puts the believed terrain's features (a ramp's start) elsewhere than the
+/// feet find them; the height offset alone cannot express that, and the feet then meet
+/// ground that is off by a different amount under each of them, which tilts the body.
+///
+/// Residuals r_i = z_i − h(p_i + shift) − ground_offset over the stance feet, Jacobian the
+/// terrain gradient g_i there; the step solves (Σ w_i g_i g_iᵀ + SHIFT_PRIOR·I) δ =
+/// Σ w_i g_i r_i with Cauchy weights w_i = 1 / (1 + (r_i / SHIFT_RESIDUAL_SCALE)²). On
+/// flat ground (g = 0) the step is zero; on a uniform slope a shift and a height offset are
+/// the same thing and the median offset takes it; where the slope changes under the feet
+/// (a ramp's interface) the shift is observable. `None` with no stance leg.
+pub(super) fn ground_shift_step<T: Terrain + ?Sized>(
+    data: &ControllerData,
+    terrain: &T,
+) -> Option<Vector2<f64>> {
+    let s = data.ground_shift;
+    let mut a = Matrix2::identity() * SHIFT_PRIOR;
+    let mut b = Vector2::zeros();
+    let mut n = 0;
+    for p in stance_feet(data) {
+        let (h, g) = terrain.height_gradient(p.x + s.x, p.y + s.y);
+        let r = p.z - h - data.ground_offset;
+        let u = r / SHIFT_RESIDUAL_SCALE;
+        let w = 1.0 / (1.0 + u * u);
+        a += g * g.transpose() * w;
+        b += g * (r * w);
+        n += 1;
+    }
+    // A is symmetric positive definite (the prior), so the inverse exists.
+    (n > 0).then(|| a.try_inverse().map_or_else(Vector2::zeros, |inv| inv * b))
 }
 
 /// The measured angles of `leg` (rad).

@@ -7,8 +7,9 @@ use crate::kinematics::IkError;
 use crate::leg::{JointAngles, LegId, PerLeg};
 use crate::locomotion::Locomotion;
 use crate::platform::JointTargets;
+use crate::terrain::{Displaced, Terrain};
 use crate::touchdown::{LegTouchdown, TouchdownCounts};
-use nalgebra::Vector6;
+use nalgebra::{Vector2, Vector6};
 
 /// Everything that changes from tick to tick (the *Data* of the Model/Data split). Built by
 /// [`super::Controller::init`].
@@ -36,6 +37,8 @@ pub struct ControllerData {
     pub(super) waiting: bool,
     /// The sensed ground height offset the closed loop plans with (m).
     pub(super) ground_offset: f64,
+    /// The sensed horizontal misplacement of the believed terrain (m).
+    pub(super) ground_shift: Vector2<f64>,
 }
 
 impl ControllerData {
@@ -134,6 +137,24 @@ impl ControllerData {
     /// it, and swing touchdowns are planned on it. Always 0 with the stock controller.
     pub fn ground_offset(&self) -> f64 {
         self.ground_offset
+    }
+
+    /// How far (m, world x, y) the closed loop has sensed the believed terrain to be
+    /// misplaced: it plans on the terrain looked up this much further along (terrain-aided
+    /// odometry, learnt where the terrain slopes; see `hexapod_core::touchdown`, step 6).
+    /// Always zero with the stock controller and on flat terrain.
+    pub fn ground_shift(&self) -> Vector2<f64> {
+        self.ground_shift
+    }
+
+    /// The ground the closed loop plans on: `terrain` displaced by [`Self::ground_shift`]
+    /// and raised by [`Self::ground_offset`] (`terrain` itself for the stock controller).
+    pub fn believed_ground<'a, T: Terrain + ?Sized>(&self, terrain: &'a T) -> Displaced<'a, T> {
+        Displaced {
+            terrain,
+            dz: self.ground_offset,
+            shift: self.ground_shift,
+        }
     }
 
     /// The joint targets of the last tick.

@@ -25,7 +25,7 @@ use crate::leg::LegId;
 use crate::locomotion::{ChainInput, Locomotion, gait_increment};
 use crate::model::HexapodModel;
 use crate::platform::{Feedback, JointTargets};
-use crate::terrain::{Raised, Terrain};
+use crate::terrain::{Displaced, Terrain};
 use crate::touchdown::{TouchdownConfig, TouchdownConfigError};
 use nalgebra::Isometry3;
 
@@ -167,6 +167,7 @@ impl Controller {
             counts: Default::default(),
             waiting: false,
             ground_offset: 0.0,
+            ground_shift: nalgebra::Vector2::zeros(),
             time: 0.0,
             command: CommandState {
                 lift_height: command.lift_height,
@@ -219,27 +220,39 @@ impl Controller {
         let ip = closed_loop::estimate(model, data, input.feedback, dt);
         data.waiting = match &self.config.touchdown {
             Some(config) => {
-                let believed = Raised {
-                    terrain: input.terrain,
-                    dz: data.ground_offset,
-                };
+                let believed = data.believed_ground(input.terrain);
                 closed_loop::sense(config, model, &believed, data, input.feedback, &ip, dt)
             }
             None => false,
         };
-        if self.config.touchdown.is_some()
-            && let Some(target) = closed_loop::sensed_ground_offset(data, input.terrain)
-        {
-            // Follow the sensed ground at the body's speed limit: the body keeps SP_z above
-            // the ground the feet stand on, and swings plan their touchdowns on it.
-            let step = self.config.limits.max_body_speed * dt;
-            data.ground_offset += (target - data.ground_offset).clamp(-step, step);
+        if self.config.touchdown.is_some() {
+            // Follow the sensed ground at the body's speed limit, first where it is (the
+            // believed terrain's misplacement), then how high: the body keeps SP_z above the
+            // ground the feet stand on, and swings plan their touchdowns on it.
+            let max = self.config.limits.max_body_speed * dt;
+            if let Some(step) = closed_loop::ground_shift_step(data, input.terrain) {
+                let norm = step.norm();
+                data.ground_shift += if norm > max {
+                    step * (max / norm)
+                } else {
+                    step
+                };
+            }
+            let shifted = Displaced {
+                terrain: input.terrain,
+                dz: 0.0,
+                shift: data.ground_shift,
+            };
+            if let Some(target) = closed_loop::sensed_ground_offset(data, &shifted) {
+                data.ground_offset += (target - data.ground_offset).clamp(-max, max);
+            }
         }
-        let q_ter = Isometry3::translation(0.0, 0.0, data.ground_offset) * input.q_ter;
-        let terrain = Raised {
-            terrain: input.terrain,
-            dz: data.ground_offset,
-        };
+        let terrain = data.believed_ground(input.terrain);
+        // Q_ter comes from the terrain fit on the believed terrain; the body is raised by
+        // how much higher the sensed ground is under it.
+        let b = data.chain.t_gb().translation.vector;
+        let dz = terrain.height(b.x, b.y) - input.terrain.height(b.x, b.y);
+        let q_ter = Isometry3::translation(0.0, 0.0, dz) * input.q_ter;
         // While a leg searches for the ground below its planned touchdown, the gait and the
         // body wait (Algorithm 1: legs "reach ground and stop right on before moving to the
         // push phase").

@@ -21,6 +21,7 @@
 
 #[cfg(feature = "alloc")]
 mod boxes;
+mod displaced;
 mod error;
 mod flat;
 #[cfg(feature = "alloc")]
@@ -29,13 +30,13 @@ mod grid;
 mod heightmap_file;
 #[cfg(feature = "alloc")]
 mod model;
-mod raised;
 mod ramp;
 mod sine;
 mod steps;
 
 #[cfg(feature = "alloc")]
 pub use boxes::{Block, Boxes};
+pub use displaced::Displaced;
 pub use error::TerrainError;
 pub use flat::Flat;
 #[cfg(feature = "alloc")]
@@ -51,7 +52,6 @@ pub use model::{
     TerrainDesc,
     desc::{FlatDesc, TerrainDescError},
 };
-pub use raised::Raised;
 pub use ramp::Ramp;
 pub use sine::Sine;
 pub use steps::Steps;
