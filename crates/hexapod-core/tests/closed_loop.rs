@@ -381,10 +381,6 @@ fn a_misplaced_ramp_is_found_where_the_feet_meet_it() {
         LegId::RF,
         -1.0,
     );
-    let shift = run.data.ground_shift();
-    // Measured: −53 mm.
-    assert!((shift.x + 0.05).abs() < 0.01, "shift {shift:?}");
-    assert!(shift.y.abs() < 1e-9, "shift {shift:?}");
     let ground = run.data.believed_ground(&believed);
     for leg in LegId::ALL {
         if let LegPhase::Stance = run.data.leg_phase(leg) {
@@ -396,6 +392,19 @@ fn a_misplaced_ramp_is_found_where_the_feet_meet_it() {
             );
         }
     }
+    // The start line is where the feet found it: across the walk's width the believed
+    // ground rises from 30 mm before the real start line to 40 mm past it as the real one
+    // does (7.1 mm; believing the map, 12.3 mm). A spurious yaw would tilt that line.
+    // Measured: rise errors 0.4-1.1 mm, yaw 0.020 rad.
+    let rise = |t: &dyn Terrain, y: f64| t.height(start + 0.04, y) - t.height(start - 0.03, y);
+    for y in [-0.1, 0.0, 0.1] {
+        let error = rise(&ground, y) - rise(&truth, y);
+        assert!(error.abs() < 2e-3, "at y = {y}: rise off by {error}");
+        let map = rise(&believed, y) - rise(&truth, y);
+        assert!(map > 5e-3, "the map itself is off by {map}");
+    }
+    let yaw = run.data.ground_yaw();
+    assert!(yaw.abs() < 0.03, "yaw {yaw}");
     // The stock controller learns nothing.
     let stock = walk_believing(
         None,
@@ -405,4 +414,5 @@ fn a_misplaced_ramp_is_found_where_the_feet_meet_it() {
         -1.0,
     );
     assert_eq!(stock.data.ground_shift(), nalgebra::Vector2::zeros());
+    assert_eq!(stock.data.ground_yaw(), 0.0);
 }

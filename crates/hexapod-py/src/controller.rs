@@ -365,12 +365,19 @@ impl Controller {
     }
 
     /// How far (m, world x, y; shape (2,)) the closed loop has sensed the believed terrain to
-    /// be misplaced: it plans on the terrain looked up this much further along. Zeros with
-    /// the stock controller and on flat terrain.
+    /// be misplaced, with `ground_yaw`: it plans on the terrain looked up at
+    /// R(ground_yaw) p + ground_shift. Zeros with the stock controller and on flat terrain.
     #[getter]
     fn ground_shift<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let s = self.data.ground_shift();
         to_numpy(py, vec![s.x, s.y], None, &[2])
+    }
+
+    /// The rotation (rad, about world z through the origin) of the believed terrain's
+    /// sensed misplacement; see `ground_shift`. 0 with the stock controller.
+    #[getter]
+    fn ground_yaw(&self) -> f64 {
+        self.data.ground_yaw()
     }
 
     /// True if the last tick's gait waited for a leg searching for the ground.

@@ -158,6 +158,7 @@ def test_the_closed_loop_lowers_a_leg_that_finds_no_ground(robot: hexapod.Robot)
     # Flat believed terrain: nothing to learn a misplacement from.
     assert closed.ground_shift.shape == (2,)
     assert np.array_equal(closed.ground_shift, np.zeros(2))
+    assert closed.ground_yaw == 0.0
 
 
 @pytest.mark.parametrize(

@@ -11,7 +11,7 @@ use crate::model::HexapodModel;
 use crate::platform::Feedback;
 use crate::terrain::Terrain;
 use crate::touchdown::{Evidence, FootContact, Hypotheses, TouchdownConfig, correspondence};
-use nalgebra::{Isometry3, Matrix2, Point3, Vector2, Vector3, Vector6};
+use nalgebra::{Isometry3, Matrix2, Matrix3, Point3, Vector2, Vector3, Vector6};
 
 /// X_b = [x, y, z, rot_x, rot_y, rot_z] of a body pose T_gb (m, rad), with
 /// R = Rz(rot_z)·Ry(rot_y)·Rx(rot_x) as in (8).
@@ -308,47 +308,80 @@ pub(super) fn sensed_ground_offset<T: Terrain + ?Sized>(
     }
 }
 
-/// Prior weight of [`ground_shift_step`]'s normal equations (dimensionless, as a sum of
-/// squared slopes): a shift is only learnt from feet on slopes of a few degrees or more
-/// (three feet on a 10° ramp weigh 0.09).
+/// Prior weight of [`ground_shift_step`]'s normal equations for the shift (dimensionless,
+/// as a sum of squared slopes): a misplacement is only learnt from feet on slopes of a few
+/// degrees or more (three feet on a 10° ramp weigh 0.09). The yaw's prior is this times
+/// the square of [`SHIFT_YAW_LEVER`].
 const SHIFT_PRIOR: f64 = 0.02;
+
+/// Lever (m) that scales the yaw's prior to the shift's: a yaw is weighed like the shift it
+/// makes 0.5 m away, about three times a foot's distance from the stance feet's centroid,
+/// so three feet cannot fit a yaw to their touchdown noise. Measured on the paper's ramp
+/// (10 seeds, max tilt mean / worst): 0.15 m 0.92° / 1.20°, 0.3 m 0.81° / 1.17°,
+/// 0.5 m 0.77° / 1.16°, 1 m 0.83° / 1.35°.
+const SHIFT_YAW_LEVER: f64 = 0.5;
 
 /// Residual scale of [`ground_shift_step`]'s Cauchy weights (m): a foot 10 mm off the
 /// believed ground counts half, one 30 mm off (on an unmodelled block) a tenth.
 const SHIFT_RESIDUAL_SCALE: f64 = 0.01;
 
-/// One Gauss-Newton step (m, world x, y) for the horizontal misplacement of the believed
-/// terrain (`data.ground_shift`): terrain-aided odometry from the feet. A drifting
-/// odometry (the paper's "desync between expected and actual motion", §IV) or a
-/// misplaced map puts the believed terrain's features (a ramp's start) elsewhere than the
-/// feet find them; the height offset alone cannot express that, and the feet then meet
-/// ground that is off by a different amount under each of them, which tilts the body.
+/// One Gauss-Newton step for the planar misplacement of the believed terrain (shift in m,
+/// world x, y, and yaw in rad; the [`crate::terrain::Displaced`] lookup of
+/// `data.believed_ground`): terrain-aided odometry from the feet. A drifting odometry (the
+/// paper's "desync between expected and actual motion", §IV) or a misplaced map puts the
+/// believed terrain's features (a ramp's start line) elsewhere than the feet find them;
+/// the height offset alone cannot express that, and the feet then meet ground that is off
+/// by a different amount under each of them, which tilts the body.
 ///
-/// Residuals r_i = z_i − h(p_i + shift) − ground_offset over the stance feet, Jacobian the
-/// terrain gradient g_i there; the step solves (Σ w_i g_i g_iᵀ + SHIFT_PRIOR·I) δ =
-/// Σ w_i g_i r_i with Cauchy weights w_i = 1 / (1 + (r_i / SHIFT_RESIDUAL_SCALE)²). On
-/// flat ground (g = 0) the step is zero; on a uniform slope a shift and a height offset are
+/// Residuals r_i = z_i − h(q_i) − ground_offset over the stance feet p_i, with
+/// q_i = R(yaw) p_i + shift; Jacobian J_i = [g_i; g_iᵀ R′(yaw)(p_i − c)] with g_i the
+/// terrain gradient at q_i and c the feet's centroid (the yaw is solved about c, where it
+/// is decoupled from the shift). The step solves (Σ w_i J_i J_iᵀ + prior) δ = Σ w_i J_i r_i with Cauchy weights
+/// w_i = 1 / (1 + (r_i / SHIFT_RESIDUAL_SCALE)²), is limited to `max_step` (m) at c and
+/// `max_turn` (rad), and is returned as (Δshift, Δyaw) about the world origin. On flat
+/// ground (g = 0) it is zero; on a uniform slope a shift along it and a height offset are
 /// the same thing and the median offset takes it; where the slope changes under the feet
-/// (a ramp's interface) the shift is observable. `None` with no stance leg.
+/// (a ramp's start line) the shift is observable, and the yaw from feet at different
+/// distances along the slope. `None` with no stance leg.
 pub(super) fn ground_shift_step<T: Terrain + ?Sized>(
     data: &ControllerData,
     terrain: &T,
-) -> Option<Vector2<f64>> {
-    let s = data.ground_shift;
-    let mut a = Matrix2::identity() * SHIFT_PRIOR;
-    let mut b = Vector2::zeros();
-    let mut n = 0;
+    max_step: f64,
+    max_turn: f64,
+) -> Option<(Vector2<f64>, f64)> {
+    let lookup = data.believed_ground(terrain);
+    let (sn, cs) = math::sin_cos(data.ground_yaw);
+    let r_prime = Matrix2::new(-sn, -cs, cs, -sn);
+    let (mut c, mut n) = (Vector2::zeros(), 0.0);
     for p in stance_feet(data) {
-        let (h, g) = terrain.height_gradient(p.x + s.x, p.y + s.y);
+        c += p.xy().coords;
+        n += 1.0;
+    }
+    if n == 0.0 {
+        return None;
+    }
+    c /= n;
+    let lever2 = SHIFT_YAW_LEVER * SHIFT_YAW_LEVER;
+    let mut a = Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, lever2)) * SHIFT_PRIOR;
+    let mut b = Vector3::zeros();
+    for p in stance_feet(data) {
+        let q = lookup.moved(p.x, p.y);
+        let (h, g) = terrain.height_gradient(q.x, q.y);
         let r = p.z - h - data.ground_offset;
         let u = r / SHIFT_RESIDUAL_SCALE;
         let w = 1.0 / (1.0 + u * u);
-        a += g * g.transpose() * w;
-        b += g * (r * w);
-        n += 1;
+        let j = Vector3::new(g.x, g.y, g.dot(&(r_prime * (p.xy().coords - c))));
+        a += j * j.transpose() * w;
+        b += j * (r * w);
     }
     // A is symmetric positive definite (the prior), so the inverse exists.
-    (n > 0).then(|| a.try_inverse().map_or_else(Vector2::zeros, |inv| inv * b))
+    let d = a.try_inverse().map_or_else(Vector3::zeros, |inv| inv * b);
+    let mut at_c = Vector2::new(d.x, d.y);
+    if at_c.norm() > max_step {
+        at_c *= max_step / at_c.norm();
+    }
+    let turn = d.z.clamp(-max_turn, max_turn);
+    Some((at_c - r_prime * c * turn, turn))
 }
 
 /// The measured angles of `leg` (rad).

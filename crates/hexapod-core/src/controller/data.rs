@@ -37,8 +37,9 @@ pub struct ControllerData {
     pub(super) waiting: bool,
     /// The sensed ground height offset the closed loop plans with (m).
     pub(super) ground_offset: f64,
-    /// The sensed horizontal misplacement of the believed terrain (m).
+    /// The sensed planar misplacement of the believed terrain: shift (m) and yaw (rad).
     pub(super) ground_shift: Vector2<f64>,
+    pub(super) ground_yaw: f64,
 }
 
 impl ControllerData {
@@ -140,20 +141,29 @@ impl ControllerData {
     }
 
     /// How far (m, world x, y) the closed loop has sensed the believed terrain to be
-    /// misplaced: it plans on the terrain looked up this much further along (terrain-aided
-    /// odometry, learnt where the terrain slopes; see `hexapod_core::touchdown`, step 6).
-    /// Always zero with the stock controller and on flat terrain.
+    /// misplaced, with [`Self::ground_yaw`]: it plans on the terrain looked up at
+    /// R(ground_yaw) p + ground_shift (terrain-aided odometry, learnt where the terrain
+    /// slopes; see `hexapod_core::touchdown`, step 6). Always zero with the stock controller
+    /// and on flat terrain.
     pub fn ground_shift(&self) -> Vector2<f64> {
         self.ground_shift
     }
 
-    /// The ground the closed loop plans on: `terrain` displaced by [`Self::ground_shift`]
-    /// and raised by [`Self::ground_offset`] (`terrain` itself for the stock controller).
+    /// The rotation (rad, about world z through the world origin) of the believed terrain's
+    /// misplacement; see [`Self::ground_shift`].
+    pub fn ground_yaw(&self) -> f64 {
+        self.ground_yaw
+    }
+
+    /// The ground the closed loop plans on: `terrain` moved by [`Self::ground_yaw`] and
+    /// [`Self::ground_shift`] and raised by [`Self::ground_offset`] (`terrain` itself for
+    /// the stock controller).
     pub fn believed_ground<'a, T: Terrain + ?Sized>(&self, terrain: &'a T) -> Displaced<'a, T> {
         Displaced {
             terrain,
             dz: self.ground_offset,
             shift: self.ground_shift,
+            yaw: self.ground_yaw,
         }
     }
 

@@ -168,6 +168,7 @@ impl Controller {
             waiting: false,
             ground_offset: 0.0,
             ground_shift: nalgebra::Vector2::zeros(),
+            ground_yaw: 0.0,
             time: 0.0,
             command: CommandState {
                 lift_height: command.lift_height,
@@ -230,18 +231,16 @@ impl Controller {
             // believed terrain's misplacement), then how high: the body keeps SP_z above the
             // ground the feet stand on, and swings plan their touchdowns on it.
             let max = self.config.limits.max_body_speed * dt;
-            if let Some(step) = closed_loop::ground_shift_step(data, input.terrain) {
-                let norm = step.norm();
-                data.ground_shift += if norm > max {
-                    step * (max / norm)
-                } else {
-                    step
-                };
+            let turn = self.config.limits.max_body_rate * dt;
+            if let Some((shift, yaw)) =
+                closed_loop::ground_shift_step(data, input.terrain, max, turn)
+            {
+                data.ground_shift += shift;
+                data.ground_yaw += yaw;
             }
             let shifted = Displaced {
-                terrain: input.terrain,
                 dz: 0.0,
-                shift: data.ground_shift,
+                ..data.believed_ground(input.terrain)
             };
             if let Some(target) = closed_loop::sensed_ground_offset(data, &shifted) {
                 data.ground_offset += (target - data.ground_offset).clamp(-max, max);

@@ -1,38 +1,55 @@
-//! A terrain displaced horizontally and vertically.
+//! A terrain displaced by a planar rigid motion and a height offset.
 
 use super::Terrain;
-use nalgebra::Vector2;
+use nalgebra::{Matrix2, Vector2};
 
-/// `terrain` looked up `shift` further along and raised by `dz` (m, world frame):
-/// h'(x, y) = h(x + shift_x, y + shift_y) + dz, with the gradient of h at the shifted point.
-/// The closed loop plans on the believed terrain corrected by what its feet sensed: the
-/// height offset ([`crate::ControllerData::ground_offset`]) and the horizontal misplacement
-/// ([`crate::ControllerData::ground_shift`]).
+/// `terrain` looked up at a rigidly moved point and raised by `dz` (m, rad; world frame):
+/// h'(p) = h(R(yaw) p + shift) + dz for p = (x, y), with R(yaw) the planar rotation; its
+/// gradient is R(yaw)ᵀ ∇h at the moved point. The closed loop plans on the believed terrain
+/// corrected by what its feet sensed: the height offset
+/// ([`crate::ControllerData::ground_offset`]) and the planar misplacement
+/// ([`crate::ControllerData::ground_shift`], [`crate::ControllerData::ground_yaw`]).
 #[derive(Clone, Copy, Debug)]
 pub struct Displaced<'a, T: Terrain + ?Sized> {
     /// The terrain.
     pub terrain: &'a T,
     /// The vertical shift (m).
     pub dz: f64,
-    /// The horizontal shift (m): the terrain is looked up at (x, y) + shift.
+    /// The horizontal shift (m), applied after the rotation.
     pub shift: Vector2<f64>,
+    /// The rotation about world z (rad), about the world origin.
+    pub yaw: f64,
+}
+
+impl<T: Terrain + ?Sized> Displaced<'_, T> {
+    /// R(yaw).
+    fn rotation(&self) -> Matrix2<f64> {
+        let (s, c) = crate::math::sin_cos(self.yaw);
+        Matrix2::new(c, -s, s, c)
+    }
+
+    /// Where (x, y) is looked up in `terrain` (m).
+    pub fn moved(&self, x: f64, y: f64) -> Vector2<f64> {
+        self.rotation() * Vector2::new(x, y) + self.shift
+    }
 }
 
 impl<T: Terrain + ?Sized> Terrain for Displaced<'_, T> {
     #[inline]
     fn height(&self, x: f64, y: f64) -> f64 {
-        self.terrain.height(x + self.shift.x, y + self.shift.y) + self.dz
+        let q = self.moved(x, y);
+        self.terrain.height(q.x, q.y) + self.dz
     }
     #[inline]
     fn gradient(&self, x: f64, y: f64) -> Vector2<f64> {
-        self.terrain.gradient(x + self.shift.x, y + self.shift.y)
+        let q = self.moved(x, y);
+        self.rotation().transpose() * self.terrain.gradient(q.x, q.y)
     }
     #[inline]
     fn height_gradient(&self, x: f64, y: f64) -> (f64, Vector2<f64>) {
-        let (h, g) = self
-            .terrain
-            .height_gradient(x + self.shift.x, y + self.shift.y);
-        (h + self.dz, g)
+        let q = self.moved(x, y);
+        let (h, g) = self.terrain.height_gradient(q.x, q.y);
+        (h + self.dz, self.rotation().transpose() * g)
     }
 }
 
@@ -42,20 +59,28 @@ mod tests {
     use crate::terrain::Sine;
 
     #[test]
-    fn shifts_the_lookup_and_raises_the_height() {
+    fn moves_the_lookup_and_raises_the_height() {
         let s = Sine::default();
         let d = Displaced {
             terrain: &s,
             dz: -0.012,
             shift: Vector2::new(0.03, -0.02),
+            yaw: 0.3,
         };
+        let (sn, cs) = 0.3f64.sin_cos();
         for (x, y) in [(0.0, 0.0), (0.13, -0.4), (1.0, 2.0)] {
-            let (xs, ys) = (x + 0.03, y - 0.02);
+            let (xs, ys) = (cs * x - sn * y + 0.03, sn * x + cs * y - 0.02);
             assert!((d.height(x, y) - (s.height(xs, ys) - 0.012)).abs() < 1e-15);
-            assert_eq!(d.gradient(x, y), s.gradient(xs, ys));
             let (h, g) = d.height_gradient(x, y);
             assert!((h - d.height(x, y)).abs() < 1e-15);
-            assert_eq!(g, s.gradient(xs, ys));
+            assert_eq!(g, d.gradient(x, y));
+            // The gradient is that of h' itself: central differences.
+            let e = 1e-6;
+            let fd = Vector2::new(
+                (d.height(x + e, y) - d.height(x - e, y)) / (2.0 * e),
+                (d.height(x, y + e) - d.height(x, y - e)) / (2.0 * e),
+            );
+            assert!((g - fd).norm() < 1e-7, "{g:?} vs {fd:?}");
         }
     }
 }

@@ -45,12 +45,13 @@
 //!    a drifting odometry or a misplaced map puts a ramp's start elsewhere than the feet
 //!    find it, so the ground is off by a different amount under each foot, which no height
 //!    offset can express and which tilts the body. A Gauss-Newton step per tick on the
-//!    stance feet's residuals, with a prior and robust weights, learns that horizontal
-//!    misplacement ([`crate::ControllerData::ground_shift`], terrain-aided odometry; zero on
-//!    flat terrain), and everything is planned on the displaced terrain
-//!    ([`crate::terrain::Displaced`], [`crate::ControllerData::believed_ground`]). Measured
-//!    on the paper's ramp (10 seeds, `docs/results.md`): max tilt mean / worst 1.02° / 1.75°
-//!    with it, 1.74° / 2.13° without, 2.01° / 2.50° for stock.
+//!    stance feet's residuals, with a prior and robust weights, learns that planar
+//!    misplacement ([`crate::ControllerData::ground_shift`] and
+//!    [`crate::ControllerData::ground_yaw`], terrain-aided odometry; zero on flat terrain),
+//!    and everything is planned on the moved terrain ([`crate::terrain::Displaced`],
+//!    [`crate::ControllerData::believed_ground`]). Measured on the paper's ramp (10 seeds,
+//!    `docs/results.md`): max tilt mean / worst 0.77° / 1.16° with it, 1.74° / 2.13° without,
+//!    2.01° / 2.50° for stock.
 //!
 //! A leg whose feedback is invalid in a tick (lost servo) is not tested: it swings and lands
 //! open loop, as the stock controller does.
