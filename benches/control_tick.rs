@@ -1,13 +1,13 @@
-//! One full kinematic control tick: command limiting, gait engine, transform chain (8)-(18)
-//! and 18-joint IK (2)-(7), walking steadily (tripod, 0.05 m/s forward while turning) at
+//! One full control tick: command limiting, gait engine, terrain fit Q_ter (19)-(34),
+//! transform chain (8)-(18) and 18-joint IK (2)-(7), walking steadily (tripod, 0.05 m/s forward while turning) at
 //! 100 Hz on flat ground and on a sinusoid; and the same with the closed loop of Algorithm 1.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use hexapod::core::terrain::{Flat, Terrain};
 use hexapod::core::touchdown::TouchdownConfig;
 use hexapod::core::{
-    Command, Controller, ControllerConfig, Feedback, GaitKind, HexapodModel, Isometry3, TickInput,
-    Twist, Vector2,
+    Command, Controller, ControllerConfig, Feedback, GaitKind, HexapodModel, TickInput, Twist,
+    Vector2,
 };
 use std::hint::black_box;
 
@@ -25,34 +25,26 @@ impl Terrain for Sine {
 
 fn bench_tick<T: Terrain>(c: &mut Criterion, name: &str, terrain: &T) {
     let model = HexapodModel::phantomx();
-    let controller = Controller::new(ControllerConfig::default()).unwrap();
+    let controller = Controller::new(&model, ControllerConfig::default()).unwrap();
     let cmd = Command {
         twist: Twist::new(0.05, 0.0, 0.2),
         gait: GaitKind::Tripod.gait(),
         ..Command::default()
     };
-    let mut data = controller
-        .init(&model, &cmd, &Isometry3::identity(), terrain)
-        .unwrap();
+    let mut data = controller.init(&cmd, terrain).unwrap();
     let feedback = Feedback::default();
-    let q_ter = Isometry3::identity();
     let input = TickInput {
         command: &cmd,
         feedback: &feedback,
-        q_ter: &q_ter,
         terrain,
         dt: 0.01,
     };
     // Past the acceleration ramp, into steady walking.
     for _ in 0..200 {
-        controller.tick(&model, &mut data, &input).unwrap();
+        controller.tick(&mut data, &input).unwrap();
     }
     c.bench_function(name, |b| {
-        b.iter(|| {
-            controller
-                .tick(black_box(&model), &mut data, black_box(&input))
-                .unwrap()
-        })
+        b.iter(|| controller.tick(&mut data, black_box(&input)).unwrap())
     });
 }
 
@@ -61,10 +53,13 @@ fn bench_tick<T: Terrain>(c: &mut Criterion, name: &str, terrain: &T) {
 /// touchdown hypothesis of every lowering leg.
 fn bench_closed_loop(c: &mut Criterion) {
     let model = HexapodModel::phantomx();
-    let controller = Controller::new(ControllerConfig {
-        touchdown: Some(TouchdownConfig::default()),
-        ..ControllerConfig::default()
-    })
+    let controller = Controller::new(
+        &model,
+        ControllerConfig {
+            touchdown: Some(TouchdownConfig::default()),
+            ..ControllerConfig::default()
+        },
+    )
     .unwrap();
     let cmd = Command {
         twist: Twist::new(0.05, 0.0, 0.2),
@@ -72,8 +67,7 @@ fn bench_closed_loop(c: &mut Criterion) {
         ..Command::default()
     };
     let terrain = Flat::default();
-    let q_ter = Isometry3::identity();
-    let mut data = controller.init(&model, &cmd, &q_ter, &terrain).unwrap();
+    let mut data = controller.init(&cmd, &terrain).unwrap();
     let mut feedback = Feedback {
         valid: [true; 18],
         ..Feedback::default()
@@ -86,11 +80,10 @@ fn bench_closed_loop(c: &mut Criterion) {
         let input = TickInput {
             command: &cmd,
             feedback,
-            q_ter: &q_ter,
             terrain: &terrain,
             dt: 0.01,
         };
-        controller.tick(&model, data, black_box(&input)).unwrap();
+        controller.tick(data, black_box(&input)).unwrap();
     };
     for _ in 0..200 {
         tick(&mut data, &mut feedback);

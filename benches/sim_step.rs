@@ -7,9 +7,7 @@
 //! time.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use hexapod::core::terrain_fit::TerrainFit;
 use hexapod::core::{Command, Controller, ControllerData, Platform, TickInput, Twist};
-use hexapod::runtime::q_ter_for;
 use hexapod::scenario::{BuiltScenario, Scenario};
 use hexapod_sim::SimPlatform;
 use std::path::Path;
@@ -22,7 +20,6 @@ struct Walker<'a> {
     platform: SimPlatform,
     controller: Controller,
     data: ControllerData,
-    fit: TerrainFit,
     ticks: u64,
 }
 
@@ -35,25 +32,17 @@ impl<'a> Walker<'a> {
     fn new(built: &'a BuiltScenario) -> Walker<'a> {
         let model = &built.model;
         let controller = built.controller().expect("controller");
-        let mut fit = built.fit.clone();
-        let start = controller.config().start;
-        let h = model.stance().body_height;
-        let frame = hexapod::core::Isometry3::translation(start[0], start[1], h);
-        let (q_ter, _) = q_ter_for(&mut fit, &built.believed, &frame, h);
         let stand = Command {
             twist: Twist::default(),
             ..built.walk
         };
-        let data = controller
-            .init(model, &stand, &q_ter, &built.believed)
-            .expect("init");
+        let data = controller.init(&stand, &built.believed).expect("init");
         let platform = SimPlatform::new(model, &built.sim, &built.scene).expect("sim");
         let mut w = Walker {
             built,
             platform,
             controller,
             data,
-            fit,
             ticks: 0,
         };
         while w.time() < WARM {
@@ -67,7 +56,7 @@ impl<'a> Walker<'a> {
         self.ticks as f64 * CONTROL_DT
     }
 
-    /// The control half of a tick: read, terrain fit, controller, write.
+    /// The control half of a tick: read, controller (with its terrain fit), write.
     fn control(&mut self) {
         let b = self.built;
         let feedback = self.platform.read().expect("read");
@@ -77,17 +66,13 @@ impl<'a> Walker<'a> {
             ..b.walk
         };
         let command = if walking { &b.walk } else { &stand };
-        let h = b.model.stance().body_height;
-        let (q_ter, _) = q_ter_for(&mut self.fit, &b.believed, self.data.locomotion().t_tr(), h);
         let targets = self
             .controller
             .tick(
-                &b.model,
                 &mut self.data,
                 &TickInput {
                     command,
                     feedback: &feedback,
-                    q_ter: &q_ter,
                     terrain: &b.believed,
                     dt: CONTROL_DT,
                 },

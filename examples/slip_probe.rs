@@ -175,19 +175,21 @@ fn main() {
         net_time: 0.0,
         worst_creep: 0.0,
     };
-    let controller = Controller::new(ControllerConfig {
-        start: [built.sim.spawn.x, built.sim.spawn.y],
-        ..ControllerConfig::default()
-    })
+    let controller = Controller::new(
+        &built.model,
+        ControllerConfig {
+            start: [built.sim.spawn.x, built.sim.spawn.y],
+            terrain_fit: built.fit,
+            ..ControllerConfig::default()
+        },
+    )
     .expect("controller");
     let stop = AtomicBool::new(false);
     let start = s.command.start;
     let mut probe = Some(probe);
     // The run loop owns the platform: the gate counts only from 0.5 s after the walk starts.
     let parts = RunParts {
-        model: &built.model,
         controller,
-        fit: built.fit.clone(),
         believed: &built.believed,
         walk: built.walk,
         start,

@@ -31,25 +31,28 @@ fn main() {
         .expect("scenario");
     let platform = SimPlatform::new(&built.model, &built.sim, &built.scene).expect("sim");
     let mut parts = built.run_parts(platform, None).expect("parts");
-    parts.controller = Controller::new(ControllerConfig {
-        touchdown: closed.then(|| {
-            // Tuning overrides: TD_THRESHOLD, TD_LOAD_NOISE, TD_SEARCH_SPEED.
-            let env = |k: &str, d: f64| {
-                std::env::var(k)
-                    .ok()
-                    .and_then(|v| v.parse().ok())
-                    .unwrap_or(d)
-            };
-            let d = TouchdownConfig::default();
-            TouchdownConfig {
-                threshold: env("TD_THRESHOLD", d.threshold),
-                load_noise: env("TD_LOAD_NOISE", d.load_noise),
-                search_speed: env("TD_SEARCH_SPEED", d.search_speed),
-                ..d
-            }
-        }),
-        ..*parts.controller.config()
-    })
+    parts.controller = Controller::new(
+        &built.model,
+        ControllerConfig {
+            touchdown: closed.then(|| {
+                // Tuning overrides: TD_THRESHOLD, TD_LOAD_NOISE, TD_SEARCH_SPEED.
+                let env = |k: &str, d: f64| {
+                    std::env::var(k)
+                        .ok()
+                        .and_then(|v| v.parse().ok())
+                        .unwrap_or(d)
+                };
+                let d = TouchdownConfig::default();
+                TouchdownConfig {
+                    threshold: env("TD_THRESHOLD", d.threshold),
+                    load_noise: env("TD_LOAD_NOISE", d.load_noise),
+                    search_speed: env("TD_SEARCH_SPEED", d.search_speed),
+                    ..d
+                }
+            }),
+            ..*parts.controller.config()
+        },
+    )
     .expect("controller");
     let i = leg.index();
     println!(
@@ -57,7 +60,8 @@ fn main() {
     );
     let out = runtime::run(parts, &AtomicBool::new(false), |v| {
         let Some(t) = v.truth else { return };
-        let td = v.data.touchdown(leg);
+        let closed_loop = v.data.closed_loop().copied().unwrap_or_default();
+        let td = *closed_loop.leg(leg);
         let progress = match v.data.leg_phase(leg) {
             hexapod::core::gait::LegPhase::Swing(s) => s.progress(),
             hexapod::core::gait::LegPhase::Stance => -1.0,
@@ -74,7 +78,7 @@ fn main() {
             let errs: Vec<String> = LegId::ALL
                 .iter()
                 .map(|&l| {
-                    let c = v.data.touchdown(l).contact;
+                    let c = closed_loop.leg(l).contact;
                     if !matches!(c, FootContact::Stance | FootContact::Held) {
                         return "   .  ".to_owned();
                     }
@@ -92,7 +96,7 @@ fn main() {
             let states: Vec<String> = LegId::ALL
                 .iter()
                 .map(|&l| {
-                    let c = contact_tag(v.data.touchdown(l).contact);
+                    let c = contact_tag(closed_loop.leg(l).contact);
                     let f = t.feet[l.index()];
                     format!("{c}{}{:+5.1}", u8::from(t.contact[l.index()]), (f.z - v.data.locomotion().foot_world(l).z) * 1e3)
                 })
@@ -102,7 +106,7 @@ fn main() {
                 v.time,
                 r.to_degrees(),
                 p.to_degrees(),
-                v.data.ground_offset() * 1e3,
+                closed_loop.ground_offset() * 1e3,
                 v.data.locomotion().t_gb().translation.vector.z * 1e3,
                 t.body.translation.vector.z * 1e3,
                 states.join(" ")
@@ -129,7 +133,7 @@ fn main() {
     })
     .expect("run");
     println!("{}", out.metrics.table());
-    println!("{:?}", out.data.touchdown_counts());
+    println!("{:?}", out.data.closed_loop().map(|c| *c.counts()));
     let planned = out.data.locomotion().t_gb().translation.vector;
     let truth = out.platform.world().body_pose().isometry.translation.vector;
     println!("body planned {planned:?}\nbody true    {truth:?}");

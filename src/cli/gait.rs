@@ -10,10 +10,10 @@ use super::{CliError, common};
 use clap::{Args, ValueEnum};
 use hexapod_core::gait::{GaitKind, LegPhase, SwingPart, gait_from_toml_str};
 use hexapod_core::terrain::{Flat, Sine, Terrain};
-use hexapod_core::terrain_fit::{FitMode, Solver, TerrainFit, TrPose};
+use hexapod_core::terrain_fit::{FitConfig, FitMode};
 use hexapod_core::{
-    Command, Controller, ControllerConfig, ControllerData, Feedback, Gait, HexapodModel, Isometry3,
-    LegId, TickInput, Twist,
+    Command, Controller, ControllerConfig, ControllerData, Feedback, Gait, HexapodModel, LegId,
+    TickInput, Twist,
 };
 use serde_json::{Value, json};
 use std::io::Write;
@@ -269,19 +269,17 @@ pub fn run(args: GaitArgs) -> Result<(), CliError> {
         FitArg::Full => FitMode::Full,
         FitArg::HeightOnly => FitMode::HeightOnly,
     };
-    let mut fit = TerrainFit::for_model(&model, mode, Solver::default())
-        .map_err(|e| CliError::new("terrain_fit", e.to_string()))?;
-    let mut solve = |t_tr: &Isometry3<f64>| -> Isometry3<f64> {
-        let tr = TrPose {
-            x: t_tr.translation.x,
-            y: t_tr.translation.y,
-            yaw: t_tr.rotation.euler_angles().2,
-            height: t_tr.translation.z,
-        };
-        fit.solve(terrain.as_ref(), &tr).pose.q_ter()
-    };
-    let controller = Controller::new(ControllerConfig::default())
-        .map_err(|e| CliError::new("controller", e.to_string()))?;
+    let controller = Controller::new(
+        &model,
+        ControllerConfig {
+            terrain_fit: FitConfig {
+                mode,
+                ..FitConfig::default()
+            },
+            ..ControllerConfig::default()
+        },
+    )
+    .map_err(|e| CliError::new("controller", e.to_string()))?;
     let walk = Command {
         twist: Twist::new(args.vx, args.vy, args.yaw_rate),
         gait,
@@ -296,11 +294,8 @@ pub fn run(args: GaitArgs) -> Result<(), CliError> {
             "--stop-at {stop} must be a finite time (s)"
         )));
     }
-    let [x0, y0] = controller.config().start;
-    let start = Isometry3::translation(x0, y0, model.stance().body_height);
-    let q_ter0 = solve(&start);
     let mut data = controller
-        .init(&model, &walk, &q_ter0, terrain.as_ref())
+        .init(&walk, terrain.as_ref())
         .map_err(|e| CliError::new("controller", e.to_string()))?;
     let mut out: Box<dyn Write> = match &args.out {
         Some(path) => Box::new(std::io::BufWriter::new(
@@ -339,16 +334,14 @@ pub fn run(args: GaitArgs) -> Result<(), CliError> {
             Some(stop) if t >= stop => &stopped,
             _ => &walk,
         };
-        let q_ter = solve(data.locomotion().t_tr());
         let input = TickInput {
             command: cmd,
             feedback: &feedback,
-            q_ter: &q_ter,
             terrain: terrain.as_ref(),
             dt,
         };
         controller
-            .tick(&model, &mut data, &input)
+            .tick(&mut data, &input)
             .map_err(|e| CliError::new("controller", e.to_string()))?;
         emit(out.as_mut(), &data).map_err(werr)?;
     }

@@ -32,7 +32,7 @@ use crate::runtime::{self, Observe, RunParts, TickView, Truth};
 use clap::Args;
 use hexapod_core::gait::GaitKind;
 use hexapod_core::terrain::{Flat, TerrainDesc, TerrainModel};
-use hexapod_core::terrain_fit::{FitMode, Solver, TerrainFit};
+use hexapod_core::terrain_fit::{FitConfig, FitMode};
 use hexapod_core::{
     Command, Controller, ControllerConfig, Feedback, HexapodModel, JointTargets, Platform, Stance,
     Twist,
@@ -412,10 +412,17 @@ pub fn run_hardware(
     let model = HexapodModel::phantomx();
     let standing = model.neutral_joints().to_array();
     let sit = sitting_pose(&model, run.sit_height)?;
-    let controller = Controller::new(ControllerConfig::default())
-        .map_err(|e| CliError::new("controller", e.to_string()))?;
-    let fit = TerrainFit::for_model(&model, run.fit, Solver::default())
-        .map_err(|e| CliError::new("terrain_fit", e.to_string()))?;
+    let controller = Controller::new(
+        &model,
+        ControllerConfig {
+            terrain_fit: FitConfig {
+                mode: run.fit,
+                ..FitConfig::default()
+            },
+            ..ControllerConfig::default()
+        },
+    )
+    .map_err(|e| CliError::new("controller", e.to_string()))?;
     // The port is checked (opened, every servo pinged) before anything is created or moves.
     let mut dxl = DxlPlatform::open(run.config.clone()).map_err(|e| platform_error(&e))?;
     dxl.check_servos()
@@ -449,9 +456,7 @@ pub fn run_hardware(
     let mut first_step = None;
     let outcome = runtime::run(
         RunParts {
-            model: &model,
             controller,
-            fit,
             believed: &run.terrain,
             walk,
             start: STAND_TICKS / run.control_rate,

@@ -225,7 +225,12 @@ fn run_one(
         }
     })
     .map_err(|e| e.to_string())?;
-    let tally = TouchdownTally::from(out.data.touchdown_counts());
+    let counts = out
+        .data
+        .closed_loop()
+        .map(|c| *c.counts())
+        .unwrap_or_default();
+    let tally = TouchdownTally::from(&counts);
     Ok((built.conditions, out.metrics, tally, rec.finish(), reached))
 }
 

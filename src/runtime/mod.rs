@@ -1,9 +1,9 @@
 //! The run loop: one loop that joins a controller, a platform and a recorder, for every
 //! platform (the simulator, the emulated Dynamixel bus, a real robot).
 //!
-//! Each control tick: [`Platform::read`](hexapod_core::Platform::read) → terrain fit Q_ter
-//! (19)-(34) → [`Controller::tick`](hexapod_core::Controller::tick) → `write` → `advance`
-//! → metrics and log. The control rate is the loop's; the simulator integrates its physics
+//! Each control tick: [`Platform::read`](hexapod_core::Platform::read) →
+//! [`Controller::tick`](hexapod_core::Controller::tick) (which runs the terrain fit and
+//! Algorithm 1 itself) → `write` → `advance` → metrics and log. The control rate is the loop's; the simulator integrates its physics
 //! at its own rate inside `advance`.
 
 mod drift;
@@ -13,5 +13,5 @@ mod truth;
 
 pub use drift::{DriftOffset, DriftedTerrain, OdometryDrift};
 pub use metrics::{Metrics, MetricsReport};
-pub use run_loop::{Run, RunError, RunOutcome, RunParts, TickView, q_ter_for, run};
+pub use run_loop::{Run, RunError, RunOutcome, RunParts, TickView, run};
 pub use truth::{Observe, Truth};

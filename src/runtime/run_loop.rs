@@ -3,10 +3,9 @@
 use super::{DriftedTerrain, Metrics, MetricsReport, Observe, OdometryDrift};
 use crate::recorder::{Recorder, RecorderError, Snapshot};
 use hexapod_core::gait::{LegPhase, SwingPart};
-use hexapod_core::terrain_fit::{FitReport, TerrainFit, TrPose};
 use hexapod_core::{
-    Command, Controller, ControllerData, ControllerError, Feedback, HexapodModel, Isometry3, LegId,
-    Platform, Terrain, TickInput, Twist,
+    Command, Controller, ControllerData, ControllerError, Feedback, LegId, Platform, Terrain,
+    TickInput, Twist,
 };
 use std::fmt::Display;
 use std::path::PathBuf;
@@ -40,12 +39,8 @@ pub enum RunError {
 
 /// Everything a run joins.
 pub struct RunParts<'a, P> {
-    /// The robot.
-    pub model: &'a HexapodModel,
-    /// The controller.
+    /// The controller (with its robot model and terrain fit).
     pub controller: Controller,
-    /// The terrain fit providing Q_ter each tick (mode `off` gives the identity).
-    pub fit: TerrainFit,
     /// What the controller believes the terrain is.
     pub believed: &'a dyn Terrain,
     /// The walking command.
@@ -84,26 +79,6 @@ pub struct RunOutcome<P> {
     pub ticks: u64,
 }
 
-/// Q_ter for the gait frame `t_tr` (world, at height SP_z over the world datum as eq (1) has
-/// it): the fit of (19)-(34) with SP_z = `body_height`.
-pub fn q_ter_for(
-    fit: &mut TerrainFit,
-    terrain: &dyn Terrain,
-    t_tr: &Isometry3<f64>,
-    body_height: f64,
-) -> (Isometry3<f64>, FitReport) {
-    let (_, _, yaw) = t_tr.rotation.euler_angles();
-    let p = t_tr.translation.vector;
-    let tr = TrPose {
-        x: p.x,
-        y: p.y,
-        yaw,
-        height: body_height,
-    };
-    let report = fit.solve(terrain, &tr);
-    (report.pose.q_ter(), report)
-}
-
 fn leg_telemetry(data: &ControllerData) -> ([f64; 6], [bool; 6], [bool; 6]) {
     let mut phase = [0.0; 6];
     let mut swing = [false; 6];
@@ -138,9 +113,7 @@ pub struct TickView<'a> {
 /// (scripting, Python bindings). [`Run::finish`] ends it and finishes the log; dropping an
 /// unfinished run finishes the log too (the recorder's `Drop`).
 pub struct Run<'a, P> {
-    model: &'a HexapodModel,
     controller: Controller,
-    fit: TerrainFit,
     believed: &'a dyn Terrain,
     drift: OdometryDrift,
     walk: Command,
@@ -176,9 +149,7 @@ where
     /// recorder's `Drop`).
     pub fn new(parts: RunParts<'a, P>) -> Result<Self, RunError> {
         let RunParts {
-            model,
             controller,
-            mut fit,
             believed,
             walk,
             start,
@@ -194,17 +165,12 @@ where
             twist: Twist::default(),
             ..walk
         };
-        let [x0, y0] = controller.config().start;
-        let start_frame = Isometry3::translation(x0, y0, model.stance().body_height);
         let now = &DriftedTerrain::at(believed, &drift, 0.0);
-        let (q_ter0, _) = q_ter_for(&mut fit, now, &start_frame, model.stance().body_height);
         let data = controller
-            .init(model, &stand, &q_ter0, now)
+            .init(&stand, now)
             .map_err(|source| RunError::Controller { time: 0.0, source })?;
         Ok(Run {
-            model,
             controller,
-            fit,
             believed,
             drift,
             walk,
@@ -288,9 +254,7 @@ where
     /// One tick: `Ok(false)` if the platform asked to stop instead.
     fn tick(&mut self) -> Result<bool, RunError> {
         let Run {
-            model,
             controller,
-            fit,
             believed,
             drift,
             walk,
@@ -307,7 +271,7 @@ where
             done,
             ..
         } = self;
-        let (model, believed, dt, k) = (*model, *believed, *dt, *done);
+        let (believed, dt, k) = (*believed, *dt, *done);
         let platform_err = |time: f64, e: P::Error| RunError::Platform {
             time,
             message: e.to_string(),
@@ -326,28 +290,20 @@ where
         }
         let walking = time >= *start && stop_time.is_none_or(|s| time < s);
         let command = if walking { &*walk } else { &*stand };
-        let (q_ter, report) = q_ter_for(
-            fit,
-            believed,
-            data.locomotion().t_tr(),
-            model.stance().body_height,
-        );
-        if !report.converged() {
-            metrics.fit_failed();
-        }
         let targets = controller
             .tick(
-                model,
                 data,
                 &TickInput {
                     command,
                     feedback: &feedback,
-                    q_ter: &q_ter,
                     terrain: believed,
                     dt,
                 },
             )
             .map_err(|source| RunError::Controller { time, source })?;
+        if !data.fit_report().converged() {
+            metrics.fit_failed();
+        }
         platform
             .write(&targets)
             .map_err(|e| platform_err(time, e))?;

@@ -6,7 +6,7 @@ use super::{FitSolverSpec, Scenario, ScenarioError};
 use crate::recorder::Recorder;
 use crate::runtime::{OdometryDrift, RunParts};
 use hexapod_core::terrain::{TerrainDesc, TerrainModel};
-use hexapod_core::terrain_fit::{FitMode, PaperParams, Solver, TerrainFit};
+use hexapod_core::terrain_fit::{FitConfig, PaperParams, Solver, TerrainFit};
 use hexapod_core::{
     BodyPose, Command, Controller, ControllerConfig, ControllerError, HexapodModel, Terrain, Twist,
     Vector2,
@@ -80,8 +80,8 @@ pub struct BuiltScenario {
     pub sim: SimConfig,
     /// The controller's terrain belief.
     pub believed: ControllerTerrain,
-    /// The terrain fit (Q_ter), mode and solver as configured.
-    pub fit: TerrainFit,
+    /// The controller's terrain fit (Q_ter), mode and solver as configured.
+    pub fit: FitConfig,
     /// The walking command (active between `command.start` and `command.stop`).
     pub walk: Command,
     /// The adverse conditions of this run (the scenario's seed drawn).
@@ -181,14 +181,18 @@ impl Scenario {
             FitSolverSpec::Fast => Solver::default(),
             FitSolverSpec::Paper => Solver::Paper(PaperParams::default()),
         };
-        let mode: FitMode = self.controller.terrain_fit;
-        let fit =
-            TerrainFit::for_model(&model, mode, solver).map_err(|e| ScenarioError::Invalid {
+        let fit = FitConfig {
+            mode: self.controller.terrain_fit,
+            solver,
+        };
+        TerrainFit::for_model(&model, fit.mode, fit.solver).map_err(|e| {
+            ScenarioError::Invalid {
                 path: self.source.clone(),
                 field: "controller.solver".to_owned(),
                 value: format!("{:?}", self.controller.solver),
                 reason: e.to_string(),
-            })?;
+            }
+        })?;
         let mut sim = self.sim;
         sim.seed = self.seed;
         let c = &self.command;
@@ -256,11 +260,15 @@ impl BuiltScenario {
     /// # Errors
     /// [`ControllerError`] for an invalid start or limits.
     pub fn controller(&self) -> Result<Controller, ControllerError> {
-        Controller::new(ControllerConfig {
-            start: [self.sim.spawn.x, self.sim.spawn.y],
-            touchdown: self.scenario.controller.touchdown_config(),
-            ..ControllerConfig::default()
-        })
+        Controller::new(
+            &self.model,
+            ControllerConfig {
+                start: [self.sim.spawn.x, self.sim.spawn.y],
+                terrain_fit: self.fit,
+                touchdown: self.scenario.controller.touchdown_config(),
+                ..ControllerConfig::default()
+            },
+        )
     }
 
     /// Everything the run loop needs to run this scenario on `platform`, logging to
@@ -275,9 +283,7 @@ impl BuiltScenario {
     ) -> Result<RunParts<'_, P>, ControllerError> {
         let s = &self.scenario;
         Ok(RunParts {
-            model: &self.model,
             controller: self.controller()?,
-            fit: self.fit.clone(),
             believed: &self.believed,
             walk: self.walk,
             start: s.command.start,

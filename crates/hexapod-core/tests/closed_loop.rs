@@ -8,10 +8,10 @@
 use hexapod_core::dynamics::{DynamicsData, DynamicsModel, State};
 use hexapod_core::gait::LegPhase;
 use hexapod_core::terrain::{Block, Boxes, Flat, Ramp};
-use hexapod_core::touchdown::{FootContact, TouchdownConfig};
+use hexapod_core::touchdown::{ClosedLoopData, FootContact, TouchdownConfig, TouchdownCounts};
 use hexapod_core::{
     Command, Controller, ControllerConfig, ControllerData, Feedback, GaitKind, HexapodModel,
-    Isometry3, JointAngles, LegId, PerLeg, Point3, Terrain, TickInput, Twist,
+    JointAngles, LegId, PerLeg, Point3, Terrain, TickInput, Twist,
 };
 use nalgebra::Vector6;
 
@@ -102,18 +102,20 @@ fn walk_believing(
 ) -> Run {
     let seconds = 3.0;
     let model = HexapodModel::phantomx();
-    let controller = Controller::new(ControllerConfig {
-        touchdown,
-        ..ControllerConfig::default()
-    })
+    let controller = Controller::new(
+        &model,
+        ControllerConfig {
+            touchdown,
+            ..ControllerConfig::default()
+        },
+    )
     .unwrap();
-    let q_ter = Isometry3::identity();
     let cmd = Command {
         twist: Twist::new(0.04, 0.0, 0.0),
         gait: GaitKind::Tripod.gait(),
         ..Command::default()
     };
-    let mut data = controller.init(&model, &cmd, &q_ter, believed).unwrap();
+    let mut data = controller.init(&cmd, believed).unwrap();
     let mut lowest_goal = f64::INFINITY;
     let mut waiting = 0;
     let mut held = [f64::INFINITY, f64::NEG_INFINITY];
@@ -121,12 +123,10 @@ fn walk_believing(
         let feedback = sense(&model, &data);
         controller
             .tick(
-                &model,
                 &mut data,
                 &TickInput {
                     command: &cmd,
                     feedback: &feedback,
-                    q_ter: &q_ter,
                     terrain: believed,
                     dt: DT,
                 },
@@ -134,7 +134,7 @@ fn walk_believing(
             .unwrap();
         waiting += u32::from(data.waiting());
         let p = data.locomotion().foot_world(watch);
-        if data.touchdown(watch).contact == FootContact::Held && p.x > from + 0.015 {
+        if contact(&data, watch) == FootContact::Held && p.x > from + 0.015 {
             held = [held[0].min(p.z), held[1].max(p.z)];
         }
         let goal = data.locomotion().foot_world(watch);
@@ -173,6 +173,25 @@ fn strip_under_rf(top: f64, behind: f64) -> (Boxes, f64) {
     (strip, from)
 }
 
+/// The closed loop's state of `leg` (stance for the stock controller).
+fn contact(data: &ControllerData, leg: LegId) -> FootContact {
+    data.closed_loop()
+        .map_or(FootContact::Stance, |c| c.leg(leg).contact)
+}
+
+/// The closed loop's counts (all zero for the stock controller).
+fn counts_of(run: &Run) -> TouchdownCounts {
+    run.data
+        .closed_loop()
+        .map(|c| *c.counts())
+        .unwrap_or_default()
+}
+
+/// The closed loop's data (panics for the stock controller).
+fn closed(run: &Run) -> &ClosedLoopData {
+    run.data.closed_loop().expect("the closed loop runs")
+}
+
 fn body_height(run: &Run) -> f64 {
     run.data.locomotion().t_gb().translation.vector.z
 }
@@ -183,7 +202,7 @@ fn a_foot_stops_on_ground_higher_than_believed() {
     let (slab, from) = strip_under_rf(0.02, -0.01);
     let closed = walk(Some(TouchdownConfig::default()), &slab, LegId::RF, from);
     let stock = walk(None, &slab, LegId::RF, from);
-    let counts = closed.data.touchdown_counts();
+    let counts = counts_of(&closed);
     assert!(counts.early >= 1, "{counts:?}");
     // Stopped on the slab: once contact was sensed the goal was the FK-measured contact point
     // (this plant tracks exactly: no compliance sag), not the deeper planned touchdown.
@@ -192,7 +211,7 @@ fn a_foot_stops_on_ground_higher_than_believed() {
         (lo - 0.02).abs() < 1e-6 && (hi - 0.02).abs() < 1e-6,
         "held at {lo}..{hi}"
     );
-    let contact = closed.data.touchdown(LegId::RF).contact_point;
+    let contact = self::closed(&closed).leg(LegId::RF).contact_point;
     assert!(
         contact.is_none_or(|p| (p.z - 0.02).abs() < 1e-6),
         "{contact:?}"
@@ -203,7 +222,7 @@ fn a_foot_stops_on_ground_higher_than_believed() {
         "stock lowest goal {}",
         stock.lowest_goal
     );
-    assert_eq!(stock.data.touchdown_counts().early, 0);
+    assert_eq!(counts_of(&stock).early, 0);
 }
 
 #[test]
@@ -225,7 +244,7 @@ fn a_lagging_foot_sensed_after_its_planned_touchdown_is_held_where_it_touched() 
         plant_at(m, d, &slab, q)
     };
     let run = walk_with(Some(TouchdownConfig::default()), &sense, LegId::RF, from);
-    let counts = run.data.touchdown_counts();
+    let counts = counts_of(&run);
     assert!(counts.on_time + counts.late >= 1, "{counts:?}");
     let [lo, hi] = run.held;
     assert!(
@@ -241,7 +260,7 @@ fn a_foot_is_lowered_to_ground_lower_than_believed() {
     let (pit, from) = strip_under_rf(-0.025, 0.02);
     let config = TouchdownConfig::default();
     let closed = walk(Some(config), &pit, LegId::RF, from);
-    let counts = closed.data.touchdown_counts();
+    let counts = counts_of(&closed);
     // Three 10 mm steps reach the pit floor; the gait waited meanwhile.
     assert!(counts.late >= 1 && counts.steps >= 3, "{counts:?}");
     assert!(closed.waiting > 0);
@@ -257,7 +276,7 @@ fn a_foot_is_lowered_to_ground_lower_than_believed() {
         stock.lowest_goal > -1e-9,
         "stock never lowers below the believed ground"
     );
-    assert_eq!(*stock.data.touchdown_counts(), Default::default());
+    assert_eq!(counts_of(&stock), Default::default());
     // The body stays where planned in both.
     assert!((body_height(&closed) - body_height(&stock)).abs() < 1e-9);
 }
@@ -270,7 +289,7 @@ fn ground_out_of_reach_ends_the_search_at_the_depth_limit() {
         ..TouchdownConfig::default()
     };
     let run = walk(Some(config), &cliff, LegId::RF, from);
-    let counts = run.data.touchdown_counts();
+    let counts = counts_of(&run);
     assert!(counts.not_found >= 1, "{counts:?}");
     assert!(run.lowest_goal > -0.03 - 1e-9 && run.lowest_goal < -0.03 + 1e-3);
     // The gait went on: the leg swung again after giving up.
@@ -285,14 +304,14 @@ fn on_flat_ground_every_touchdown_is_sensed_where_planned() {
         LegId::RF,
         3.0,
     );
-    let counts = run.data.touchdown_counts();
+    let counts = counts_of(&run);
     assert_eq!(counts.early, 0, "{counts:?}");
     assert_eq!(counts.late, 0, "{counts:?}");
     assert!(counts.on_time >= 12, "{counts:?}");
     assert!(run.lowest_goal > -1e-9);
     for leg in LegId::ALL {
         if let LegPhase::Stance = run.data.leg_phase(leg) {
-            assert_eq!(run.data.touchdown(leg).contact, FootContact::Stance);
+            assert_eq!(contact(&run.data, leg), FootContact::Stance);
         }
     }
     assert!(run.data.model_torques().is_some());
@@ -310,7 +329,7 @@ fn invalid_feedback_lands_open_loop() {
     );
     assert_eq!(run.waiting, 0);
     assert!(run.data.model_torques().is_none());
-    assert_eq!(*run.data.touchdown_counts(), Default::default());
+    assert_eq!(counts_of(&run), Default::default());
     assert!(run.lowest_goal > -1e-9);
 }
 
@@ -330,14 +349,14 @@ fn ground_lower_everywhere_is_followed_by_the_body() {
     )
     .unwrap();
     let early = walk(Some(TouchdownConfig::default()), &ground, LegId::RF, -1.0);
-    let offset = early.data.ground_offset();
+    let offset = closed(&early).ground_offset();
     assert!((offset + 0.02).abs() < 2e-3, "ground offset {offset}");
     let stock = walk(None, &ground, LegId::RF, -1.0);
-    assert_eq!(stock.data.ground_offset(), 0.0);
+    assert!(stock.data.closed_loop().is_none());
     // The planned body came down with the ground.
     let drop = body_height(&stock) - body_height(&early);
     assert!((drop - 0.02).abs() < 2e-3, "body lowered by {drop}");
-    let counts = early.data.touchdown_counts();
+    let counts = counts_of(&early);
     assert!(counts.late >= 1 && counts.on_time >= 6, "{counts:?}");
 }
 
@@ -350,14 +369,14 @@ fn a_held_foot_whose_support_gives_way_is_released_and_lowered() {
     let flat = Flat::default();
     let held_ticks = std::cell::Cell::new(0u32);
     let sense = |m: &HexapodModel, d: &ControllerData| {
-        if d.touchdown(LegId::RF).contact == FootContact::Held {
+        if contact(d, LegId::RF) == FootContact::Held {
             held_ticks.set(held_ticks.get() + 1);
         }
         let ground: &dyn Terrain = if held_ticks.get() > 0 { &flat } else { &slab };
         plant(m, d, ground)
     };
     let run = walk_with(Some(TouchdownConfig::default()), &sense, LegId::RF, from);
-    let counts = run.data.touchdown_counts();
+    let counts = counts_of(&run);
     assert!(counts.released >= 1, "{counts:?}");
     // Lowered to the flat ground after the release.
     assert!(run.lowest_goal < 0.002, "lowest goal {}", run.lowest_goal);
@@ -403,7 +422,7 @@ fn a_misplaced_ramp_is_found_where_the_feet_meet_it() {
         let map = rise(&believed, y) - rise(&truth, y);
         assert!(map > 5e-3, "the map itself is off by {map}");
     }
-    let yaw = run.data.ground_yaw();
+    let yaw = closed(&run).ground_yaw();
     assert!(yaw.abs() < 0.03, "yaw {yaw}");
     // The stock controller learns nothing.
     let stock = walk_believing(
@@ -413,6 +432,10 @@ fn a_misplaced_ramp_is_found_where_the_feet_meet_it() {
         LegId::RF,
         -1.0,
     );
-    assert_eq!(stock.data.ground_shift(), nalgebra::Vector2::zeros());
-    assert_eq!(stock.data.ground_yaw(), 0.0);
+    assert!(stock.data.closed_loop().is_none());
+    let plain = stock.data.believed_ground(&believed);
+    assert_eq!(
+        (plain.dz, plain.shift, plain.yaw),
+        (0.0, nalgebra::Vector2::zeros(), 0.0)
+    );
 }

@@ -6,6 +6,7 @@ use hexapod_core::command::CommandLimits;
 use hexapod_core::gait::{GaitMode, LegPhase};
 use hexapod_core::locomotion::gait_increment;
 use hexapod_core::terrain::{Flat, Terrain};
+use hexapod_core::terrain_fit::{FitConfig, FitMode, TerrainPose};
 use hexapod_core::{
     Command, Controller, ControllerConfig, ControllerData, ControllerError, Feedback, GaitKind,
     HexapodModel, Isometry3, LegId, Point3, Twist, UnitQuaternion, Vector2, Vector3,
@@ -44,31 +45,34 @@ struct Sample {
     phases: [LegPhase; 6],
     mode: GaitMode,
     ik_failed: bool,
+    /// The tick's terrain fit (Q_ter).
+    q_ter: TerrainPose,
 }
 
 struct Run {
-    model: HexapodModel,
     controller: Controller,
     data: ControllerData,
 }
 
 impl Run {
-    fn new<T: Terrain>(terrain: &T, limits: CommandLimits) -> Run {
+    /// A stock controller on `terrain` with the terrain fit `fit` (`Off`: Q_ter = I).
+    fn new<T: Terrain>(terrain: &T, limits: CommandLimits, fit: FitMode) -> Run {
         let model = HexapodModel::phantomx();
-        let controller = Controller::new(ControllerConfig {
-            limits,
-            start: [0.03, -0.02],
-            touchdown: None,
-        })
+        let controller = Controller::new(
+            &model,
+            ControllerConfig {
+                limits,
+                start: [0.03, -0.02],
+                terrain_fit: FitConfig {
+                    mode: fit,
+                    ..FitConfig::default()
+                },
+                touchdown: None,
+            },
+        )
         .unwrap();
-        let data = controller
-            .init(&model, &Command::default(), &Isometry3::identity(), terrain)
-            .unwrap();
-        Run {
-            model,
-            controller,
-            data,
-        }
+        let data = controller.init(&Command::default(), terrain).unwrap();
+        Run { controller, data }
     }
 
     fn sample(&self) -> Sample {
@@ -80,34 +84,31 @@ impl Run {
             phases: LegId::ALL.map(|l| self.data.leg_phase(l)),
             mode: self.data.gait_mode(),
             ik_failed: self.data.any_ik_error(),
+            q_ter: self.data.fit_report().pose,
         }
     }
 
-    /// Runs `ticks` ticks of `dt`; `command(t)` and `q_ter(t)` give the inputs at the time t
-    /// reached by the tick.
+    /// Runs `ticks` ticks of `dt`; `command(t)` gives the command at the time t reached by
+    /// the tick.
     fn run<T: Terrain>(
         &mut self,
         terrain: &T,
         ticks: usize,
         dt: f64,
         command: impl Fn(f64) -> Command,
-        q_ter: impl Fn(f64) -> Isometry3<f64>,
     ) -> Vec<Sample> {
         let mut out = vec![self.sample()];
         let feedback = Feedback::default();
         for _ in 0..ticks {
             let t = self.data.time() + dt;
-            let (cmd, q) = (command(t), q_ter(t));
+            let cmd = command(t);
             let input = hexapod_core::TickInput {
                 command: &cmd,
                 feedback: &feedback,
-                q_ter: &q,
                 terrain,
                 dt,
             };
-            self.controller
-                .tick(&self.model, &mut self.data, &input)
-                .unwrap();
+            self.controller.tick(&mut self.data, &input).unwrap();
             out.push(self.sample());
         }
         out
@@ -120,18 +121,6 @@ fn walk(twist: Twist, gait: GaitKind) -> impl Fn(f64) -> Command {
         gait: gait.gait(),
         ..Command::default()
     }
-}
-
-fn identity(_: f64) -> Isometry3<f64> {
-    Isometry3::identity()
-}
-
-/// A terrain transform Q_ter = D_ter · RotY · RotX (eq 19) that keeps changing.
-fn wobbling(t: f64) -> Isometry3<f64> {
-    Isometry3::from_parts(
-        Vector3::new(0.0, 0.0, 0.006 * (1.3 * t).sin()).into(),
-        UnitQuaternion::from_euler_angles(0.04 * (0.9 * t).cos(), 0.05 * (1.7 * t).sin(), 0.0),
-    )
 }
 
 /// The largest movement of a stance foot in the world over its whole stance (m).
@@ -158,14 +147,14 @@ const COMMANDS: [(&str, Twist); 3] = [
     ("combined", Twist::new(0.04, -0.03, 0.3)),
 ];
 
-fn assert_stance_fixed<T: Terrain>(terrain: &T, name: &str, q_ter: fn(f64) -> Isometry3<f64>) {
+fn assert_stance_fixed<T: Terrain>(terrain: &T, name: &str, fit: FitMode) {
     for gait in [GaitKind::Tripod, GaitKind::Ripple, GaitKind::Amble] {
         for (what, twist) in COMMANDS {
-            let mut run = Run::new(terrain, CommandLimits::default());
+            let mut run = Run::new(terrain, CommandLimits::default(), fit);
             let cycles = 4.0;
             let dt = 0.01;
             let ticks = (cycles * gait.gait().cycle_time() / dt).ceil() as usize;
-            let s = run.run(terrain, ticks, dt, walk(twist, gait), q_ter);
+            let s = run.run(terrain, ticks, dt, walk(twist, gait));
             let drift = stance_drift(&s);
             assert!(
                 drift < 1e-9,
@@ -187,18 +176,20 @@ fn assert_stance_fixed<T: Terrain>(terrain: &T, name: &str, q_ter: fn(f64) -> Is
 
 #[test]
 fn eq15_stance_feet_stay_fixed_in_the_world_on_flat_ground() {
-    assert_stance_fixed(&Flat::default(), "flat", identity);
+    assert_stance_fixed(&Flat::default(), "flat", FitMode::Off);
 }
 
 #[test]
 fn eq15_stance_feet_stay_fixed_in_the_world_on_the_sinusoid() {
-    assert_stance_fixed(&GENTLE, "sine", identity);
+    assert_stance_fixed(&GENTLE, "sine", FitMode::Off);
+    assert_stance_fixed(&GENTLE, "sine, fitted", FitMode::Full);
 }
 
 #[test]
 fn eq14_15_stance_feet_stay_fixed_while_q_ter_and_the_body_pose_change() {
+    // The terrain fit changes Q_ter at every tick as the body walks over the sinusoid.
     let terrain = GENTLE;
-    let mut run = Run::new(&terrain, CommandLimits::default());
+    let mut run = Run::new(&terrain, CommandLimits::default(), FitMode::Full);
     let cmd = |t: f64| {
         let mut c = walk(Twist::new(0.03, 0.01, 0.2), GaitKind::Tripod)(t);
         c.pose.position = Vector3::new(0.01 * t.sin(), -0.01, 0.005 * (2.0 * t).cos());
@@ -207,9 +198,18 @@ fn eq14_15_stance_feet_stay_fixed_while_q_ter_and_the_body_pose_change() {
         c.pose.yaw = 0.06 * (0.5 * t).sin();
         c
     };
-    let s = run.run(&terrain, 400, 0.01, cmd, wobbling);
+    let s = run.run(&terrain, 400, 0.01, cmd);
     let drift = stance_drift(&s);
     assert!(drift < 1e-9, "stance drift {drift:e} m");
+    let spread = |f: fn(&TerrainPose) -> f64| {
+        let v = s.iter().map(|x| f(&x.q_ter));
+        v.clone().fold(f64::NEG_INFINITY, f64::max) - v.fold(f64::INFINITY, f64::min)
+    };
+    let (dz, alpha, beta) = (spread(|p| p.dz), spread(|p| p.alpha), spread(|p| p.beta));
+    assert!(
+        dz > 1e-3 && alpha > 0.01 && beta > 0.01,
+        "Q_ter varied by δz {dz}, α {alpha}, β {beta}"
+    );
 }
 
 #[test]
@@ -217,9 +217,9 @@ fn eq17_swing_feet_touch_down_on_the_terrain() {
     let terrain = GENTLE;
     for gait in [GaitKind::Tripod, GaitKind::RippleSmooth] {
         for (what, twist) in COMMANDS {
-            for q_ter in [identity as fn(f64) -> Isometry3<f64>, wobbling] {
-                let mut run = Run::new(&terrain, CommandLimits::default());
-                let s = run.run(&terrain, 500, 0.01, walk(twist, gait), q_ter);
+            for fit in [FitMode::Off, FitMode::Full] {
+                let mut run = Run::new(&terrain, CommandLimits::default(), fit);
+                let s = run.run(&terrain, 500, 0.01, walk(twist, gait));
                 let mut touchdowns = 0;
                 for w in s.windows(2) {
                     for leg in 0..6 {
@@ -250,9 +250,9 @@ fn eq17_swing_feet_touch_down_on_the_terrain() {
 fn the_body_follows_the_commanded_twist_over_many_cycles() {
     let terrain = Flat::default();
     for (what, twist) in COMMANDS {
-        let mut run = Run::new(&terrain, CommandLimits::default());
+        let mut run = Run::new(&terrain, CommandLimits::default(), FitMode::Off);
         let dt = 0.01;
-        let s = run.run(&terrain, 2000, dt, walk(twist, GaitKind::Tripod), identity);
+        let s = run.run(&terrain, 2000, dt, walk(twist, GaitKind::Tripod));
         // After the acceleration ramp (< 1 s) the twist is executed exactly: the gait frame
         // moves by the exponential of the twist.
         let (a, b) = (&s[100], &s[2000]);
@@ -312,7 +312,7 @@ fn stopping_puts_every_foot_down_re_centred_within_one_extra_cycle() {
     let terrain = Flat::default();
     let model = HexapodModel::phantomx();
     for gait in [GaitKind::Tripod, GaitKind::Ripple, GaitKind::AmbleSmooth] {
-        let mut run = Run::new(&terrain, CommandLimits::default());
+        let mut run = Run::new(&terrain, CommandLimits::default(), FitMode::Off);
         let stop = 3.0;
         let cmd = move |t: f64| {
             let v = if t < stop { 0.06 } else { 0.0 };
@@ -325,7 +325,6 @@ fn stopping_puts_every_foot_down_re_centred_within_one_extra_cycle() {
             ((stop + 2.0 * cycle + 1.0) / dt) as usize,
             dt,
             cmd,
-            identity,
         );
         // The twist ramps down at the acceleration limit (0.3 rad/s at 3 rad/s²: 0.1 s), then
         // one extra cycle, then standing.
@@ -347,13 +346,7 @@ fn stopping_puts_every_foot_down_re_centred_within_one_extra_cycle() {
         }
         assert!(stance_drift(&s) < 1e-9);
         // Starting again works from the standing state.
-        let s2 = run.run(
-            &terrain,
-            100,
-            dt,
-            walk(Twist::new(0.05, 0.0, 0.0), gait),
-            identity,
-        );
+        let s2 = run.run(&terrain, 100, dt, walk(Twist::new(0.05, 0.0, 0.0), gait));
         assert!(s2.iter().any(|x| x.phases.iter().any(LegPhase::is_swing)));
         assert!(stance_drift(&s2) < 1e-9);
     }
@@ -369,7 +362,7 @@ fn max_foot_speed(s: &[Sample]) -> f64 {
 #[test]
 fn feet_move_without_jumps_through_start_stop_and_gait_switches() {
     let terrain = GENTLE;
-    let mut run = Run::new(&terrain, CommandLimits::default());
+    let mut run = Run::new(&terrain, CommandLimits::default(), FitMode::Off);
     let cmd = |t: f64| {
         let (gait, v) = match t {
             t if t < 2.0 => (GaitKind::Tripod, 0.06),
@@ -380,7 +373,7 @@ fn feet_move_without_jumps_through_start_stop_and_gait_switches() {
         };
         walk(Twist::new(v, 0.2 * v, 2.0 * v), gait)(t)
     };
-    let s = run.run(&terrain, 1800, 0.005, cmd, identity);
+    let s = run.run(&terrain, 1800, 0.005, cmd);
     assert!(stance_drift(&s) < 1e-9);
     // Peak swing speeds reach ~0.7 m/s horizontally (a long ripple push after a switch
     // from tripod) and ~0.45 m/s vertically at 30 mm lift; a jump of 1 cm in one 5 ms tick
@@ -417,13 +410,12 @@ fn the_trajectory_does_not_depend_on_the_control_rate() {
     let runs: Vec<Vec<Sample>> = [0.01f64, 0.004, 0.0125]
         .into_iter()
         .map(|dt| {
-            let mut r = Run::new(&terrain, limits);
+            let mut r = Run::new(&terrain, limits, FitMode::Off);
             r.run(
                 &terrain,
                 (2.0 / dt).round() as usize,
                 dt,
                 walk(twist, GaitKind::Ripple),
-                identity,
             )
         })
         .collect();
@@ -449,14 +441,13 @@ fn ik_failures_keep_the_last_valid_targets_and_are_reported() {
         max_body_offset: Vector3::new(0.03, 0.03, 0.3),
         ..CommandLimits::default()
     };
-    let mut run = Run::new(&terrain, limits);
+    let mut run = Run::new(&terrain, limits, FitMode::Off);
     let raise = |t: f64| {
         let mut c = Command::default();
         c.pose.position.z = if t < 2.5 { 0.25 } else { 0.0 };
         c
     };
     let feedback = Feedback::default();
-    let q = Isometry3::identity();
     let mut failed_at = None;
     for i in 0..500 {
         let t = run.data.time() + 0.01;
@@ -465,13 +456,12 @@ fn ik_failures_keep_the_last_valid_targets_and_are_reported() {
         let input = hexapod_core::TickInput {
             command: &cmd,
             feedback: &feedback,
-            q_ter: &q,
             terrain: &terrain,
             dt: 0.01,
         };
         let targets = run
             .controller
-            .tick(&run.model, &mut run.data, &input)
+            .tick(&mut run.data, &input)
             .expect("IK failures are not tick errors");
         for leg in LegId::ALL {
             if run.data.ik_error(leg).is_some() {
@@ -491,56 +481,58 @@ fn ik_failures_keep_the_last_valid_targets_and_are_reported() {
 }
 
 #[test]
-fn bad_time_steps_and_terrain_transforms_are_refused_without_changing_state() {
+fn bad_time_steps_commands_and_foreign_data_are_refused_without_changing_state() {
     let terrain = Flat::default();
-    let mut run = Run::new(&terrain, CommandLimits::default());
+    let mut run = Run::new(&terrain, CommandLimits::default(), FitMode::Off);
     let cmd = walk(Twist::new(0.05, 0.0, 0.0), GaitKind::Tripod)(0.0);
     let feedback = Feedback::default();
     let max = GaitKind::Tripod.gait().max_time_step();
-    for (dt, q) in [
-        (0.0, Isometry3::identity()),
-        (-0.01, Isometry3::identity()),
-        (f64::NAN, Isometry3::identity()),
-        (max * 1.01, Isometry3::identity()),
-        (0.01, Isometry3::translation(0.0, f64::NAN, 0.0)),
-    ] {
+    for dt in [0.0, -0.01, f64::NAN, max * 1.01] {
         let before = run.data;
         let input = hexapod_core::TickInput {
             command: &cmd,
             feedback: &feedback,
-            q_ter: &q,
             terrain: &terrain,
             dt,
         };
-        let e = run
-            .controller
-            .tick(&run.model, &mut run.data, &input)
-            .unwrap_err();
-        if dt == 0.01 {
-            assert_eq!(e, ControllerError::TerrainTransform);
-        } else {
-            assert!(
-                matches!(e, ControllerError::TimeStep { max: m, .. } if m == max),
-                "{e}"
-            );
-        }
+        let e = run.controller.tick(&mut run.data, &input).unwrap_err();
+        assert!(
+            matches!(e, ControllerError::TimeStep { max: m, .. } if m == max),
+            "{e}"
+        );
         assert!(before == run.data, "state changed on a refused tick");
     }
     let mut nan = cmd;
     nan.twist.vy = f64::INFINITY;
-    let q = Isometry3::identity();
     let input = hexapod_core::TickInput {
         command: &nan,
         feedback: &feedback,
-        q_ter: &q,
         terrain: &terrain,
         dt: 0.01,
     };
-    let e = run
-        .controller
-        .tick(&run.model, &mut run.data, &input)
-        .unwrap_err();
+    let before = run.data;
+    let e = run.controller.tick(&mut run.data, &input).unwrap_err();
     assert_eq!(e.to_string(), "command twist.vy = inf is not finite");
+    assert!(before == run.data, "state changed on a refused command");
+    // Data made by another controller (here: another terrain fit) is refused, as
+    // Pinocchio's model.check(data) would; the same settings give the same fingerprint.
+    let other = Run::new(&terrain, CommandLimits::default(), FitMode::Full);
+    let twin = Run::new(&terrain, CommandLimits::default(), FitMode::Off);
+    let mut foreign = other.data;
+    let input = hexapod_core::TickInput {
+        command: &cmd,
+        feedback: &feedback,
+        terrain: &terrain,
+        dt: 0.01,
+    };
+    let e = run.controller.tick(&mut foreign, &input).unwrap_err();
+    assert!(matches!(e, ControllerError::DataMismatch { .. }), "{e}");
+    assert!(e.to_string().contains("made for another controller"), "{e}");
+    assert!(foreign == other.data, "foreign data changed");
+    let mut own = twin.data;
+    run.controller
+        .tick(&mut own, &input)
+        .expect("equal settings, equal fingerprint");
 }
 
 #[test]
@@ -553,9 +545,9 @@ fn limits_keep_every_gait_reachable() {
             let a = f64::from(k) * core::f64::consts::FRAC_PI_4;
             for yaw_rate in [-3.0, 0.0, 3.0] {
                 let twist = Twist::new(0.5 * a.cos(), 0.5 * a.sin(), yaw_rate);
-                let mut run = Run::new(&terrain, CommandLimits::default());
+                let mut run = Run::new(&terrain, CommandLimits::default(), FitMode::Off);
                 let ticks = ((2.0 * gait.gait().cycle_time() + 0.5) / 0.02) as usize;
-                let s = run.run(&terrain, ticks, 0.02, walk(twist, gait), identity);
+                let s = run.run(&terrain, ticks, 0.02, walk(twist, gait));
                 assert!(run.data.saturation().any());
                 assert!(
                     s.iter().all(|x| !x.ik_failed),
@@ -565,13 +557,12 @@ fn limits_keep_every_gait_reachable() {
         }
     }
     // Pure yaw at the limit.
-    let mut run = Run::new(&terrain, CommandLimits::default());
+    let mut run = Run::new(&terrain, CommandLimits::default(), FitMode::Off);
     let s = run.run(
         &terrain,
         300,
         0.01,
         walk(Twist::new(0.0, 0.0, 9.0), GaitKind::Tripod),
-        identity,
     );
     assert!(s.iter().all(|x| !x.ik_failed));
     assert!((run.data.twist().yaw_rate - 0.8).abs() < 1e-12);
@@ -580,13 +571,12 @@ fn limits_keep_every_gait_reachable() {
 #[test]
 fn joint_speed_targets_reach_the_new_angles_in_one_tick() {
     let terrain = Flat::default();
-    let mut run = Run::new(&terrain, CommandLimits::default());
+    let mut run = Run::new(&terrain, CommandLimits::default(), FitMode::Off);
     run.run(
         &terrain,
         50,
         0.01,
         walk(Twist::new(0.05, 0.0, 0.1), GaitKind::Tripod),
-        identity,
     );
     let before = *run.data.targets();
     run.run(
@@ -594,7 +584,6 @@ fn joint_speed_targets_reach_the_new_angles_in_one_tick() {
         1,
         0.01,
         walk(Twist::new(0.05, 0.0, 0.1), GaitKind::Tripod),
-        identity,
     );
     let after = run.data.targets();
     for k in 0..18 {

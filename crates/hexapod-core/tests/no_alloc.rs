@@ -3,11 +3,10 @@
 #![allow(unsafe_code)] // the counting allocator below; test-only
 
 use hexapod_core::command::CommandLimits;
-use hexapod_core::terrain::Flat;
+use hexapod_core::terrain::Sine;
 use hexapod_core::touchdown::TouchdownConfig;
 use hexapod_core::{
-    Command, Controller, ControllerConfig, Feedback, GaitKind, HexapodModel, Isometry3, TickInput,
-    Twist,
+    Command, Controller, ControllerConfig, Feedback, GaitKind, HexapodModel, TickInput, Twist,
 };
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -55,32 +54,29 @@ fn the_control_tick_does_not_allocate() {
 
 fn run_without_allocating(limits: CommandLimits, touchdown: Option<TouchdownConfig>) {
     let model = HexapodModel::phantomx();
-    let controller = Controller::new(ControllerConfig {
-        limits,
-        touchdown,
-        ..ControllerConfig::default()
-    })
+    let controller = Controller::new(
+        &model,
+        ControllerConfig {
+            limits,
+            touchdown,
+            ..ControllerConfig::default()
+        },
+    )
     .unwrap();
-    let terrain = Flat::default();
-    let mut data = controller
-        .init(
-            &model,
-            &Command::default(),
-            &Isometry3::identity(),
-            &terrain,
-        )
-        .unwrap();
+    // Uneven ground: the terrain fit iterates every tick.
+    let terrain = Sine::default();
+    let mut data = controller.init(&Command::default(), &terrain).unwrap();
     let mut feedback = Feedback {
         valid: [true; 18],
         ..Feedback::default()
     };
-    let q_ter = Isometry3::identity();
     let commands = [
         (GaitKind::Tripod, Twist::new(0.05, 0.01, 0.2), 0.0),
         (GaitKind::Ripple, Twist::new(0.03, 0.0, -0.3), 0.02),
         (GaitKind::Wave, Twist::new(0.0, 0.0, 0.0), 0.25), // out of reach: IK failures
     ];
     let mut ik_failures = 0;
+    let mut fit_iterations = 0;
     let before = ALLOCATIONS.load(Ordering::SeqCst);
     COUNTING.with(|c| c.set(true));
     for (gait, twist, z) in commands {
@@ -94,11 +90,11 @@ fn run_without_allocating(limits: CommandLimits, touchdown: Option<TouchdownConf
             let input = TickInput {
                 command: &cmd,
                 feedback: &feedback,
-                q_ter: &q_ter,
                 terrain: &terrain,
                 dt: 0.005,
             };
-            let ticked = controller.tick(&model, &mut data, &input);
+            let ticked = controller.tick(&mut data, &input);
+            fit_iterations += u64::from(data.fit_report().iterations);
             feedback.position = data.targets().position;
             ik_failures += usize::from(data.any_ik_error());
             if ticked.is_err() {
@@ -111,8 +107,12 @@ fn run_without_allocating(limits: CommandLimits, touchdown: Option<TouchdownConf
     let after = ALLOCATIONS.load(Ordering::SeqCst);
     assert_eq!(after - before, 0, "allocations during 3000 ticks");
     assert!(ik_failures > 0, "the IK failure path was exercised");
-    if touchdown.is_some() {
-        let counts = data.touchdown_counts();
+    assert!(
+        fit_iterations > 3000,
+        "the terrain fit iterated: {fit_iterations}"
+    );
+    if let Some(closed_loop) = data.closed_loop() {
+        let counts = closed_loop.counts();
         assert!(counts.steps > 0 && counts.not_found > 0, "{counts:?}");
     }
 }

@@ -1,23 +1,22 @@
-//! `hexapod.Controller`: the kinematic controller of the paper's §II (command → gait →
-//! transform chain (8)-(18) → 18 joint targets), one `tick` per control period, on a
-//! terrain (flat by default), with Q_ter (eq (8); the identity by default, or a
-//! `TerrainFit` report or 4×4 transform per tick) and the platform feedback of each tick, as
-//! the Rust `TickInput` has them.
+//! `hexapod.Controller`: the controller of the paper (command → gait → terrain fit Q_ter
+//! (19)-(34) → transform chain (8)-(18) → 18 joint targets, with Algorithm 1 if asked),
+//! one `tick` per control period, on a terrain (flat by default), with the platform feedback
+//! of each tick, as the Rust `TickInput` has them.
 
 use crate::convert::{read_array, to_numpy};
 use crate::errors::{controller_error, guard, value_error};
 use crate::robot::Robot;
 use crate::terrain::Terrain;
-use crate::terrain_fit::FitReport;
+use crate::terrain_fit::{FitReport, TerrainFit, parse_mode};
 use hexapod_core::gait::{GaitKind, LegPhase};
 use hexapod_core::platform::Feedback;
 use hexapod_core::terrain::TerrainModel;
+use hexapod_core::terrain_fit::FitConfig;
 use hexapod_core::touchdown::{FootContact, TouchdownConfig};
 use hexapod_core::{
-    Command, Controller as CoreController, ControllerConfig, ControllerData, HexapodModel,
-    Isometry3, LegId, Matrix3, Rotation3, TickInput, UnitQuaternion, Vector3,
+    Command, Controller as CoreController, ControllerConfig, ControllerData, HexapodModel, LegId,
+    TickInput, Vector2, Vector3,
 };
-use nalgebra::Translation3;
 use numpy::PyArrayDyn;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
@@ -70,47 +69,25 @@ fn command(dict: &Bound<'_, PyDict>) -> PyResult<Command> {
     Ok(c)
 }
 
-/// How far from a rotation (orthonormal, det 1) the 3×3 block of a Q_ter matrix may be.
-const ROTATION_TOLERANCE: f64 = 1e-9;
-
-/// Q_ter (eq (8)) from `None` (the identity), a `FitReport` (its `pose`) or a 4×4
-/// homogeneous rigid transform (array-like).
+/// The terrain fit's settings from Python: None (the full fit with the fast solver), a mode
+/// name ("full", "height_only", "off") or a `TerrainFit` (its mode and solver).
 ///
 /// # Errors
-/// `ValueError` for a matrix that is not 4×4, not finite or not a rigid transform.
-fn q_ter(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Isometry3<f64>> {
-    let Some(obj) = obj else {
-        return Ok(Isometry3::identity());
+/// `ValueError` for an unknown mode name or another type.
+fn fit_config(obj: Option<&Bound<'_, PyAny>>) -> PyResult<FitConfig> {
+    let Some(obj) = obj.filter(|o| !o.is_none()) else {
+        return Ok(FitConfig::default());
     };
-    if let Ok(report) = obj.cast::<FitReport>() {
-        return Ok(report.get().report.pose.q_ter());
+    if let Ok(fit) = obj.cast::<TerrainFit>() {
+        return Ok(fit.borrow().config());
     }
-    let m = read_array(obj, "q_ter")?;
-    if m.shape() != [4, 4] {
-        return Err(value_error(format!(
-            "q_ter: expected a FitReport or a (4, 4) matrix, got shape {:?}",
-            m.shape()
-        )));
-    }
-    if m.iter().any(|v| !v.is_finite()) {
-        return Err(value_error("q_ter: the matrix is not finite"));
-    }
-    let r = Matrix3::from_fn(|i, j| m[[i, j]]);
-    let off = (r.transpose() * r - Matrix3::identity()).amax();
-    let bottom = [m[[3, 0]], m[[3, 1]], m[[3, 2]], m[[3, 3]] - 1.0];
-    if off > ROTATION_TOLERANCE
-        || r.determinant() < 0.0
-        || bottom.iter().any(|v| v.abs() > ROTATION_TOLERANCE)
-    {
-        return Err(value_error(
-            "q_ter: not a rigid transform (the 3×3 block must be a rotation and the last row \
-             [0, 0, 0, 1])",
-        ));
-    }
-    Ok(Isometry3::from_parts(
-        Translation3::new(m[[0, 3]], m[[1, 3]], m[[2, 3]]),
-        UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(r)),
-    ))
+    let mode: String = obj.extract().map_err(|_| {
+        value_error("terrain_fit must be None, a mode name or a TerrainFit".to_owned())
+    })?;
+    Ok(FitConfig {
+        mode: parse_mode(&mode)?,
+        ..FitConfig::default()
+    })
 }
 
 /// The keys a feedback dict may have.
@@ -183,16 +160,17 @@ fn feedback(dict: Option<&Bound<'_, PyDict>>) -> PyResult<Feedback> {
     Ok(f)
 }
 
-/// The kinematic controller of a robot on a terrain, with its per-tick state: starts
-/// standing at world `start` (x, y) (m) with the feet on the terrain under their neutral
-/// endpoints. `tick(command, dt)` returns the 18 joint targets (rad, leg-major).
+/// The controller of a robot on a terrain, with its per-tick state: starts standing at
+/// world `start` (x, y) (m) with the feet on the terrain under their neutral endpoints.
+/// `tick(command, dt)` returns the 18 joint targets (rad, leg-major). Every tick fits Q_ter
+/// (eqs 19-34) to the terrain at the gait frame: `terrain_fit` is a mode name ("full", the
+/// default; "height_only"; "off" for Q_ter = identity) or a `TerrainFit` (mode and solver).
 /// `touchdown=True` (or a dict of settings) switches on the closed loop of the paper's
 /// Algorithm 1, which reads the `feedback` given to `tick`; the default is the stock
 /// open-loop controller.
 #[pyclass(module = "hexapod", name = "Controller")]
 #[derive(Clone, Debug)]
 pub struct Controller {
-    model: HexapodModel,
     terrain: TerrainModel,
     controller: CoreController,
     data: ControllerData,
@@ -201,32 +179,32 @@ pub struct Controller {
 #[pymethods]
 impl Controller {
     #[new]
-    #[pyo3(signature = (robot = None, terrain = None, *, start = (0.0, 0.0), command = None, q_ter = None, touchdown = None))]
+    #[pyo3(signature = (robot = None, terrain = None, *, start = (0.0, 0.0), command = None, terrain_fit = None, touchdown = None))]
     fn new(
         py: Python<'_>,
         robot: Option<PyRef<'_, Robot>>,
         terrain: Option<PyRef<'_, Terrain>>,
         start: (f64, f64),
         command: Option<&Bound<'_, PyDict>>,
-        q_ter: Option<&Bound<'_, PyAny>>,
+        terrain_fit: Option<&Bound<'_, PyAny>>,
         touchdown: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         guard(py, || {
             let model = robot.map_or_else(HexapodModel::phantomx, |r| r.model.clone());
             let terrain = terrain.map_or_else(TerrainModel::default, |t| t.model.clone());
             let command = command.map(self::command).transpose()?.unwrap_or_default();
-            let q_ter = self::q_ter(q_ter)?;
-            let controller = CoreController::new(ControllerConfig {
+            let config = ControllerConfig {
                 start: [start.0, start.1],
+                terrain_fit: fit_config(terrain_fit)?,
                 touchdown: touchdown_config(touchdown)?,
                 ..ControllerConfig::default()
-            })
-            .map_err(|e| controller_error(py, &e))?;
+            };
+            let controller =
+                CoreController::new(&model, config).map_err(|e| controller_error(py, &e))?;
             let data = controller
-                .init(&model, &command, &q_ter, &terrain)
+                .init(&command, &terrain)
                 .map_err(|e| controller_error(py, &e))?;
             Ok(Controller {
-                model,
                 terrain,
                 controller,
                 data,
@@ -235,38 +213,33 @@ impl Controller {
     }
 
     /// One control tick of `dt` seconds with `command` (a dict, see the class doc; the same
-    /// dict every tick to keep walking), the terrain compensation `q_ter` (Q_ter of eq (8):
-    /// a `FitReport`, a 4×4 rigid transform, or None for the identity) and the platform's
-    /// `feedback` at the start of the tick (a dict of `time`, `position`, `velocity`, `load`
+    /// dict every tick to keep walking) and the platform's `feedback` at the start of the tick (a dict of `time`, `position`, `velocity`, `load`
     /// and `valid`; None: no measurement). Returns the 18 joint targets (18,) (rad,
     /// leg-major). A foot the leg cannot reach keeps its previous joints (see `ik_errors`).
     ///
     /// Raises ControllerError for a bad time step (not finite, ≤ 0 or longer than the
     /// gait's shortest swing or push) or command value; ValueError for an unknown key or a
-    /// bad `q_ter` or `feedback`.
-    #[pyo3(signature = (command, dt, *, q_ter = None, feedback = None))]
+    /// bad `feedback`.
+    #[pyo3(signature = (command, dt, *, feedback = None))]
     fn tick<'py>(
         &mut self,
         py: Python<'py>,
         command: &Bound<'py, PyDict>,
         dt: f64,
-        q_ter: Option<&Bound<'py, PyAny>>,
         feedback: Option<&Bound<'py, PyDict>>,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         guard(py, || {
             let command = self::command(command)?;
             let feedback = self::feedback(feedback)?;
-            let q_ter = self::q_ter(q_ter)?;
             let input = TickInput {
                 command: &command,
                 feedback: &feedback,
-                q_ter: &q_ter,
                 terrain: &self.terrain,
                 dt,
             };
             let targets = self
                 .controller
-                .tick(&self.model, &mut self.data, &input)
+                .tick(&mut self.data, &input)
                 .map_err(|e| controller_error(py, &e))?;
             to_numpy(py, targets.position.to_vec(), None, &[18])
         })
@@ -326,6 +299,15 @@ impl Controller {
             .transpose()
     }
 
+    /// The terrain fit of the last tick (eqs 19-34): the Q_ter in use (`q_ter`, a 4×4
+    /// matrix), its iterations and status. Before the first tick, the fit of the start.
+    #[getter]
+    fn fit_report(&self) -> FitReport {
+        FitReport {
+            report: *self.data.fit_report(),
+        }
+    }
+
     /// The closed loop's state of each leg (Algorithm 1), in leg order: "stance", "swing",
     /// "lowering", "held" (contact sensed, stopped) or "searching" (lowered below the planned
     /// touchdown). Always "stance" with the stock controller.
@@ -333,7 +315,13 @@ impl Controller {
     fn touchdown_states<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
         PyTuple::new(
             py,
-            LegId::ALL.map(|leg| contact_name(self.data.touchdown(leg).contact)),
+            LegId::ALL.map(|leg| {
+                contact_name(
+                    self.data
+                        .closed_loop()
+                        .map_or(FootContact::Stance, |c| c.leg(leg).contact),
+                )
+            }),
         )
     }
 
@@ -341,7 +329,11 @@ impl Controller {
     /// stalled.
     #[getter]
     fn touchdown_counts<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let c = self.data.touchdown_counts();
+        let c = self
+            .data
+            .closed_loop()
+            .map(|c| *c.counts())
+            .unwrap_or_default();
         let d = PyDict::new(py);
         for (k, v) in [
             ("early", c.early),
@@ -361,7 +353,7 @@ impl Controller {
     /// (m); 0 with the stock controller.
     #[getter]
     fn ground_offset(&self) -> f64 {
-        self.data.ground_offset()
+        self.data.closed_loop().map_or(0.0, |c| c.ground_offset())
     }
 
     /// How far (m, world x, y; shape (2,)) the closed loop has sensed the believed terrain to
@@ -369,7 +361,10 @@ impl Controller {
     /// R(ground_yaw) p + ground_shift. Zeros with the stock controller and on flat terrain.
     #[getter]
     fn ground_shift<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        let s = self.data.ground_shift();
+        let s = self
+            .data
+            .closed_loop()
+            .map_or_else(Vector2::zeros, |c| c.ground_shift());
         to_numpy(py, vec![s.x, s.y], None, &[2])
     }
 
@@ -377,7 +372,7 @@ impl Controller {
     /// sensed misplacement; see `ground_shift`. 0 with the stock controller.
     #[getter]
     fn ground_yaw(&self) -> f64 {
-        self.data.ground_yaw()
+        self.data.closed_loop().map_or(0.0, |c| c.ground_yaw())
     }
 
     /// True if the last tick's gait waited for a leg searching for the ground.

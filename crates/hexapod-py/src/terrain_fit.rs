@@ -8,7 +8,7 @@ use crate::robot::Robot;
 use crate::terrain::Terrain;
 use hexapod_core::HexapodModel;
 use hexapod_core::terrain_fit::{
-    FastParams, FitMode, FitReport as CoreReport, FitStatus, PaperParams, Solver,
+    FastParams, FitConfig, FitMode, FitReport as CoreReport, FitStatus, PaperParams, Solver,
     TerrainFit as CoreFit, TerrainPose, TrPose,
 };
 use numpy::PyArrayDyn;
@@ -24,7 +24,7 @@ fn mode_name(mode: FitMode) -> &'static str {
     }
 }
 
-fn parse_mode(s: &str) -> PyResult<FitMode> {
+pub(crate) fn parse_mode(s: &str) -> PyResult<FitMode> {
     match s {
         "full" => Ok(FitMode::Full),
         "height_only" => Ok(FitMode::HeightOnly),
@@ -216,6 +216,16 @@ impl FitReport {
 #[derive(Clone, Debug)]
 pub struct TerrainFit {
     fit: CoreFit,
+}
+
+impl TerrainFit {
+    /// Its mode and solver, for a controller that runs the fit itself.
+    pub(crate) fn config(&self) -> FitConfig {
+        FitConfig {
+            mode: self.fit.mode(),
+            solver: *self.fit.solver(),
+        }
+    }
 }
 
 #[pymethods]

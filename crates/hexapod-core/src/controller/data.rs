@@ -8,13 +8,16 @@ use crate::leg::{JointAngles, LegId, PerLeg};
 use crate::locomotion::Locomotion;
 use crate::platform::JointTargets;
 use crate::terrain::{Displaced, Terrain};
-use crate::touchdown::{LegTouchdown, TouchdownCounts};
+use crate::terrain_fit::{FitReport, TerrainFit};
+use crate::touchdown::ClosedLoopData;
 use nalgebra::{Vector2, Vector6};
 
 /// Everything that changes from tick to tick (the *Data* of the Model/Data split). Built by
 /// [`super::Controller::init`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ControllerData {
+    /// The fingerprint of the controller this data was made for ([`super::check`]).
+    pub(super) made_for: u64,
     pub(super) time: f64,
     pub(super) command: CommandState,
     pub(super) gait: GaitEngine,
@@ -29,17 +32,12 @@ pub struct ControllerData {
     /// X_b of the previous tick, for the body rate.
     pub(super) body_prev: Vector6<f64>,
 
-    /// The closed loop's per-leg state (stays at its default with the stock controller).
-    pub(super) touchdown: PerLeg<LegTouchdown>,
-    /// The closed loop's event counts.
-    pub(super) counts: TouchdownCounts,
-    /// True if the last tick's gait waited for a searching leg.
-    pub(super) waiting: bool,
-    /// The sensed ground height offset the closed loop plans with (m).
-    pub(super) ground_offset: f64,
-    /// The sensed planar misplacement of the believed terrain: shift (m) and yaw (rad).
-    pub(super) ground_shift: Vector2<f64>,
-    pub(super) ground_yaw: f64,
+    /// The terrain fit with its warm start (eqs 19-34).
+    pub(super) fit: TerrainFit,
+    /// The last tick's fit.
+    pub(super) fit_report: FitReport,
+    /// Algorithm 1's state; `None` for the stock controller.
+    pub(super) closed_loop: Option<ClosedLoopData>,
 }
 
 impl ControllerData {
@@ -115,55 +113,39 @@ impl ControllerData {
         self.model_torques.as_ref()
     }
 
-    /// The closed loop's state of `leg` (Algorithm 1): contact state and last evidence.
-    /// Always the default ([`crate::touchdown::FootContact::Stance`], no evidence) with the
-    /// stock controller.
-    pub fn touchdown(&self, leg: LegId) -> &LegTouchdown {
-        &self.touchdown[leg]
+    /// The terrain fit of the last tick (eqs 19-34): Q_ter = `pose.q_ter()` at the gait
+    /// frame T_tr of that tick on the believed ground ([`Self::believed_ground`]), with its
+    /// iterations and status. A fit that did not converge left the last good pose in use.
+    pub fn fit_report(&self) -> &FitReport {
+        &self.fit_report
     }
 
-    /// The closed loop's event counts since the start.
-    pub fn touchdown_counts(&self) -> &TouchdownCounts {
-        &self.counts
+    /// Algorithm 1's state (contact states, event counts, the sensed ground); `None` for
+    /// the stock controller.
+    pub fn closed_loop(&self) -> Option<&ClosedLoopData> {
+        self.closed_loop.as_ref()
     }
 
     /// True if in the last tick the gait waited for a leg lowering below its planned
-    /// touchdown (Algorithm 1, line 14).
+    /// touchdown (Algorithm 1, line 14); never with the stock controller.
     pub fn waiting(&self) -> bool {
-        self.waiting
+        self.closed_loop
+            .as_ref()
+            .is_some_and(ClosedLoopData::waiting)
     }
 
-    /// The height offset of the sensed ground from the believed terrain that the closed loop
-    /// plans with (m, world z): the body is kept SP_z above the believed terrain raised by
-    /// it, and swing touchdowns are planned on it. Always 0 with the stock controller.
-    pub fn ground_offset(&self) -> f64 {
-        self.ground_offset
-    }
-
-    /// How far (m, world x, y) the closed loop has sensed the believed terrain to be
-    /// misplaced, with [`Self::ground_yaw`]: it plans on the terrain looked up at
-    /// R(ground_yaw) p + ground_shift (terrain-aided odometry, learnt where the terrain
-    /// slopes; see `hexapod_core::touchdown`, step 6). Always zero with the stock controller
-    /// and on flat terrain.
-    pub fn ground_shift(&self) -> Vector2<f64> {
-        self.ground_shift
-    }
-
-    /// The rotation (rad, about world z through the world origin) of the believed terrain's
-    /// misplacement; see [`Self::ground_shift`].
-    pub fn ground_yaw(&self) -> f64 {
-        self.ground_yaw
-    }
-
-    /// The ground the closed loop plans on: `terrain` moved by [`Self::ground_yaw`] and
-    /// [`Self::ground_shift`] and raised by [`Self::ground_offset`] (`terrain` itself for
-    /// the stock controller).
+    /// The ground the controller plans on: `terrain` as given, corrected by what the closed
+    /// loop sensed ([`ClosedLoopData::believed_ground`]: moved by its ground shift and yaw,
+    /// raised by its ground offset); `terrain` itself for the stock controller.
     pub fn believed_ground<'a, T: Terrain + ?Sized>(&self, terrain: &'a T) -> Displaced<'a, T> {
-        Displaced {
-            terrain,
-            dz: self.ground_offset,
-            shift: self.ground_shift,
-            yaw: self.ground_yaw,
+        match &self.closed_loop {
+            Some(c) => c.believed_ground(terrain),
+            None => Displaced {
+                terrain,
+                dz: 0.0,
+                shift: Vector2::zeros(),
+                yaw: 0.0,
+            },
         }
     }
 

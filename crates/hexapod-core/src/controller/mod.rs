@@ -1,18 +1,28 @@
-//! The controller (kinematic part): one entry point, [`Controller::tick`], that turns the
-//! operator [`Command`], the platform [`Feedback`] and the terrain into 18 joint targets.
+//! The controller: one entry point, [`Controller::tick`], that turns the operator
+//! [`Command`], the platform [`Feedback`] and the believed terrain into 18 joint targets.
 //!
-//! Model/Data split (as in Pinocchio): [`Controller`] and [`HexapodModel`] are immutable;
-//! every piece of state lives in [`ControllerData`], preallocated by [`Controller::init`].
-//! A tick allocates nothing.
+//! Model/Data split (as in Pinocchio): [`Controller`] is immutable (the robot model, its
+//! dynamics, the settings); every piece of state lives in [`ControllerData`], preallocated
+//! by [`Controller::init`] and checked against the controller at every tick. A tick
+//! allocates nothing.
 //!
-//! One tick: command rate limiting ([`CommandState::update`]) → gait engine
-//! ([`crate::gait::GaitEngine::advance`]) → transform chain (8)-(18)
-//! ([`Locomotion::step`]) → leg IK (2)-(7) for the six legs. A leg whose IK fails keeps its
-//! last valid joint targets and reports the error in [`ControllerData::ik_error`]; the tick
-//! still succeeds.
+//! One tick, in order:
+//! 1. command rate limiting ([`CommandState::update`]);
+//! 2. the model-torque estimate of Algorithm 1, line 1 (`estimate.rs`, both controllers);
+//! 3. with the closed loop, Algorithm 1 itself ([`ClosedLoop`]): touchdown sensing, and the
+//!    sensed ground that corrects the believed terrain;
+//! 4. the gait engine ([`crate::gait::GaitEngine::advance`]), unless a leg searches for
+//!    the ground;
+//! 5. the terrain fit Q_ter (19)-(34) ([`TerrainFit`]) at this tick's gait frame T_tr, on
+//!    the believed terrain as corrected in step 3;
+//! 6. the transform chain (8)-(18) ([`Locomotion::step`]);
+//! 7. leg IK (2)-(7) for the six legs. A leg whose IK fails keeps its last valid joint
+//!    targets and reports the error in [`ControllerData::ik_error`]; the tick still
+//!    succeeds.
 
-mod closed_loop;
+mod check;
 mod data;
+mod estimate;
 
 pub use data::ControllerData;
 
@@ -22,11 +32,13 @@ use crate::dynamics::{DynamicsData, DynamicsModel};
 use crate::gait::{GaitEngine, LegEvents};
 use crate::kinematics::IkError;
 use crate::leg::LegId;
+use crate::leg::PerLeg;
 use crate::locomotion::{ChainInput, Locomotion, gait_increment};
 use crate::model::HexapodModel;
 use crate::platform::{Feedback, JointTargets};
-use crate::terrain::{Displaced, Terrain};
-use crate::touchdown::{TouchdownConfig, TouchdownConfigError};
+use crate::terrain::Terrain;
+use crate::terrain_fit::{FitConfig, FitError, TerrainFit, TrPose};
+use crate::touchdown::{ClosedLoop, Tick, TouchdownConfig, TouchdownConfigError};
 use nalgebra::Isometry3;
 
 /// Why a tick (or the initialisation) was refused. A refused tick leaves the data unchanged.
@@ -44,9 +56,23 @@ pub enum ControllerError {
         /// The longest accepted (s).
         max: f64,
     },
-    /// Q_ter has a non-finite entry.
+    /// The terrain fit's Q_ter at the start has a non-finite entry (the terrain's height
+    /// or gradient is not finite under the shoulders).
     #[error("terrain transform Q_ter is not finite")]
     TerrainTransform,
+    /// A terrain-fit setting is out of range.
+    #[error("terrain fit: {0}")]
+    TerrainFit(#[from] FitError),
+    /// The data was made by another controller (another model or other settings).
+    #[error(
+        "controller data was made for another controller (fingerprint {found:016x}, this controller's {expected:016x}): build it with this controller's init"
+    )]
+    DataMismatch {
+        /// This controller's fingerprint.
+        expected: u64,
+        /// The data's.
+        found: u64,
+    },
     /// The starting position is not finite.
     #[error("start position ({x}, {y}) m is not finite")]
     StartPosition {
@@ -71,17 +97,21 @@ pub struct ControllerConfig {
     /// Starting position SP_x, SP_y in the world (m), eq (1); SP_z is the stance body
     /// height (terrain elevation is Q_ter's business).
     pub start: [f64; 2],
+    /// The terrain fit Q_ter (19)-(34) the controller runs every tick (default: full fit
+    /// with the fast solver; identity on flat ground).
+    pub terrain_fit: FitConfig,
     /// The closed loop of §IV (Algorithm 1): `Some` senses touchdown from the servos' load;
     /// `None` is the stock open-loop (NUKE-like) controller, whose feet land where planned.
     pub touchdown: Option<TouchdownConfig>,
 }
 
 impl Default for ControllerConfig {
-    /// Default limits, start at the origin, stock (open-loop) touchdown.
+    /// Default limits, start at the origin, full terrain fit, stock (open-loop) touchdown.
     fn default() -> Self {
         ControllerConfig {
             limits: CommandLimits::default(),
             start: [0.0, 0.0],
+            terrain_fit: FitConfig::default(),
             touchdown: None,
         }
     }
@@ -96,9 +126,8 @@ pub struct TickInput<'a, T: Terrain + ?Sized> {
     /// the dynamic model's state (both controllers, for [`ControllerData::model_torques`]);
     /// the closed loop compares the load with the model (Algorithm 1).
     pub feedback: &'a Feedback,
-    /// Q_ter,i of eq (8): the terrain-compensation transform (identity on flat ground).
-    pub q_ter: &'a Isometry3<f64>,
-    /// Elevation h(x, y) for the swing correction (17).
+    /// The terrain the controller believes, h(x, y) (world, m): the terrain fit (19)-(34)
+    /// and the swing correction (17) use it, corrected by what the closed loop sensed.
     pub terrain: &'a T,
     /// Time since the previous tick (s).
     pub dt: f64,
@@ -113,16 +142,13 @@ pub struct TickInput<'a, T: Terrain + ?Sized> {
 ///
 /// ```
 /// use hexapod_core::terrain::Flat;
-/// use hexapod_core::{
-///     Command, Controller, ControllerConfig, Feedback, HexapodModel, Isometry3, TickInput,
-/// };
+/// use hexapod_core::{Command, Controller, ControllerConfig, Feedback, HexapodModel, TickInput};
 ///
 /// let model = HexapodModel::phantomx();
-/// let controller = Controller::new(ControllerConfig::default())?;
+/// let controller = Controller::new(&model, ControllerConfig::default())?;
 /// let ground = Flat::default();
 /// let command = Command::default(); // stand still
-/// let q_ter = Isometry3::identity(); // flat ground: no terrain transform
-/// let mut data = controller.init(&model, &command, &q_ter, &ground)?;
+/// let mut data = controller.init(&command, &ground)?;
 ///
 /// // At t = 0 the robot stands in the model's neutral stance.
 /// let neutral = model.neutral_joints().to_array();
@@ -134,38 +160,58 @@ pub struct TickInput<'a, T: Terrain + ?Sized> {
 /// let input = TickInput {
 ///     command: &command,
 ///     feedback: &feedback,
-///     q_ter: &q_ter,
 ///     terrain: &ground,
 ///     dt: 0.02,
 /// };
-/// let targets = controller.tick(&model, &mut data, &input)?;
+/// let targets = controller.tick(&mut data, &input)?;
 /// assert!(targets.position.iter().all(|q| q.is_finite()));
 /// assert!((data.time() - 0.02).abs() < 1e-12);
+/// // Flat ground: the terrain fit keeps the body level, Q_ter = identity.
+/// assert!(data.fit_report().pose.q_ter().translation.vector.norm() < 1e-12);
 /// // Standing still, the goal positions stay on the neutral stance.
 /// assert!(targets.position.iter().zip(&neutral).all(|(q, n)| (q - n).abs() < 1e-9));
 /// # Ok::<(), hexapod_core::ControllerError>(())
 /// ```
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Controller {
     config: ControllerConfig,
+    model: HexapodModel,
+    /// The dynamic model of `model`, built once (Algorithm 1, line 1).
+    dynamics: DynamicsModel,
+    /// The terrain fit as configured, with no warm start yet: each data gets a copy.
+    fit: TerrainFit,
+    /// Algorithm 1, if configured.
+    closed_loop: Option<ClosedLoop>,
+    /// The fingerprint of the model and settings, which data must carry.
+    fingerprint: u64,
 }
 
 impl Controller {
-    /// A controller with `config`.
+    /// A controller of `model` (copied: the controller owns it) with `config`.
     ///
     /// # Errors
     /// [`ControllerError::Command`] for a bad limit, [`ControllerError::StartPosition`],
+    /// [`ControllerError::TerrainFit`] for a bad solver setting,
     /// [`ControllerError::Touchdown`] for a bad closed-loop setting.
-    pub fn new(config: ControllerConfig) -> Result<Controller, ControllerError> {
+    pub fn new(
+        model: &HexapodModel,
+        config: ControllerConfig,
+    ) -> Result<Controller, ControllerError> {
         config.limits.validate()?;
-        if let Some(t) = &config.touchdown {
-            t.validate()?;
-        }
         let [x, y] = config.start;
         if !(x.is_finite() && y.is_finite()) {
             return Err(ControllerError::StartPosition { x, y });
         }
-        Ok(Controller { config })
+        let fit = TerrainFit::for_model(model, config.terrain_fit.mode, config.terrain_fit.solver)?;
+        let closed_loop = config.touchdown.map(ClosedLoop::new).transpose()?;
+        Ok(Controller {
+            fingerprint: check::fingerprint(&(model, &config)),
+            config,
+            model: model.clone(),
+            dynamics: DynamicsModel::new(model),
+            fit,
+            closed_loop,
+        })
     }
 
     /// The settings.
@@ -173,24 +219,41 @@ impl Controller {
         &self.config
     }
 
-    /// The per-tick data at the starting position with the initial terrain transform
-    /// Q_ter,0 (identity on flat ground), standing, feet on the terrain under their neutral
-    /// endpoints, with `command`'s gait active.
+    /// The robot model.
+    pub fn model(&self) -> &HexapodModel {
+        &self.model
+    }
+
+    /// Algorithm 1's settings, if the closed loop runs.
+    pub fn closed_loop(&self) -> Option<&ClosedLoop> {
+        self.closed_loop.as_ref()
+    }
+
+    /// The per-tick data at the starting position, standing, with the terrain fit Q_ter,0
+    /// of the start on `terrain` (identity on flat ground), feet on the terrain under their
+    /// neutral endpoints, with `command`'s gait active.
     ///
     /// # Errors
-    /// [`ControllerError::InitialStance`] if a foot cannot be reached there.
+    /// [`ControllerError::TerrainTransform`] if the fit is not finite there,
+    /// [`ControllerError::InitialStance`] if a foot cannot be reached.
     pub fn init<T: Terrain + ?Sized>(
         &self,
-        model: &HexapodModel,
         command: &Command,
-        q_ter: &Isometry3<f64>,
         terrain: &T,
     ) -> Result<ControllerData, ControllerError> {
-        if !is_finite(q_ter) {
+        let model = &self.model;
+        let [x, y] = self.config.start;
+        let mut fit = self.fit;
+        let start = Isometry3::translation(x, y, model.stance().body_height);
+        let fit_report = fit.solve(
+            terrain,
+            &TrPose::from_gait_frame(&start, model.stance().body_height),
+        );
+        let q_ter = fit_report.pose.q_ter();
+        if !is_finite(&q_ter) {
             return Err(ControllerError::TerrainTransform);
         }
-        let [x, y] = self.config.start;
-        let chain = Locomotion::new(model, x, y, q_ter, terrain);
+        let chain = Locomotion::new(model, x, y, &q_ter, terrain);
         let joints = model
             .ik(chain.feet())
             .map_err(ControllerError::InitialStance)?;
@@ -199,16 +262,13 @@ impl Controller {
             ..JointTargets::default()
         };
         Ok(ControllerData {
-            dynamics: DynamicsData::new(&DynamicsModel::new(model)),
+            made_for: self.fingerprint,
+            dynamics: DynamicsData::new(&self.dynamics),
             model_torques: None,
-            body_prev: closed_loop::body_coordinates(chain.t_gb()),
-
-            touchdown: Default::default(),
-            counts: Default::default(),
-            waiting: false,
-            ground_offset: 0.0,
-            ground_shift: nalgebra::Vector2::zeros(),
-            ground_yaw: 0.0,
+            body_prev: estimate::body_coordinates(chain.t_gb()),
+            fit,
+            fit_report,
+            closed_loop: self.closed_loop.as_ref().map(ClosedLoop::init),
             time: 0.0,
             command: CommandState {
                 lift_height: command.lift_height,
@@ -222,18 +282,36 @@ impl Controller {
         })
     }
 
-    /// One control tick: command → gait → transform chain (8)-(18) → 18 joint targets.
+    /// Checks that `data` was made by [`Self::init`] of a controller with this model and
+    /// these settings (Pinocchio's `model.check(data)`).
     ///
     /// # Errors
-    /// [`ControllerError::TimeStep`], [`ControllerError::TerrainTransform`] or
-    /// [`ControllerError::Command`]; `data` is then unchanged. IK failures are not errors:
-    /// see [`ControllerData::ik_error`].
+    /// [`ControllerError::DataMismatch`] otherwise.
+    pub fn check(&self, data: &ControllerData) -> Result<(), ControllerError> {
+        if data.made_for == self.fingerprint {
+            Ok(())
+        } else {
+            Err(ControllerError::DataMismatch {
+                expected: self.fingerprint,
+                found: data.made_for,
+            })
+        }
+    }
+
+    /// One control tick (the steps of the module docs): command → estimate → Algorithm 1 →
+    /// gait → terrain fit → transform chain (8)-(18) → 18 joint targets.
+    ///
+    /// # Errors
+    /// [`ControllerError::DataMismatch`], [`ControllerError::TimeStep`],
+    /// [`ControllerError::Command`] or [`ControllerError::TerrainTransform`]; `data` is then
+    /// unchanged. IK failures are not errors: see [`ControllerData::ik_error`].
     pub fn tick<T: Terrain + ?Sized>(
         &self,
-        model: &HexapodModel,
         data: &mut ControllerData,
         input: &TickInput<'_, T>,
     ) -> Result<JointTargets, ControllerError> {
+        self.check(data)?;
+        let model = &self.model;
         let dt = input.dt;
         let max = data
             .gait
@@ -242,9 +320,6 @@ impl Controller {
             .min(input.command.gait.max_time_step());
         if !(dt.is_finite() && dt > 0.0 && dt <= max) {
             return Err(ControllerError::TimeStep { dt, max });
-        }
-        if !is_finite(input.q_ter) {
-            return Err(ControllerError::TerrainTransform);
         }
         // The stride budget: pushes of the longest push time, doubled while the gait settles
         // after a start or switch (a foot may then travel a whole stride from neutral).
@@ -258,44 +333,32 @@ impl Controller {
         data.command
             .update(input.command, &self.config.limits, push_time, dt)?;
         let twist = data.command.twist;
-        let ip = closed_loop::estimate(model, data, input.feedback, dt);
-        data.waiting = match &self.config.touchdown {
-            Some(config) => {
-                let believed = data.believed_ground(input.terrain);
-                closed_loop::sense(config, model, &believed, data, input.feedback, &ip, dt)
-            }
-            None => false,
+        let held = data.closed_loop.map_or_else(PerLeg::default, |c| c.held());
+        let ip = estimate::estimate(&self.dynamics, data, input.feedback, &held, dt);
+        let waiting = match (&self.closed_loop, data.closed_loop.as_mut()) {
+            (Some(algorithm), Some(state)) => algorithm.step(
+                state,
+                &mut Tick {
+                    model,
+                    feedback: input.feedback,
+                    dt,
+                    gait: &data.gait,
+                    chain: &mut data.chain,
+                    joints: &data.joints,
+                    targets: &data.targets,
+                    dynamics: &data.dynamics,
+                    have_model: data.model_torques.is_some(),
+                    ip: &ip,
+                },
+                input.terrain,
+                &self.config.limits,
+            ),
+            _ => false,
         };
-        if self.config.touchdown.is_some() {
-            // Follow the sensed ground at the body's speed limit, first where it is (the
-            // believed terrain's misplacement), then how high: the body keeps SP_z above the
-            // ground the feet stand on, and swings plan their touchdowns on it.
-            let max = self.config.limits.max_body_speed * dt;
-            let turn = self.config.limits.max_body_rate * dt;
-            if let Some((shift, yaw)) =
-                closed_loop::ground_shift_step(data, input.terrain, max, turn)
-            {
-                data.ground_shift += shift;
-                data.ground_yaw += yaw;
-            }
-            let shifted = Displaced {
-                dz: 0.0,
-                ..data.believed_ground(input.terrain)
-            };
-            if let Some(target) = closed_loop::sensed_ground_offset(data, &shifted) {
-                data.ground_offset += (target - data.ground_offset).clamp(-max, max);
-            }
-        }
-        let terrain = data.believed_ground(input.terrain);
-        // Q_ter comes from the terrain fit on the believed terrain; the body is raised by
-        // how much higher the sensed ground is under it.
-        let b = data.chain.t_gb().translation.vector;
-        let dz = terrain.height(b.x, b.y) - input.terrain.height(b.x, b.y);
-        let q_ter = Isometry3::translation(0.0, 0.0, dz) * input.q_ter;
         // While a leg searches for the ground below its planned touchdown, the gait and the
         // body wait (Algorithm 1: legs "reach ground and stop right on before moving to the
         // push phase").
-        let (events, increment) = if data.waiting {
+        let (events, increment) = if waiting {
             (LegEvents::default(), gait_increment(&Twist::default(), dt))
         } else {
             let events = data.gait.advance(
@@ -306,6 +369,15 @@ impl Controller {
             );
             (events, gait_increment(&twist, dt))
         };
+        // Q_ter at this tick's gait frame, on the ground the controller believes (with what
+        // the closed loop sensed). A fit that fails keeps the last good (finite) pose.
+        let terrain = data.believed_ground(input.terrain);
+        let t_tr = data.chain.next_t_tr(&increment);
+        let height = model.stance().body_height;
+        data.fit_report = data
+            .fit
+            .solve(&terrain, &TrPose::from_gait_frame(&t_tr, height));
+        let q_ter = data.fit_report.pose.q_ter();
         data.chain.step(&ChainInput {
             increment,
             twist,

@@ -91,6 +91,12 @@ impl Locomotion {
         }
     }
 
+    /// T_tr,i+1 = T_tr,i · Q_tr,i+1 (eqs 9-12): the gait frame the next [`Self::step`] with
+    /// `increment` moves to. The controller fits Q_ter (19)-(34) there before the step.
+    pub fn next_t_tr(&self, increment: &PlanarDisplacement) -> Isometry3<f64> {
+        chain::accumulate_gait(&self.t_tr, &chain::gait_step(increment))
+    }
+
     /// T_tr,i: the gait frame (world), eq (9).
     pub fn t_tr(&self) -> &Isometry3<f64> {
         &self.t_tr
@@ -144,7 +150,7 @@ impl Locomotion {
     /// `Planned` is placed as that mode says.
     pub fn step<T: Terrain + ?Sized>(&mut self, input: &ChainInput<'_, T>) {
         let t_gb_prev = self.t_gb;
-        self.t_tr = chain::accumulate_gait(&self.t_tr, &chain::gait_step(&input.increment));
+        self.t_tr = self.next_t_tr(&input.increment);
         let pose = chain::body_pose_transform(input.pose);
         self.t_gb = chain::global_body(&self.t_tr, input.q_ter, &pose);
         let q_body = chain::body_motion(&t_gb_prev, &self.t_gb);

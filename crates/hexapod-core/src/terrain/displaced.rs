@@ -7,8 +7,8 @@ use nalgebra::{Matrix2, Vector2};
 /// h'(p) = h(R(yaw) p + shift) + dz for p = (x, y), with R(yaw) the planar rotation; its
 /// gradient is R(yaw)ᵀ ∇h at the moved point. The closed loop plans on the believed terrain
 /// corrected by what its feet sensed: the height offset
-/// ([`crate::ControllerData::ground_offset`]) and the planar misplacement
-/// ([`crate::ControllerData::ground_shift`], [`crate::ControllerData::ground_yaw`]).
+/// ([`crate::touchdown::ClosedLoopData::ground_offset`]) and the planar misplacement
+/// ([`crate::touchdown::ClosedLoopData::ground_shift`], [`crate::touchdown::ClosedLoopData::ground_yaw`]).
 #[derive(Clone, Copy, Debug)]
 pub struct Displaced<'a, T: Terrain + ?Sized> {
     /// The terrain.

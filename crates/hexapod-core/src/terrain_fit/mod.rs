@@ -68,6 +68,17 @@ impl Default for Solver {
     }
 }
 
+/// The terrain fit's settings: which degrees of freedom of Q_ter it uses and how it solves
+/// for them. The controller owns the fit ([`crate::ControllerConfig::terrain_fit`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct FitConfig {
+    /// The degrees of freedom (default: all three, eq (19)).
+    pub mode: FitMode,
+    /// The solver (default: the fast one).
+    pub solver: Solver,
+}
+
 impl Solver {
     /// Short name: `paper` or `fast`.
     pub fn name(&self) -> &'static str {
@@ -150,7 +161,7 @@ pub const COST_FLOOR: f64 = 1e-24;
 /// The terrain fit: shoulder points, mode, solver, and the state carried from one solve to
 /// the next: the last good pose, the warm start (the last good pose, or the lower-cost end of
 /// an unfinished solve), and the paper solver's multipliers.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TerrainFit {
     shoulders: [Vector3<f64>; 6],
     mode: FitMode,

@@ -21,6 +21,18 @@ pub struct TrPose {
 }
 
 impl TrPose {
+    /// The fit's view of a gait frame T_tr (eq 9, world): its position, its heading (the
+    /// z angle of R = Rz·Ry·Rx, eq (8)) and the body height SP_z (m).
+    pub fn from_gait_frame(t_tr: &Isometry3<f64>, height: f64) -> Self {
+        let p = t_tr.translation.vector;
+        TrPose {
+            x: p.x,
+            y: p.y,
+            yaw: t_tr.rotation.euler_angles().2,
+            height,
+        }
+    }
+
     /// T_tr as a rigid transform (body frame to world).
     pub fn to_isometry(&self) -> Isometry3<f64> {
         Isometry3::from_parts(

@@ -2,7 +2,7 @@
 //! comparing the dynamic model's torques with the servos' sensed load, so that they neither
 //! hang (terrain lower than believed) nor overstep (terrain higher than believed).
 //!
-//! # What the controller does each tick (with `ControllerConfig::touchdown = Some(..)`)
+//! # What [`ClosedLoop`] does each tick (with `ControllerConfig::touchdown = Some(..)`)
 //! 1. **Estimate** (Algorithm 1, line 1): X_a from the measured joint angles and rates,
 //!    X_b from the controller's own body pose T_gb (no IMU: the paper builds X_b "from
 //!    Q_body,i"), its rate by finite difference; τ_a, τ_b (56)-(57) by
@@ -36,7 +36,7 @@
 //!    turns against contact (the same CUSUM with the hypotheses swapped), its support gave
 //!    way (it was stopped on an edge and slid off) and it is released to lower again.
 //! 6. **Follow the ground**: the body is kept SP_z above the believed terrain raised by the
-//!    median height of the stance feet above it ([`crate::ControllerData::ground_offset`],
+//!    median height of the stance feet above it ([`ClosedLoopData::ground_offset`],
 //!    followed at the body speed limit), and swings plan their touchdowns on that ground.
 //!    Re-reading each touchdown by FK re-bases the feet; without this the body would ride
 //!    up or sink with the sensing errors step after step, and a terrain mismodelled by a
@@ -46,10 +46,10 @@
 //!    find it, so the ground is off by a different amount under each foot, which no height
 //!    offset can express and which tilts the body. A Gauss-Newton step per tick on the
 //!    stance feet's residuals, with a prior and robust weights, learns that planar
-//!    misplacement ([`crate::ControllerData::ground_shift`] and
-//!    [`crate::ControllerData::ground_yaw`], terrain-aided odometry; zero on flat terrain),
+//!    misplacement ([`ClosedLoopData::ground_shift`] and
+//!    [`ClosedLoopData::ground_yaw`], terrain-aided odometry; zero on flat terrain),
 //!    and everything is planned on the moved terrain ([`crate::terrain::Displaced`],
-//!    [`crate::ControllerData::believed_ground`]). Measured on the paper's ramp (10 seeds,
+//!    [`ClosedLoopData::believed_ground`]). Measured on the paper's ramp (10 seeds,
 //!    `docs/results.md`): max tilt mean / worst 0.77° / 1.16° with it, 1.74° / 2.13° without,
 //!    2.01° / 2.50° for stock.
 //!
@@ -90,10 +90,13 @@
 //! moment arm about the (horizontal) femur and tibia axes is the same, so the difference is
 //! neglected.
 
+mod closed_loop;
 mod config;
 mod correspondence;
 mod leg_state;
 
+pub(crate) use closed_loop::Tick;
+pub use closed_loop::{ClosedLoop, ClosedLoopData};
 pub use config::{TouchdownConfig, TouchdownConfigError};
 pub use correspondence::{ContactTrigger, Evidence, Hypotheses, correspondence};
 pub use leg_state::{FootContact, LegTouchdown, TouchdownCounts};
