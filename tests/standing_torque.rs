@@ -66,7 +66,7 @@ fn standing_torques_match_the_static_model() {
     // The minimum-norm prediction carries the weight exactly, and so do the simulated feet.
     let fz_model: f64 = predicted.contact_forces.0.iter().map(|f| f.z).sum();
     let fz_sim: f64 = force.iter().map(|f| f.z).sum();
-    let weight = model.total_mass() * 9.81;
+    let weight = model.total_mass() * hexapod::core::dynamics::STANDARD_GRAVITY;
     assert!(
         (fz_model - weight).abs() < 1e-9 * weight,
         "{fz_model} vs {weight}"

@@ -39,6 +39,7 @@ pub mod locomotion;
 pub mod math;
 pub mod model;
 pub mod platform;
+pub mod servo;
 pub mod terrain;
 pub mod terrain_fit;
 pub mod touchdown;

@@ -49,6 +49,12 @@ pub fn hypot(x: f64, y: f64) -> f64 {
     ComplexField::hypot(x, y)
 }
 
+/// `x` rounded to the nearest integer, halves away from zero.
+#[inline]
+pub fn round(x: f64) -> f64 {
+    ComplexField::round(x)
+}
+
 /// Wraps an angle to (−π, π].
 #[inline]
 pub fn wrap_angle(a: f64) -> f64 {

@@ -520,7 +520,7 @@ impl Platform for DxlPlatform {
             let q = targets.position[k];
             if !q.is_finite() {
                 return Err(target(UnitError::NotFinite {
-                    quantity: "joint angle (rad)",
+                    register: ax12::GOAL_POSITION.name,
                     value: q,
                 }));
             }

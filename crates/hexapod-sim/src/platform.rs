@@ -4,8 +4,9 @@ use crate::config::SimConfig;
 use crate::error::SimError;
 use crate::ground::Scene;
 use crate::rng::SplitMix64;
-use crate::servo::{Ax12, Drive, units};
+use crate::servo::{Ax12, Drive};
 use crate::world::SimWorld;
+use hexapod_core::servo::ax12;
 use hexapod_core::{Feedback, HexapodModel, JointTargets, Platform};
 
 /// The simulated robot behind the platform trait.
@@ -110,10 +111,10 @@ impl Platform for SimPlatform {
             ..Feedback::default()
         };
         for (k, s) in self.servos.iter().enumerate() {
-            fb.position[k] = units::ticks_to_angle(s.present_position());
-            fb.velocity[k] = units::decode_speed(s.present_speed());
+            fb.position[k] = ax12::ticks_to_rad(s.present_position());
+            fb.velocity[k] = ax12::present_speed_to_rad_s(s.present_speed());
             fb.load[k] =
-                units::decode_load(s.present_load(&mut self.rng)) * s.params().stall_torque;
+                ax12::load_fraction(s.present_load(&mut self.rng)) * s.params().stall_torque;
         }
         Ok(fb)
     }
@@ -124,18 +125,18 @@ impl Platform for SimPlatform {
         let mut speeds = [0u16; 18];
         for k in 0..18 {
             goals[k] =
-                units::angle_to_ticks(targets.position[k]).ok_or(SimError::GoalOutOfRange {
+                ax12::rad_to_ticks(targets.position[k]).map_err(|_| SimError::GoalOutOfRange {
                     joint: k,
                     value: targets.position[k],
-                    limit: units::max_goal_angle(),
+                    limit: ax12::GOAL_POSITION.si_range().1,
                 })?;
-            speeds[k] = units::moving_speed_register(targets.speed[k]).ok_or(
+            speeds[k] = ax12::rad_s_to_moving_speed(targets.speed[k]).map_err(|_| {
                 SimError::SpeedOutOfRange {
                     joint: k,
                     value: targets.speed[k],
-                    limit: units::max_moving_speed(),
-                },
-            )?;
+                    limit: ax12::MOVING_SPEED.si_range().1,
+                }
+            })?;
         }
         for (k, s) in self.servos.iter_mut().enumerate() {
             s.set_torque_enabled(targets.enabled[k]);

@@ -88,7 +88,7 @@ fn bad_commands_are_rejected_without_effect() {
         Err(SimError::GoalOutOfRange {
             joint: 7,
             value: 3.0,
-            limit: hexapod_sim::servo::units::max_goal_angle()
+            limit: hexapod_core::servo::ax12::GOAL_POSITION.si_range().1
         })
     );
     t.position[7] = 0.0;

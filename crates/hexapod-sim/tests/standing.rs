@@ -4,8 +4,8 @@
 mod common;
 
 use common::{run, standing};
+use hexapod_core::servo::ax12;
 use hexapod_core::{LegId, Platform};
-use hexapod_sim::servo::units;
 use hexapod_sim::world::GRAVITY;
 use hexapod_sim::{Scene, SimConfig};
 
@@ -129,9 +129,9 @@ fn feedback_is_what_the_servos_report() {
     for (k, &qk) in q.iter().enumerate() {
         assert!(fb.valid[k]);
         // Quantised to whole ticks, within half a tick of the truth.
-        let ticks = units::angle_to_ticks_f64(fb.position[k]);
+        let ticks = ax12::rad_to_ticks_f64(fb.position[k]);
         assert!((ticks - ticks.round()).abs() < 1e-9, "joint {k}");
-        assert!((fb.position[k] - qk).abs() <= 0.5 * units::POSITION_UNIT + 1e-9);
+        assert!((fb.position[k] - qk).abs() <= 0.5 * ax12::RAD_PER_TICK + 1e-9);
         // Load: the output torque, within quantisation plus 5σ of the noise.
         let truth = sim.servo(k).unwrap().output_torque();
         let tol = 1.5 * (0.5 + 5.0 * 10.0) / 1023.0;

@@ -8,6 +8,7 @@
 
 use super::{HexapodModel, Inertial, JointLimit, LegModel, Stance};
 use crate::leg::{LegId, PerLeg};
+use crate::servo::ax12;
 use core::f64::consts::PI;
 use nalgebra::Vector3;
 
@@ -17,10 +18,6 @@ pub const COXA_LENGTH: f64 = 0.052;
 pub const FEMUR_LENGTH: f64 = 0.066;
 /// Tibia length l_t (m).
 pub const TIBIA_LENGTH: f64 = 0.133;
-/// AX-12A no-load speed, 59 rpm (rad/s).
-pub const AX12_MAX_SPEED: f64 = 59.0 * 2.0 * PI / 60.0;
-/// AX-12A stall torque at 12 V (N·m).
-pub const AX12_STALL_TORQUE: f64 = 1.5;
 
 const fn deg(d: f64) -> f64 {
     d * PI / 180.0
@@ -40,8 +37,8 @@ fn limit(lower_deg: f64, upper_deg: f64) -> JointLimit {
     JointLimit {
         lower: deg(lower_deg),
         upper: deg(upper_deg),
-        velocity: AX12_MAX_SPEED,
-        effort: AX12_STALL_TORQUE,
+        velocity: ax12::NO_LOAD_SPEED,
+        effort: ax12::STALL_TORQUE,
     }
 }
 

@@ -8,7 +8,7 @@
 //! its position (no gravity in this model) unless moved by hand
 //! ([`EmulatedServo::set_present_position`]). Present Load is the drive effort of a
 //! compliance-slope controller: sign(e)·min(1, max(0, |e| − margin)/slope), e = goal − θ in
-//! ticks, 1023 = full torque.
+//! ticks, 1023 = full torque ([`ax12::fraction_to_present_load`]).
 
 use crate::ax12::{self, Access, Register};
 use crate::protocol1::{ErrorBits, Frame, Instruction};
@@ -200,13 +200,12 @@ impl EmulatedServo {
 
     fn refresh_present(&mut self) {
         self.put(&ax12::PRESENT_POSITION, self.position.round() as u16);
-        let speed = (self.velocity * ax12::RAD_PER_TICK / ax12::RAD_S_PER_SPEED_UNIT).round();
         self.put(
             &ax12::PRESENT_SPEED,
-            ax12::direction_from_signed(speed as i16),
+            ax12::rad_s_to_present_speed(self.velocity * ax12::RAD_PER_TICK),
         );
         let load = if let Some(f) = self.external_load {
-            f * 1023.0
+            f
         } else if self.torque_on() {
             let e = f64::from(self.get(&ax12::GOAL_POSITION)) - self.position;
             let margin = f64::from(self.get(if e >= 0.0 {
@@ -215,14 +214,11 @@ impl EmulatedServo {
                 &ax12::CW_COMPLIANCE_MARGIN
             }));
             let slope = f64::from(self.get(&ax12::CCW_COMPLIANCE_SLOPE).max(1));
-            e.signum() * ((e.abs() - margin).max(0.0) / slope).min(1.0) * 1023.0
+            e.signum() * ((e.abs() - margin).max(0.0) / slope).min(1.0)
         } else {
             0.0
         };
-        self.put(
-            &ax12::PRESENT_LOAD,
-            ax12::direction_from_signed(load.round() as i16),
-        );
+        self.put(&ax12::PRESENT_LOAD, ax12::fraction_to_present_load(load));
         self.put(&ax12::PRESENT_VOLTAGE, u16::from(SUPPLY_VOLTAGE_RAW));
         self.put(&ax12::PRESENT_TEMPERATURE, u16::from(TEMPERATURE));
         self.put(&ax12::REGISTERED, u16::from(self.registered.is_some()));

@@ -28,13 +28,15 @@
 pub mod compliance;
 pub mod motor;
 mod params;
-pub mod units;
 
 pub use params::ServoParams;
 
 use crate::rng::SplitMix64;
 use compliance::{ComplianceSide, compliance_duty, slope_steps};
-use units::{POSITION_UNIT, SPEED_UNIT};
+use hexapod_core::servo::ax12::{self, RAD_PER_TICK, RAD_S_PER_SPEED_UNIT};
+
+/// Full scale of Present Load, Torque Limit and Punch: 1023 = 100 % of the maximum torque.
+const FULL_SCALE: f64 = ax12::MAGNITUDE_MASK as f64;
 
 /// Overload bit of the error byte and the Alarm Shutdown mask (ROBOTIS e-Manual, Protocol 1.0).
 pub const OVERLOAD_BIT: u8 = 0x20;
@@ -79,7 +81,7 @@ impl Ax12 {
     /// [`crate::SimError::InvalidParameter`] if `params` do not validate.
     pub fn new(params: ServoParams, angle: f64) -> Result<Self, crate::SimError> {
         params.validate()?;
-        let present = units::sense_position(angle);
+        let present = ax12::sense_ticks(angle);
         Ok(Ax12 {
             params,
             goal_position: present,
@@ -104,7 +106,7 @@ impl Ax12 {
 
     /// Writes Goal Position (register 30, ticks 0..=1023; larger values saturate at 1023).
     pub fn set_goal_position(&mut self, ticks: u16) {
-        self.goal_position = ticks.min(units::MAX_TICK);
+        self.goal_position = ticks.min(ax12::MAX_TICKS);
     }
 
     /// Goal Position (ticks).
@@ -114,7 +116,7 @@ impl Ax12 {
 
     /// Writes Moving Speed (register 32, joint mode 0..=1023; 0 = no speed control).
     pub fn set_moving_speed(&mut self, register: u16) {
-        self.moving_speed = register.min(units::MAX_MAGNITUDE);
+        self.moving_speed = register.min(ax12::MAGNITUDE_MASK);
     }
 
     /// Moving Speed (register value).
@@ -139,7 +141,7 @@ impl Ax12 {
     /// Writes Torque Limit (register 34, 0..=1023): the recovery from a shutdown (e-Manual, Torque Limit) also
     /// clears the overload alarm.
     pub fn set_torque_limit(&mut self, register: u16) {
-        self.torque_limit = register.min(1023);
+        self.torque_limit = register.min(ax12::MAGNITUDE_MASK);
         self.alarm &= !OVERLOAD_BIT;
         self.overloaded_for = 0.0;
     }
@@ -166,15 +168,15 @@ impl Ax12 {
 
     /// Present Speed (register 38): the joint velocity in 0.111 rpm units with the CW bit.
     pub fn present_speed(&self) -> u16 {
-        units::encode_speed(self.velocity)
+        ax12::rad_s_to_present_speed(self.velocity)
     }
 
     /// Present Load (register 40): the output torque over the stall torque with seeded
     /// Gaussian noise of `load_noise_std` units, 10 bits plus the CW bit.
     pub fn present_load(&self, rng: &mut SplitMix64) -> u16 {
         let noise = self.params.load_noise_std * rng.normal();
-        let units = self.output_torque / self.params.stall_torque * 1023.0 + noise;
-        units::encode_load(units / 1023.0)
+        let units = self.output_torque / self.params.stall_torque * FULL_SCALE + noise;
+        ax12::fraction_to_present_load(units / FULL_SCALE)
     }
 
     /// The torque (N·m) the motor applied to the joint in the last physics step (noise-free
@@ -197,7 +199,7 @@ impl Ax12 {
     /// velocity `velocity` (rad/s): senses, updates the controller when its period is due,
     /// and returns the drive for the step.
     pub fn control(&mut self, dt: f64, angle: f64, velocity: f64) -> Drive {
-        self.present_position = units::sense_position(angle);
+        self.present_position = ax12::sense_ticks(angle);
         self.velocity = velocity;
         let period = self.params.control_period;
         if self.until_update <= 1e-9 * period {
@@ -217,11 +219,11 @@ impl Ax12 {
     /// the output torque τ = τ_stall·d − c·ω⁺ (the implicit damping acts on the end-of-step
     /// velocity) and the overload timer.
     pub fn observe(&mut self, dt: f64, angle: f64, velocity: f64) {
-        self.present_position = units::sense_position(angle);
+        self.present_position = ax12::sense_ticks(angle);
         self.velocity = velocity;
         let drive = self.drive();
         self.output_torque = drive.torque - drive.damping * velocity;
-        let available = self.params.stall_torque * f64::from(self.torque_limit) / 1023.0;
+        let available = self.params.stall_torque * f64::from(self.torque_limit) / FULL_SCALE;
         let overloaded = self.torque_enabled
             && self.torque_limit > 0
             && self.output_torque.abs() >= self.params.overload_fraction * available;
@@ -261,7 +263,7 @@ impl Ax12 {
             };
             return;
         }
-        let step = f64::from(self.moving_speed) * SPEED_UNIT / POSITION_UNIT * elapsed;
+        let step = f64::from(self.moving_speed) * RAD_S_PER_SPEED_UNIT / RAD_PER_TICK * elapsed;
         let gap = goal - self.setpoint;
         self.setpoint += gap.clamp(-step, step);
     }
@@ -279,8 +281,8 @@ impl Ax12 {
             self.setpoint - f64::from(self.present_position),
             side(p.cw_compliance_margin, p.cw_compliance_slope),
             side(p.ccw_compliance_margin, p.ccw_compliance_slope),
-            f64::from(p.punch) / 1023.0,
-            f64::from(self.torque_limit) / 1023.0,
+            f64::from(p.punch) / FULL_SCALE,
+            f64::from(self.torque_limit) / FULL_SCALE,
         )
     }
 }

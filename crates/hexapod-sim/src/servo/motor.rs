@@ -18,8 +18,7 @@ pub fn motor_torque(duty: f64, omega: f64, stall_torque: f64, no_load_speed: f64
 mod tests {
     use super::*;
 
-    const STALL: f64 = 1.5;
-    const W0: f64 = 59.0 * core::f64::consts::TAU / 60.0;
+    use hexapod_core::servo::ax12::{NO_LOAD_SPEED as W0, STALL_TORQUE as STALL};
 
     #[test]
     fn speed_torque_curve_endpoints() {

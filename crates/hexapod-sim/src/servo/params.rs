@@ -3,6 +3,7 @@
 //! control-table values.
 
 use crate::error::SimError;
+use hexapod_core::servo::ax12;
 use serde::{Deserialize, Serialize};
 
 /// Parameters of one AX-12A. Register-valued fields take raw control-table values (the
@@ -49,8 +50,8 @@ pub struct ServoParams {
 impl Default for ServoParams {
     fn default() -> Self {
         ServoParams {
-            stall_torque: 1.5,
-            no_load_speed: 59.0 * core::f64::consts::TAU / 60.0,
+            stall_torque: ax12::STALL_TORQUE,
+            no_load_speed: ax12::NO_LOAD_SPEED,
             cw_compliance_margin: 1,
             ccw_compliance_margin: 1,
             cw_compliance_slope: 32,
@@ -99,43 +100,43 @@ impl ServoParams {
             "must be > 0",
         )?;
         check(
-            self.cw_compliance_margin <= 254,
+            ax12::CW_COMPLIANCE_MARGIN.accepts(self.cw_compliance_margin.into()),
             "servo.cw_compliance_margin",
             f64::from(self.cw_compliance_margin),
             "must be 0..=254",
         )?;
         check(
-            self.ccw_compliance_margin <= 254,
+            ax12::CCW_COMPLIANCE_MARGIN.accepts(self.ccw_compliance_margin.into()),
             "servo.ccw_compliance_margin",
             f64::from(self.ccw_compliance_margin),
             "must be 0..=254",
         )?;
         check(
-            (1..=254).contains(&self.cw_compliance_slope),
+            ax12::CW_COMPLIANCE_SLOPE.accepts(self.cw_compliance_slope.into()),
             "servo.cw_compliance_slope",
             f64::from(self.cw_compliance_slope),
             "must be 1..=254",
         )?;
         check(
-            (1..=254).contains(&self.ccw_compliance_slope),
+            ax12::CCW_COMPLIANCE_SLOPE.accepts(self.ccw_compliance_slope.into()),
             "servo.ccw_compliance_slope",
             f64::from(self.ccw_compliance_slope),
             "must be 1..=254",
         )?;
         check(
-            (0x20..=0x3FF).contains(&self.punch),
+            ax12::PUNCH.accepts(self.punch),
             "servo.punch",
             f64::from(self.punch),
             "must be 32..=1023",
         )?;
         check(
-            self.torque_limit <= 1023,
+            ax12::TORQUE_LIMIT.accepts(self.torque_limit),
             "servo.torque_limit",
             f64::from(self.torque_limit),
             "must be 0..=1023",
         )?;
         check(
-            self.alarm_shutdown <= 127,
+            ax12::ALARM_SHUTDOWN.accepts(self.alarm_shutdown.into()),
             "servo.alarm_shutdown",
             f64::from(self.alarm_shutdown),
             "must be 0..=127",

@@ -60,7 +60,7 @@ fn holds_position_without_drive_inside_the_margin() {
     assert!((d.damping - 1.5 / 6.178_465_552_059_927).abs() < 1e-12);
     // The potentiometer quantises: 0.4 tick of true error is no error.
     s.set_goal_position(512);
-    let d = s.control(1e-3, 0.4 * units::POSITION_UNIT, 0.0);
+    let d = s.control(1e-3, 0.4 * RAD_PER_TICK, 0.0);
     assert_eq!(d.torque, 0.0);
 }
 
@@ -103,7 +103,7 @@ fn moving_speed_limits_the_joint_speed() {
     b.servo.set_moving_speed(200); // 200 × 0.111 rpm = 2.325 rad/s
     b.servo.set_goal_position(900);
     b.run(0.3, 0.0);
-    let expected = 200.0 * units::SPEED_UNIT;
+    let expected = 200.0 * RAD_S_PER_SPEED_UNIT;
     assert!(
         (b.velocity - expected).abs() < 0.02 * expected,
         "{}",
@@ -111,7 +111,7 @@ fn moving_speed_limits_the_joint_speed() {
     );
     // And it stops at the goal, within the compliance margin plus quantisation.
     b.run(2.0, 0.0);
-    let ticks = units::angle_to_ticks_f64(b.angle);
+    let ticks = ax12::rad_to_ticks_f64(b.angle);
     assert!((ticks - 900.0).abs() <= 1.5, "{ticks}");
     assert!(b.velocity.abs() < 1e-3);
 }
@@ -131,8 +131,8 @@ fn static_load_sag_follows_the_compliance_slope() {
     for _ in 0..n {
         b.run(1e-3, -0.3);
         torque += b.servo.output_torque() / f64::from(n);
-        load += units::decode_load(b.servo.present_load(&mut rng)) * 1.5 / f64::from(n);
-        sag += (512.0 - units::angle_to_ticks_f64(b.angle)) / f64::from(n);
+        load += ax12::load_fraction(b.servo.present_load(&mut rng)) * 1.5 / f64::from(n);
+        sag += (512.0 - ax12::rad_to_ticks_f64(b.angle)) / f64::from(n);
     }
     assert!((6.0..=7.5).contains(&sag), "sag {sag} ticks");
     assert!((torque - 0.3).abs() < 1e-3, "{torque}");

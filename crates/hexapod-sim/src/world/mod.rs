@@ -26,8 +26,8 @@ use truth::{BodyPose, BodyVelocity, FootState, RobotPoses, euler_rates};
 /// Contact points closer than this (m) count as touching.
 const TOUCH_DISTANCE: f32 = 1e-3;
 
-/// Gravity (m/s²), world −z.
-pub const GRAVITY: f64 = 9.81;
+/// Gravity (m/s²), world −z: the core's standard gravity.
+pub use hexapod_core::dynamics::STANDARD_GRAVITY as GRAVITY;
 
 /// The simulated robot and its environment.
 pub struct SimWorld {
