@@ -77,34 +77,33 @@ def test_errors(robot: hexapod.Robot) -> None:
     assert ctl.time == 0.0  # rejected ticks leave the state unchanged
 
 
-def translation(dz: float) -> np.ndarray:
-    q = np.eye(4)
-    q[2, 3] = dz
-    return q
-
-
-def test_q_ter_moves_the_body_over_the_feet_as_eq_8(robot: hexapod.Robot) -> None:
-    """Q_ter = D_ter (a pure δz, eq (20)): δz > 0 raises the body over the planted feet, so
-    every foot moves down by δz in the body frame."""
-    dz = 0.012
-    ref = hexapod.Controller(robot).tick({}, 0.02)
-    ctl = hexapod.Controller(robot)
-    shifted = ctl.tick({}, 0.02, q_ter=translation(dz))
-    delta = robot.fk(shifted) - robot.fk(ref)
-    np.testing.assert_allclose(delta[:, 2], -dz, atol=1e-9)
-    np.testing.assert_allclose(delta[:, :2], 0.0, atol=1e-9)
-
-
-def test_q_ter_from_a_fit_report_equals_its_matrix(robot: hexapod.Robot) -> None:
+def test_the_controller_fits_q_ter_itself_as_terrain_fit_does(robot: hexapod.Robot) -> None:
+    """The controller runs the terrain fit (eqs 19-34) inside its tick: at the start its
+    report is what a TerrainFit solves at the start pose, and on a ramp the fitted Q_ter
+    tilts the body (the feet's joints differ from a controller with the fit off)."""
     ramp = hexapod.Ramp(0.15, start=(0.0, 0.0))
     report = hexapod.TerrainFit(robot).solve(ramp, 0.0, 0.0, 0.0, robot.body_height)
     assert abs(report.alpha) > 0.05  # a real tilt
-    a = hexapod.Controller(robot, ramp, q_ter=report)
-    b = hexapod.Controller(robot, ramp, q_ter=report.q_ter)
-    identity = hexapod.Controller(robot, ramp)
-    ta, tb = a.tick({}, 0.02, q_ter=report), b.tick({}, 0.02, q_ter=report.q_ter)
-    np.testing.assert_allclose(ta, tb, atol=1e-12)
-    assert np.abs(ta - identity.tick({}, 0.02)).max() > 0.01
+    fitted = hexapod.Controller(robot, ramp)
+    np.testing.assert_allclose(fitted.fit_report.q_ter, report.q_ter, atol=1e-9)
+    off = hexapod.Controller(robot, ramp, terrain_fit="off")
+    np.testing.assert_allclose(off.fit_report.q_ter, np.eye(4), atol=1e-15)
+    assert np.abs(fitted.tick({}, 0.02) - off.tick({}, 0.02)).max() > 0.01
+    assert fitted.fit_report.status == "converged"
+    # A TerrainFit gives its mode and solver: height only keeps the body level (eq 58).
+    level = hexapod.Controller(robot, ramp, terrain_fit=hexapod.TerrainFit(robot, mode="height_only"))
+    level.tick({}, 0.02)
+    assert level.fit_report.alpha == 0.0 and level.fit_report.beta == 0.0
+    assert level.fit_report.dz != 0.0
+
+
+@pytest.mark.parametrize(
+    "terrain_fit, match",
+    [("tilted", "tilted"), (3, "terrain_fit must be")],
+)
+def test_a_bad_terrain_fit_is_a_value_error(robot: hexapod.Robot, terrain_fit: object, match: str) -> None:
+    with pytest.raises(ValueError, match=match):
+        hexapod.Controller(robot, terrain_fit=terrain_fit)  # type: ignore[arg-type]
 
 
 def test_feedback_is_accepted_as_the_tick_input_has_it(robot: hexapod.Robot) -> None:
@@ -181,9 +180,6 @@ def test_bad_touchdown_settings_are_named(
 @pytest.mark.parametrize(
     "kwargs, match",
     [
-        ({"q_ter": np.eye(3)}, "q_ter"),
-        ({"q_ter": 2 * np.eye(4)}, "rigid"),
-        ({"q_ter": np.full((4, 4), np.nan)}, "finite"),
         ({"feedback": {"position": np.zeros(17)}}, "position"),
         ({"feedback": {"load": [math.inf] * 18}}, "load"),
         ({"feedback": {"valid": [True] * 3}}, "valid"),
@@ -191,7 +187,7 @@ def test_bad_touchdown_settings_are_named(
         ({"feedback": {"time": math.nan}}, "time"),
     ],
 )
-def test_bad_q_ter_or_feedback_is_a_value_error(robot: hexapod.Robot, kwargs: dict[str, object], match: str) -> None:
+def test_bad_feedback_is_a_value_error(robot: hexapod.Robot, kwargs: dict[str, object], match: str) -> None:
     ctl = hexapod.Controller(robot)
     with pytest.raises(ValueError, match=match):
         ctl.tick({}, 0.02, **kwargs)  # type: ignore[arg-type]

@@ -456,7 +456,7 @@ class Controller:
         *,
         start: tuple[float, float] = ...,
         command: dict[str, Any] | None = None,
-        q_ter: FitReport | npt.ArrayLike | None = None,
+        terrain_fit: _FitMode | TerrainFit | None = None,
         touchdown: bool | dict[str, float] | None = None,
     ) -> Controller: ...
     def tick(
@@ -464,7 +464,6 @@ class Controller:
         command: dict[str, Any],
         dt: float,
         *,
-        q_ter: FitReport | npt.ArrayLike | None = None,
         feedback: dict[str, Any] | None = None,
     ) -> _Array: ...
     @property
@@ -479,6 +478,8 @@ class Controller:
     def twist(self) -> tuple[float, float, float]: ...
     @property
     def model_torques(self) -> _Array | None: ...
+    @property
+    def fit_report(self) -> FitReport: ...
     @property
     def touchdown_states(self) -> tuple[str, ...]: ...
     @property
