@@ -3,7 +3,7 @@
 # formats; the target bodies are `hexapod::fuzz` (src/fuzz/).
 #
 # Usage: scripts/fuzz.sh [TARGET] [--runs N | --seconds S] [--minimize]
-#   TARGET      one of: protocol1 protocol2 scenario_toml urdf heightmap_csv heightmap_png
+#   TARGET      one of: protocol1 scenario_toml urdf heightmap_csv heightmap_png
 #               dynamics_state (default: each in turn)
 #   --runs N    inputs per target (default 100000)
 #   --seconds S time per target instead
@@ -16,7 +16,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
 
-all=(protocol1 protocol2 scenario_toml urdf heightmap_csv heightmap_png dynamics_state)
+all=(protocol1 scenario_toml urdf heightmap_csv heightmap_png dynamics_state)
 targets=() limit=(-runs=100000) minimize=0
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -43,7 +43,7 @@ cargo +nightly fuzz build "${flags[@]}"
 # Longest input per target (bytes): a few packets, the shipped URDF (20 kB), a small file.
 max_len() {
   case "$1" in
-    protocol1|protocol2) echo 600 ;;
+    protocol1) echo 600 ;;
     urdf) echo 32768 ;;
     *) echo 8192 ;;
   esac

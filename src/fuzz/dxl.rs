@@ -1,7 +1,6 @@
-//! Dynamixel Protocol 1.0 and 2.0 decoders.
+//! The Dynamixel Protocol 1.0 decoder.
 
 use hexapod_dxl::protocol1::{self, Decoder, ErrorBits, Frame, MAX_PARAMS};
-use hexapod_dxl::protocol2;
 
 /// Protocol 1.0: the byte stream through both decoders (status and instruction), every
 /// frame re-encoded and decoded again to itself; and the input read as (id, code, params)
@@ -60,22 +59,4 @@ fn decode_all(mut d: Decoder, bytes: &[u8]) -> Vec<Frame> {
         }
     }
     out
-}
-
-/// Protocol 2.0: `decode` of the bytes; a decoded packet re-encodes to exactly the bytes it
-/// was decoded from (stuffing is canonical); and the input read as (id, instruction,
-/// params) survives encode then decode unchanged.
-pub fn protocol2(data: &[u8]) {
-    if let Ok(p) = protocol2::decode(data) {
-        let again = protocol2::encode(p.id, p.instruction, &p.params).expect("decoded fits");
-        assert_eq!(again[..], data[..again.len()], "{p:?}");
-    }
-    if let [id, instruction, params @ ..] = data {
-        let p = protocol2::encode(*id, *instruction, params).expect("short enough");
-        let d = protocol2::decode(&p).expect("encoded packets decode");
-        assert_eq!(
-            (d.id, d.instruction, &d.params[..]),
-            (*id, *instruction, params)
-        );
-    }
 }

@@ -8,7 +8,7 @@ mod dynamics;
 mod files;
 mod scenario;
 
-pub use dxl::{protocol1, protocol2};
+pub use dxl::protocol1;
 pub use dynamics::dynamics_state;
 pub use files::{heightmap_csv, heightmap_png, urdf};
 pub use scenario::scenario_toml;
@@ -20,7 +20,6 @@ pub type Target = fn(&[u8]);
 /// binary.
 pub const TARGETS: &[(&str, Target)] = &[
     ("protocol1", protocol1),
-    ("protocol2", protocol2),
     ("scenario_toml", scenario_toml),
     ("urdf", urdf),
     ("heightmap_csv", heightmap_csv),

@@ -3,7 +3,6 @@
 //! Dynamixel AX-12A support for hexapod (sources below, cited by their names in the
 //! modules):
 //! - [`protocol1`]: the Protocol 1.0 codec (core only, no allocation);
-//! - [`protocol2`]: the Protocol 2.0 codec (CRC-16, byte stuffing), for later X-series servos;
 //! - [`ax12`]: the AX-12A control table and every unit conversion;
 //! - [`bus`]: the serial bus (timeouts, flushing, retries, Status Return Level);
 //! - [`emulator`]: a virtual AX-12A bus on a pseudo-terminal;
@@ -58,7 +57,6 @@ pub mod emulator;
 pub mod fault;
 pub mod platform;
 pub mod protocol1;
-pub mod protocol2;
 
 pub use bus::{Bus, BusError, BusOptions, BusStats};
 pub use config::{ConfigError, RobotConfig};
