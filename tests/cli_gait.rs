@@ -244,7 +244,7 @@ fn gait_csv_on_the_sine_has_a_header_and_one_row_per_tick() {
         "--terrain",
         "sine",
         "--terrain-fit",
-        "height-only",
+        "height_only",
         "--out",
         path.to_str().unwrap(),
     ]);

@@ -155,6 +155,21 @@ fn skip_line(input: &mut impl BufRead) -> std::io::Result<()> {
     }
 }
 
+/// The unit enum variant named `value` in its serde spelling (the one scenario files and
+/// Python use), e.g. `height_only`, for the command-line flag `flag`.
+///
+/// # Errors
+/// `invalid_input` naming the flag and the accepted spellings.
+pub fn by_serde_name<T: serde::de::DeserializeOwned>(
+    flag: &str,
+    value: &str,
+) -> Result<T, CliError> {
+    use serde::de::IntoDeserializer;
+    let de: serde::de::value::StrDeserializer<'_, serde::de::value::Error> =
+        value.into_deserializer();
+    T::deserialize(de).map_err(|e| CliError::invalid(format!("{flag} `{value}`: {e}")))
+}
+
 /// Checks a command given on the command line against the controller's `limits`: every part
 /// finite, no speed, yaw rate or lift height the controller would saturate (the user asked
 /// for that value, so a clamp would be silent). The stride scaling of fast twists for slow

@@ -36,6 +36,7 @@ pub enum FitArg {
     /// δz, α, β by the terrain fit, eq (19).
     Full,
     /// δz only, body kept horizontal, eq (58).
+    #[value(name = "height_only")]
     HeightOnly,
 }
 

@@ -570,14 +570,7 @@ fn max_difference(a: &[f64; 18], b: &[f64; 18]) -> f64 {
 }
 
 fn fit_mode(s: &str) -> Result<FitMode, CliError> {
-    match s {
-        "full" => Ok(FitMode::Full),
-        "height_only" | "height-only" => Ok(FitMode::HeightOnly),
-        "off" => Ok(FitMode::Off),
-        _ => Err(CliError::invalid(format!(
-            "--terrain-fit `{s}`: expected full, height_only or off"
-        ))),
-    }
+    super::common::by_serde_name("--terrain-fit", s)
 }
 
 /// Reads a terrain description (TOML); relative heightmap paths are resolved against the

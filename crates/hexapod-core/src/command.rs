@@ -58,14 +58,71 @@ pub struct Command {
     pub lift_height: f64,
 }
 
+/// The gait of [`Command::default`].
+const DEFAULT_GAIT: GaitKind = GaitKind::Tripod;
+
 impl Default for Command {
     /// Stand still in the neutral pose, tripod gait, 30 mm lift.
     fn default() -> Self {
         Command {
             twist: Twist::default(),
             pose: BodyPose::default(),
-            gait: GaitKind::Tripod.gait(),
+            gait: DEFAULT_GAIT.gait(),
             lift_height: 0.030,
+        }
+    }
+}
+
+/// A [`Command`] as settings files and Python dicts spell it (serde): `vx`, `vy` (m/s, body
+/// frame), `yaw_rate` (rad/s), `gait` (a [`GaitKind`] name), `lift_height` (m) and `pose`
+/// `[x, y, z, roll, pitch, yaw]` (m, rad); omitted keys take [`Command::default`]'s values.
+#[cfg(feature = "serde")]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct CommandDesc {
+    /// Forward speed v_x (m/s).
+    pub vx: f64,
+    /// Leftward speed v_y (m/s).
+    pub vy: f64,
+    /// Yaw rate ω_z (rad/s).
+    pub yaw_rate: f64,
+    /// The built-in gait.
+    pub gait: GaitKind,
+    /// Swing lift height (m).
+    pub lift_height: f64,
+    /// Body pose x, y, z (m), roll, pitch, yaw (rad), as [`BodyPose`].
+    pub pose: [f64; 6],
+}
+
+#[cfg(feature = "serde")]
+impl Default for CommandDesc {
+    fn default() -> Self {
+        let c = Command::default();
+        CommandDesc {
+            vx: c.twist.vx,
+            vy: c.twist.vy,
+            yaw_rate: c.twist.yaw_rate,
+            gait: DEFAULT_GAIT,
+            lift_height: c.lift_height,
+            pose: [0.0; 6],
+        }
+    }
+}
+
+#[cfg(feature = "serde")]
+impl From<CommandDesc> for Command {
+    fn from(d: CommandDesc) -> Self {
+        let [x, y, z, roll, pitch, yaw] = d.pose;
+        Command {
+            twist: Twist::new(d.vx, d.vy, d.yaw_rate),
+            pose: BodyPose {
+                position: Vector3::new(x, y, z),
+                roll,
+                pitch,
+                yaw,
+            },
+            gait: d.gait.gait(),
+            lift_height: d.lift_height,
         }
     }
 }

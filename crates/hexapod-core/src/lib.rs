@@ -43,6 +43,8 @@ pub mod terrain;
 pub mod terrain_fit;
 pub mod touchdown;
 
+#[cfg(feature = "serde")]
+pub use command::CommandDesc;
 pub use command::{BodyPose, Command, CommandLimits, Twist};
 pub use controller::{Controller, ControllerConfig, ControllerData, ControllerError, TickInput};
 pub use dynamics::{DynamicsData, DynamicsError, DynamicsModel};

@@ -4,70 +4,30 @@
 //! `TerrainFit` report or 4×4 transform per tick) and the platform feedback of each tick, as
 //! the Rust `TickInput` has them.
 
-use crate::convert::{read_array, to_numpy};
+use crate::convert::{from_py, read_array, to_numpy};
 use crate::errors::{controller_error, guard, value_error};
 use crate::robot::Robot;
 use crate::terrain::Terrain;
 use crate::terrain_fit::FitReport;
-use hexapod_core::gait::{GaitKind, LegPhase};
+use hexapod_core::gait::LegPhase;
 use hexapod_core::platform::Feedback;
 use hexapod_core::terrain::TerrainModel;
 use hexapod_core::touchdown::{FootContact, TouchdownConfig};
 use hexapod_core::{
-    Command, Controller as CoreController, ControllerConfig, ControllerData, HexapodModel,
-    Isometry3, LegId, Matrix3, Rotation3, TickInput, UnitQuaternion, Vector3,
+    Command, CommandDesc, Controller as CoreController, ControllerConfig, ControllerData,
+    HexapodModel, Isometry3, LegId, Matrix3, Rotation3, TickInput, UnitQuaternion,
 };
 use nalgebra::Translation3;
 use numpy::PyArrayDyn;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
-/// The keys a command dict may have.
-const KEYS: &str = "vx, vy, yaw_rate, gait, lift_height, pose";
-
-/// A command from a dict: `vx`, `vy` (m/s, body frame), `yaw_rate` (rad/s), `gait` (a name:
-/// ripple, ripple-smooth, amble, amble-smooth, tripod, wave), `lift_height` (m) and `pose`
-/// (x, y, z, roll, pitch, yaw) (m, rad); omitted keys take the defaults (stand still,
-/// tripod, 30 mm lift).
+/// A command from a dict, read as a [`CommandDesc`] (`vx`, `vy` (m/s, body frame),
+/// `yaw_rate` (rad/s), `gait` (a name: ripple, ripple-smooth, amble, amble-smooth, tripod,
+/// wave), `lift_height` (m) and `pose` (x, y, z, roll, pitch, yaw) (m, rad)); omitted keys
+/// take the defaults (stand still, tripod, 30 mm lift).
 fn command(dict: &Bound<'_, PyDict>) -> PyResult<Command> {
-    let mut c = Command::default();
-    for (key, value) in dict.iter() {
-        let key: String = key.extract()?;
-        let number = || -> PyResult<f64> {
-            value
-                .extract::<f64>()
-                .map_err(|_| value_error(format!("command[{key:?}]: expected a number")))
-        };
-        match key.as_str() {
-            "vx" => c.twist.vx = number()?,
-            "vy" => c.twist.vy = number()?,
-            "yaw_rate" => c.twist.yaw_rate = number()?,
-            "lift_height" => c.lift_height = number()?,
-            "gait" => {
-                let name: String = value.extract()?;
-                c.gait = name
-                    .parse::<GaitKind>()
-                    .map_err(|e| value_error(format!("command[\"gait\"] = {name:?}: {e}")))?
-                    .gait();
-            }
-            "pose" => {
-                let (x, y, z, roll, pitch, yaw): (f64, f64, f64, f64, f64, f64) =
-                    value.extract().map_err(|_| {
-                        value_error("command[\"pose\"]: expected (x, y, z, roll, pitch, yaw)")
-                    })?;
-                c.pose.position = Vector3::new(x, y, z);
-                c.pose.roll = roll;
-                c.pose.pitch = pitch;
-                c.pose.yaw = yaw;
-            }
-            other => {
-                return Err(value_error(format!(
-                    "command: unknown key {other:?} (expected {KEYS})"
-                )));
-            }
-        }
-    }
-    Ok(c)
+    from_py::<CommandDesc>(dict, "command").map(Command::from)
 }
 
 /// How far from a rotation (orthonormal, det 1) the 3×3 block of a Q_ter matrix may be.
@@ -410,38 +370,12 @@ fn touchdown_config(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Option<Touchdown
     if let Ok(on) = obj.extract::<bool>() {
         return Ok(on.then(TouchdownConfig::default));
     }
-    let dict = obj
-        .cast::<PyDict>()
-        .map_err(|_| value_error("touchdown must be None, a bool or a dict of settings"))?;
-    let mut c = TouchdownConfig::default();
-    for (key, value) in dict.iter() {
-        let key: String = key.extract()?;
-        let number = |v: &Bound<'_, PyAny>| -> PyResult<f64> {
-            v.extract::<f64>()
-                .map_err(|_| value_error(format!("touchdown.{key} must be a number, not {v}")))
-        };
-        match key.as_str() {
-            "load_noise" => c.load_noise = number(&value)?,
-            "model_error" => c.model_error = number(&value)?,
-            "threshold" => c.threshold = number(&value)?,
-            "min_ticks" => {
-                c.min_ticks = value.extract::<u32>().map_err(|_| {
-                    value_error(format!(
-                        "touchdown.min_ticks must be a positive int, not {value}"
-                    ))
-                })?;
-            }
-            "start_progress" => c.start_progress = number(&value)?,
-            "step" => c.step = number(&value)?,
-            "search_speed" => c.search_speed = number(&value)?,
-            "max_depth" => c.max_depth = number(&value)?,
-            "stop_speed" => c.stop_speed = number(&value)?,
-            "stop_error" => c.stop_error = number(&value)?,
-            "step_timeout" => c.step_timeout = number(&value)?,
-            _ => return Err(value_error(format!("touchdown: unknown setting `{key}`"))),
-        }
+    if !obj.is_instance_of::<PyDict>() {
+        return Err(value_error(
+            "touchdown must be None, a bool or a dict of settings",
+        ));
     }
-    Ok(Some(c))
+    from_py(obj, "touchdown").map(Some)
 }
 
 /// The closed loop's per-leg state as a name.

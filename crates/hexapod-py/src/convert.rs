@@ -1,6 +1,7 @@
 //! Conversions between Python arguments (numpy arrays, array-likes, leg names) and the core's
 //! types. Every array argument goes through [`read_batch`], every array result through
-//! [`to_numpy`], so shapes, dtypes and messages are the same everywhere.
+//! [`to_numpy`], every dict of settings through [`from_py`] (the serde types of the TOML
+//! files), so shapes, dtypes, field names and messages are the same everywhere.
 
 use crate::errors::value_error;
 use hexapod_core::{LegId, Matrix3, PerLeg, Vector3};
@@ -12,7 +13,9 @@ use numpy::{
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::intern;
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyString};
+use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
+use serde::Serialize;
+use serde::de::DeserializeOwned;
 
 /// One 3-vector per item: `(3,)` or `(N, 3)`.
 pub const VEC3: &[&[usize]] = &[&[3]];
@@ -259,5 +262,115 @@ impl OnError {
                 "errors={other:?}: expected \"raise\" or \"nan\""
             ))),
         }
+    }
+}
+
+/// A Python value as a TOML value, the form every config type's serde `Deserialize` reads
+/// (the same as in a TOML file): dicts with str keys, lists and tuples, str, bool, int,
+/// float, `os.PathLike`, numpy scalars and arrays (via `tolist()`). `field` is the dotted
+/// path of `obj`, for the errors.
+///
+/// # Errors
+/// `TypeError` naming the field for a non-str key or a value TOML cannot hold (None, an
+/// object), `ValueError` for an int outside 64 bits.
+pub fn toml_value(obj: &Bound<'_, PyAny>, field: &str) -> PyResult<toml::Value> {
+    if let Ok(d) = obj.cast::<PyDict>() {
+        let mut table = toml::Table::new();
+        for (key, value) in d.iter() {
+            let Ok(key) = key.extract::<String>() else {
+                return Err(PyTypeError::new_err(format!(
+                    "{field}: key {key} is not a str"
+                )));
+            };
+            let path = format!("{field}.{key}");
+            table.insert(key, toml_value(&value, &path)?);
+        }
+        return Ok(toml::Value::Table(table));
+    }
+    if obj.is_instance_of::<PyBool>() {
+        return Ok(toml::Value::Boolean(obj.is_truthy()?));
+    }
+    if obj.is_instance_of::<PyString>() {
+        return Ok(toml::Value::String(obj.extract()?));
+    }
+    if obj.is_instance_of::<PyInt>() {
+        return obj
+            .extract::<i64>()
+            .map(toml::Value::Integer)
+            .map_err(|_| value_error(format!("{field}: {obj} does not fit a 64-bit integer")));
+    }
+    if obj.is_instance_of::<PyFloat>() {
+        return Ok(toml::Value::Float(obj.extract()?));
+    }
+    if obj.is_instance_of::<PyList>() || obj.is_instance_of::<PyTuple>() {
+        let items = obj
+            .try_iter()?
+            .enumerate()
+            .map(|(k, item)| toml_value(&item?, &format!("{field}[{k}]")))
+            .collect::<PyResult<Vec<_>>>()?;
+        return Ok(toml::Value::Array(items));
+    }
+    if obj.hasattr(intern!(obj.py(), "__fspath__"))? {
+        let path: std::path::PathBuf = obj.extract()?;
+        return Ok(toml::Value::String(path.display().to_string()));
+    }
+    // numpy scalars and arrays.
+    if obj.hasattr(intern!(obj.py(), "tolist"))? {
+        let plain = obj.call_method0(intern!(obj.py(), "tolist"))?;
+        if !plain.is(obj) {
+            return toml_value(&plain, field);
+        }
+    }
+    let what = if obj.is_none() {
+        "None has no value here (leave the key out)".to_owned()
+    } else {
+        format!(
+            "expected a number, str, bool, list or dict, got {}",
+            obj.get_type().name()?
+        )
+    };
+    Err(PyTypeError::new_err(format!("{field}: {what}")))
+}
+
+/// `obj` (a dict of settings, a name, ...) as the Rust type `T`, read by `T`'s serde
+/// `Deserialize`, the same as `T` in a TOML file, so unknown keys are refused where the TOML
+/// type refuses them. `name` is what the user called it (e.g. `touchdown`).
+///
+/// # Errors
+/// `TypeError` for a value TOML cannot hold; `ValueError` for anything `T` rejects (an
+/// unknown key, a wrong type, a missing field, an unknown name), naming the dotted field,
+/// e.g. `touchdown.search_speed: invalid type: string "fast", expected f64`.
+pub fn from_py<T: DeserializeOwned>(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<T> {
+    from_toml(toml_value(obj, name)?, name)
+}
+
+/// `value` as the Rust type `T` by its serde `Deserialize`; see [`from_py`].
+///
+/// # Errors
+/// `ValueError` naming the dotted field under `name`.
+pub fn from_toml<T: DeserializeOwned>(value: toml::Value, name: &str) -> PyResult<T> {
+    value.try_into().map_err(|e: toml::de::Error| {
+        // Without source text, the parser names the field in a trailing ``in `a.b` `` line.
+        let text = e.to_string();
+        let text = text.trim_end();
+        let (message, path) = match text.rsplit_once('\n') {
+            Some((m, last)) => match last.strip_prefix("in `").and_then(|l| l.strip_suffix('`')) {
+                Some(path) => (m.trim_end(), Some(path)),
+                None => (text, None),
+            },
+            None => (text, None),
+        };
+        match path {
+            Some(path) => value_error(format!("{name}.{path}: {message}")),
+            None => value_error(format!("{name}: {message}")),
+        }
+    })
+}
+
+/// The serde spelling of a unit enum variant (e.g. `height_only`), as [`from_py`] reads it.
+pub fn serde_name<T: Serialize>(value: &T) -> String {
+    match toml::Value::try_from(value) {
+        Ok(toml::Value::String(s)) => s,
+        _ => String::new(),
     }
 }

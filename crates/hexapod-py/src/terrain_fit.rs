@@ -2,104 +2,32 @@
 //! terrain (paper §II-B, eqs (19)-(34); the fast Levenberg-Marquardt solver or the paper's
 //! steepest descent).
 
-use crate::convert::to_numpy;
+use crate::convert::{from_toml, serde_name, to_numpy, toml_value};
 use crate::errors::{guard, value_error};
 use crate::robot::Robot;
 use crate::terrain::Terrain;
 use hexapod_core::HexapodModel;
 use hexapod_core::terrain_fit::{
-    FastParams, FitMode, FitReport as CoreReport, FitStatus, PaperParams, Solver,
-    TerrainFit as CoreFit, TerrainPose, TrPose,
+    FitMode, FitReport as CoreReport, Solver, TerrainFit as CoreFit, TerrainPose, TrPose,
 };
 use numpy::PyArrayDyn;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-/// The names of the modes, as the CLI and scenario files spell them.
-fn mode_name(mode: FitMode) -> &'static str {
-    match mode {
-        FitMode::Full => "full",
-        FitMode::HeightOnly => "height_only",
-        FitMode::Off => "off",
-    }
+/// The mode named `name` (its serde spelling: "full", "height_only" or "off").
+fn parse_mode(name: &str) -> PyResult<FitMode> {
+    from_toml(toml::Value::String(name.to_owned()), "mode")
 }
 
-fn parse_mode(s: &str) -> PyResult<FitMode> {
-    match s {
-        "full" => Ok(FitMode::Full),
-        "height_only" => Ok(FitMode::HeightOnly),
-        "off" => Ok(FitMode::Off),
-        other => Err(value_error(format!(
-            "mode={other:?}: expected \"full\", \"height_only\" or \"off\""
-        ))),
-    }
-}
-
-/// The solver named `name` with the parameters of `params` overriding its defaults.
+/// The solver named `name` ("fast" or "paper") with the parameters of `params` (the fields
+/// of its serde parameter type) overriding its defaults.
 fn parse_solver(name: &str, params: Option<&Bound<'_, PyDict>>) -> PyResult<Solver> {
-    let mut solver = match name {
-        "fast" => Solver::Fast(FastParams::default()),
-        "paper" => Solver::Paper(PaperParams::default()),
-        other => {
-            return Err(value_error(format!(
-                "solver={other:?}: expected \"fast\" or \"paper\""
-            )));
-        }
+    let params = match params {
+        Some(p) => toml_value(p, "params")?,
+        None => toml::Value::Table(toml::Table::new()),
     };
-    let Some(params) = params else {
-        return Ok(solver);
-    };
-    for (key, value) in params.iter() {
-        let key: String = key.extract()?;
-        let number = || -> PyResult<f64> {
-            value
-                .extract::<f64>()
-                .map_err(|_| value_error(format!("params[{key:?}]: expected a number")))
-        };
-        let count = || -> PyResult<u32> {
-            value.extract::<u32>().map_err(|_| {
-                value_error(format!("params[{key:?}]: expected a non-negative integer"))
-            })
-        };
-        match (&mut solver, key.as_str()) {
-            (Solver::Fast(p), "tol_height") => p.tol_height = number()?,
-            (Solver::Fast(p), "tol_angle") => p.tol_angle = number()?,
-            (Solver::Fast(p), "tol_edge") => p.tol_edge = number()?,
-            (Solver::Fast(p), "max_iterations") => p.max_iterations = count()?,
-            (Solver::Fast(p), "extrapolate") => p.extrapolate = value.extract()?,
-            (Solver::Paper(p), "weight_height") => p.weight_height = number()?,
-            (Solver::Paper(p), "weight_trig") => p.weight_trig = number()?,
-            (Solver::Paper(p), "weight_multiplier") => p.weight_multiplier = number()?,
-            (Solver::Paper(p), "tol_height") => p.tol_height = number()?,
-            (Solver::Paper(p), "tol_trig") => p.tol_trig = number()?,
-            (Solver::Paper(p), "tol_multiplier") => p.tol_multiplier = number()?,
-            (Solver::Paper(p), "max_iterations") => p.max_iterations = count()?,
-            (s, _) => {
-                let known = match s {
-                    Solver::Fast(_) => {
-                        "tol_height, tol_angle, tol_edge, max_iterations, extrapolate"
-                    }
-                    Solver::Paper(_) => {
-                        "weight_height, weight_trig, weight_multiplier, tol_height, tol_trig, \
-                         tol_multiplier, max_iterations"
-                    }
-                };
-                return Err(value_error(format!(
-                    "params: unknown parameter {key:?} of the {name} solver (expected {known})"
-                )));
-            }
-        }
-    }
-    Ok(solver)
-}
-
-fn status_name(status: FitStatus) -> &'static str {
-    match status {
-        FitStatus::Converged => "converged",
-        FitStatus::MaxIterations => "max_iterations",
-        FitStatus::NonFinite => "non_finite",
-        FitStatus::CostIncreased => "cost_increased",
-    }
+    let tagged = toml::Value::Table(toml::Table::from_iter([(name.to_owned(), params)]));
+    from_toml(tagged, "solver")
 }
 
 /// The 4×4 homogeneous matrix of Q_ter (eq 19) for `pose`, row-major.
@@ -182,8 +110,8 @@ impl FitReport {
     }
     /// "converged", "max_iterations", "non_finite" or "cost_increased".
     #[getter]
-    fn status(&self) -> &'static str {
-        status_name(self.report.status)
+    fn status(&self) -> String {
+        serde_name(&self.report.status)
     }
     /// Whether the solver's pose was accepted (`status == "converged"`).
     #[getter]
@@ -355,8 +283,8 @@ impl TerrainFit {
 
     /// "full", "height_only" or "off"; setting it restarts from the last good pose.
     #[getter]
-    fn get_mode(&self) -> &'static str {
-        mode_name(self.fit.mode())
+    fn get_mode(&self) -> String {
+        serde_name(&self.fit.mode())
     }
 
     #[setter]
@@ -374,7 +302,7 @@ impl TerrainFit {
     fn __repr__(&self) -> String {
         format!(
             "TerrainFit(mode={:?}, solver={:?})",
-            mode_name(self.fit.mode()),
+            serde_name(&self.fit.mode()),
             self.fit.solver().name()
         )
     }

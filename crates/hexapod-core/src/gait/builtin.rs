@@ -141,25 +141,14 @@ impl fmt::Display for GaitKind {
 #[error("unknown gait: expected one of ripple, ripple-smooth, amble, amble-smooth, tripod, wave")]
 pub struct ParseGaitError;
 
+/// Parses a gait's one spelling, its [`GaitKind::name`] (the serde spelling of scenario files
+/// and Python): `ripple-smooth`, not `ripple_smooth` or `Ripple-Smooth`.
 impl FromStr for GaitKind {
     type Err = ParseGaitError;
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        let s = s.trim();
         GaitKind::ALL
             .into_iter()
-            .find(|g| same_name(s, g.name()))
+            .find(|g| g.name() == s)
             .ok_or(ParseGaitError)
     }
-}
-
-/// Case-insensitive equality that also accepts `_` for `-`.
-fn same_name(a: &str, b: &str) -> bool {
-    let norm = |c: u8| {
-        if c == b'_' {
-            b'-'
-        } else {
-            c.to_ascii_lowercase()
-        }
-    };
-    a.len() == b.len() && a.bytes().zip(b.bytes()).all(|(x, y)| norm(x) == norm(y))
 }

@@ -19,10 +19,10 @@ fn built_in_gaits_pass_validation() {
         assert_eq!(Gait::new(*g.table()), Ok(g), "{kind}");
         assert_eq!(kind.name().parse::<GaitKind>(), Ok(kind));
     }
-    assert_eq!(
-        "RIPPLE_SMOOTH".parse::<GaitKind>(),
-        Ok(GaitKind::RippleSmooth)
-    );
+    // One spelling per gait: the serde (kebab-case) name only.
+    for other in ["ripple_smooth", "RIPPLE-SMOOTH", " tripod"] {
+        assert_eq!(other.parse::<GaitKind>(), Err(ParseGaitError), "{other}");
+    }
     assert!("gallop".parse::<GaitKind>().is_err());
 }
 
