@@ -184,16 +184,6 @@ pub struct EmulateArgs {
 
 /// A bus error as a CLI error naming the servo.
 pub fn bus_error(e: &BusError) -> CliError {
-    let kind = match e {
-        BusError::Timeout { .. } => "timeout",
-        BusError::Checksum { .. } => "checksum",
-        BusError::WrongId { .. } => "wrong_id",
-        BusError::ReplyLength { .. } => "reply_length",
-        BusError::Status { .. } => "servo_status",
-        BusError::NoReplyExpected { .. } => "no_reply_expected",
-        BusError::Encode { .. } | BusError::Range { .. } => "invalid_input",
-        BusError::Io { .. } => "io",
-    };
     let mut details = json!({ "servo": e.id() });
     if let BusError::Status {
         refusals, alarms, ..
@@ -202,7 +192,7 @@ pub fn bus_error(e: &BusError) -> CliError {
         details["refusals"] = json!(names(*refusals));
         details["alarms"] = json!(names(*alarms));
     }
-    CliError::new(kind, e.to_string()).with_details(details)
+    CliError::new(e.kind(), e.to_string()).with_details(details)
 }
 
 /// A configuration error as a CLI error (with the field path when known).

@@ -40,30 +40,22 @@ pub struct TorquesArgs {
 
 /// JSON error of a dynamics failure, with the numbers that explain it.
 pub fn dynamics_error(e: &DynamicsError) -> CliError {
-    let (kind, details) = match *e {
+    let details = match *e {
         DynamicsError::NonFinite {
             field,
             index,
             value,
-        } => (
-            "non_finite",
-            json!({"field": field, "index": index, "value": value.to_string()}),
-        ),
-        DynamicsError::Overflow { field } => ("overflow", json!({"field": field})),
-        DynamicsError::TooFewStanceLegs { count } => {
-            ("too_few_stance_legs", json!({"stance_legs": count}))
+        } => json!({"field": field, "index": index, "value": value.to_string()}),
+        DynamicsError::Overflow { field } => json!({"field": field}),
+        DynamicsError::TooFewStanceLegs { count } => json!({"stance_legs": count}),
+        DynamicsError::DegenerateSupport { pivot, tolerance } => {
+            json!({"pivot": pivot, "tolerance": tolerance})
         }
-        DynamicsError::DegenerateSupport { pivot, tolerance } => (
-            "degenerate_support",
-            json!({"pivot": pivot, "tolerance": tolerance}),
-        ),
-        DynamicsError::SingularLeg { leg, det } => {
-            ("singular_leg", json!({"leg": leg.name(), "det": det}))
-        }
-        DynamicsError::GimbalLock { rot_y } => ("gimbal_lock", json!({"rot_y": rot_y})),
-        _ => ("dynamics", Value::Null),
+        DynamicsError::SingularLeg { leg, det } => json!({"leg": leg.name(), "det": det}),
+        DynamicsError::GimbalLock { rot_y } => json!({"rot_y": rot_y}),
+        _ => Value::Null,
     };
-    CliError::new(kind, e.to_string()).with_details(details)
+    CliError::new(e.kind(), e.to_string()).with_details(details)
 }
 
 /// The object at `path`, refusing keys other than `keys`.

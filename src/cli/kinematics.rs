@@ -88,33 +88,25 @@ struct IkLine {
 
 /// JSON error of an inverse-kinematics failure, with the numbers that explain it.
 pub fn ik_error(e: &IkError) -> CliError {
-    let (kind, details) = match *e {
+    let details = match *e {
         IkError::OutOfReach {
             leg,
             distance,
             min,
             max,
-        } => (
-            "out_of_reach",
-            json!({"leg": leg.name(), "distance": distance, "min": min, "max": max}),
-        ),
-        IkError::Singular { leg, radius } => {
-            ("singular", json!({"leg": leg.name(), "radius": radius}))
-        }
+        } => json!({"leg": leg.name(), "distance": distance, "min": min, "max": max}),
+        IkError::Singular { leg, radius } => json!({"leg": leg.name(), "radius": radius}),
         IkError::JointLimit {
             leg,
             joint,
             value,
             lower,
             upper,
-        } => (
-            "joint_limit",
-            json!({"leg": leg.name(), "joint": joint.name(), "value": value,
+        } => json!({"leg": leg.name(), "joint": joint.name(), "value": value,
                    "lower": lower, "upper": upper}),
-        ),
-        IkError::NonFinite { leg } => ("non_finite", json!({"leg": leg.name()})),
+        IkError::NonFinite { leg } => json!({"leg": leg.name()}),
     };
-    CliError::new(kind, e.to_string()).with_details(details)
+    CliError::new(e.kind(), e.to_string()).with_details(details)
 }
 
 fn fk_json(model: &HexapodModel, leg: LegId, joints: [f64; 3]) -> Result<Value, CliError> {

@@ -206,6 +206,23 @@ pub enum BusError {
 }
 
 impl BusError {
+    /// The failure's snake_case name, the `kind` of the command line's JSON error and of the
+    /// Python `ServoError`: `timeout`, `checksum`, `wrong_id`, `reply_length`, `status`,
+    /// `no_reply_expected`, `io`, or `invalid_input` for a request that cannot be sent
+    /// (a bad ID, a too long packet, a register value out of range).
+    pub const fn kind(&self) -> &'static str {
+        match self {
+            BusError::Timeout { .. } => "timeout",
+            BusError::Checksum { .. } => "checksum",
+            BusError::WrongId { .. } => "wrong_id",
+            BusError::ReplyLength { .. } => "reply_length",
+            BusError::Status { .. } => "status",
+            BusError::NoReplyExpected { .. } => "no_reply_expected",
+            BusError::Encode { .. } | BusError::Range { .. } => "invalid_input",
+            BusError::Io { .. } => "io",
+        }
+    }
+
     /// The servo this error concerns.
     pub fn id(&self) -> u8 {
         match self {

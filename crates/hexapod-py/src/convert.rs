@@ -374,3 +374,75 @@ pub fn serde_name<T: Serialize>(value: &T) -> String {
         _ => String::new(),
     }
 }
+
+/// `value` as a Python object through its serde `Serialize` (the TOML data model): tables
+/// become dicts, arrays lists, numbers int or float (NaN and infinities kept).
+///
+/// # Errors
+/// `InternalError` if `T` has no TOML form (a bug: e.g. a `None` at the top).
+pub fn to_py<'py, T: Serialize>(py: Python<'py>, value: &T) -> PyResult<Bound<'py, PyAny>> {
+    let value = toml::Value::try_from(value)
+        .map_err(|e| crate::errors::internal_error(py, &format!("serialization: {e}")))?;
+    toml_to_py(py, &value)
+}
+
+fn toml_to_py<'py>(py: Python<'py>, value: &toml::Value) -> PyResult<Bound<'py, PyAny>> {
+    Ok(match value {
+        toml::Value::String(s) => s.into_pyobject(py)?.into_any(),
+        toml::Value::Integer(i) => i.into_pyobject(py)?.into_any(),
+        toml::Value::Float(f) => f.into_pyobject(py)?.into_any(),
+        toml::Value::Boolean(b) => b.into_pyobject(py)?.to_owned().into_any(),
+        toml::Value::Datetime(d) => d.to_string().into_pyobject(py)?.into_any(),
+        toml::Value::Array(items) => {
+            let items = items
+                .iter()
+                .map(|v| toml_to_py(py, v))
+                .collect::<PyResult<Vec<_>>>()?;
+            PyList::new(py, items)?.into_any()
+        }
+        toml::Value::Table(table) => {
+            let d = PyDict::new(py);
+            for (k, v) in table {
+                d.set_item(k, toml_to_py(py, v)?)?;
+            }
+            d.into_any()
+        }
+    })
+}
+
+/// Adds to the Python class `C` one read-only property per key of `fields(instance)` (the
+/// serde form of the Rust struct `C` wraps, see [`to_py`]), taken from the dict of `sample`:
+/// a field added to the Rust struct reaches Python without editing the bindings.
+///
+/// # Errors
+/// A Python error from building the properties.
+pub fn add_field_properties<C>(
+    m: &Bound<'_, PyModule>,
+    sample: &C,
+    fields: for<'py> fn(&C, Python<'py>) -> PyResult<Bound<'py, PyDict>>,
+) -> PyResult<()>
+where
+    C: pyo3::PyClass,
+{
+    let py = m.py();
+    let class = py.get_type::<C>();
+    let property = py.import("builtins")?.getattr("property")?;
+    for key in fields(sample, py)?.keys() {
+        let name: String = key.extract()?;
+        let getter = pyo3::types::PyCFunction::new_closure(
+            py,
+            None,
+            None,
+            move |args: &Bound<'_, PyTuple>, _kwargs| -> PyResult<Py<PyAny>> {
+                let slf = args.get_item(0)?;
+                let slf = slf.cast::<C>()?;
+                let dict = fields(&slf.borrow(), slf.py())?;
+                dict.get_item(&name)?.map(Bound::unbind).ok_or_else(|| {
+                    pyo3::exceptions::PyAttributeError::new_err(format!("no field {name}"))
+                })
+            },
+        )?;
+        class.setattr(key.extract::<String>()?, property.call1((getter,))?)?;
+    }
+    Ok(())
+}

@@ -432,36 +432,30 @@ pub fn dynamics_error(py: Python<'_>, e: &DynamicsError) -> PyErr {
     let attrs = || -> PyResult<Vec<(&str, Bound<'_, PyAny>)>> {
         let f = |v: f64| v.into_pyobject(py).map(Bound::into_any);
         let s = |v: &str| v.into_pyobject(py).map(Bound::into_any);
-        let (kind, mut extra) = match *e {
+        let mut extra = match *e {
             DynamicsError::NonFinite {
                 field,
                 index,
                 value,
-            } => (
-                "non_finite",
-                vec![
-                    ("field", s(field)?),
-                    ("index", index.into_pyobject(py)?.into_any()),
-                    ("value", f(value)?),
-                ],
-            ),
-            DynamicsError::Overflow { field } => ("overflow", vec![("field", s(field)?)]),
-            DynamicsError::TooFewStanceLegs { count } => (
-                "too_few_stance_legs",
-                vec![("stance_legs", count.into_pyobject(py)?.into_any())],
-            ),
-            DynamicsError::DegenerateSupport { pivot, tolerance } => (
-                "degenerate_support",
-                vec![("pivot", f(pivot)?), ("tolerance", f(tolerance)?)],
-            ),
-            DynamicsError::SingularLeg { leg, det } => (
-                "singular_leg",
-                vec![("leg", s(leg.name())?), ("det", f(det)?)],
-            ),
-            DynamicsError::GimbalLock { rot_y } => ("gimbal_lock", vec![("rot_y", f(rot_y)?)]),
-            _ => ("dynamics", vec![]),
+            } => vec![
+                ("field", s(field)?),
+                ("index", index.into_pyobject(py)?.into_any()),
+                ("value", f(value)?),
+            ],
+            DynamicsError::Overflow { field } => vec![("field", s(field)?)],
+            DynamicsError::TooFewStanceLegs { count } => {
+                vec![("stance_legs", count.into_pyobject(py)?.into_any())]
+            }
+            DynamicsError::DegenerateSupport { pivot, tolerance } => {
+                vec![("pivot", f(pivot)?), ("tolerance", f(tolerance)?)]
+            }
+            DynamicsError::SingularLeg { leg, det } => {
+                vec![("leg", s(leg.name())?), ("det", f(det)?)]
+            }
+            DynamicsError::GimbalLock { rot_y } => vec![("rot_y", f(rot_y)?)],
+            _ => vec![],
         };
-        extra.insert(0, ("kind", s(kind)?));
+        extra.insert(0, ("kind", s(e.kind())?));
         Ok(extra)
     };
     match attrs() {
@@ -581,19 +575,18 @@ pub fn run_error_part(e: &RunError) -> (&'static str, Option<f64>) {
 /// servo, or a `ValueError` for a request that cannot be sent (a bad ID, a too long packet,
 /// a register value out of range).
 pub fn bus_error(py: Python<'_>, e: &BusError) -> PyErr {
-    if matches!(e, BusError::Encode { .. } | BusError::Range { .. }) {
+    if e.kind() == "invalid_input" {
         return value_error(e.to_string());
     }
     let names = |bits: &ErrorBits| -> Vec<&'static str> { bits.names().collect() };
     type Attrs<'py> = Vec<(&'static str, Bound<'py, PyAny>)>;
     let attrs = || -> PyResult<(&'static ExceptionClass, Attrs<'_>)> {
         let s = |v: &str| v.into_pyobject(py).map(Bound::into_any);
-        let (class, kind, mut extra) = match e {
+        let (class, mut extra) = match e {
             BusError::Timeout {
                 timeout, attempts, ..
             } => (
                 &SERVO_TIMEOUT_ERROR,
-                "timeout",
                 vec![
                     (
                         "timeout",
@@ -602,12 +595,11 @@ pub fn bus_error(py: Python<'_>, e: &BusError) -> PyErr {
                     ("attempts", attempts.into_pyobject(py)?.into_any()),
                 ],
             ),
-            BusError::Checksum { .. } => (&SERVO_CHECKSUM_ERROR, "checksum", vec![]),
+            BusError::Checksum { .. } => (&SERVO_CHECKSUM_ERROR, vec![]),
             BusError::Status {
                 refusals, alarms, ..
             } => (
                 &SERVO_STATUS_ERROR,
-                "status",
                 vec![
                     ("refusals", PyTuple::new(py, names(refusals))?.into_any()),
                     ("alarms", PyTuple::new(py, names(alarms))?.into_any()),
@@ -615,14 +607,13 @@ pub fn bus_error(py: Python<'_>, e: &BusError) -> PyErr {
             ),
             BusError::WrongId { received, .. } => (
                 &SERVO_ERROR,
-                "wrong_id",
                 vec![("received", received.into_pyobject(py)?.into_any())],
             ),
-            BusError::ReplyLength { .. } => (&SERVO_ERROR, "reply_length", vec![]),
-            BusError::NoReplyExpected { .. } => (&SERVO_ERROR, "no_reply_expected", vec![]),
-            _ => (&SERVO_ERROR, "io", vec![]),
+            BusError::ReplyLength { .. } => (&SERVO_ERROR, vec![]),
+            BusError::NoReplyExpected { .. } => (&SERVO_ERROR, vec![]),
+            _ => (&SERVO_ERROR, vec![]),
         };
-        extra.insert(0, ("kind", s(kind)?));
+        extra.insert(0, ("kind", s(e.kind())?));
         extra.insert(0, ("id", e.id().into_pyobject(py)?.into_any()));
         Ok((class, extra))
     };

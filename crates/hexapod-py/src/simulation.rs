@@ -8,7 +8,7 @@
 //! Dropping the `Simulation` (or `close()`, `__exit__`, an error) ends the run and finishes
 //! the log.
 
-use crate::convert::to_numpy;
+use crate::convert::{self, to_numpy};
 use crate::errors::{
     guard, run_error_part, scenario_error, scenario_error_with, simulation_error, value_error,
 };
@@ -358,126 +358,41 @@ fn load(scenario: &Bound<'_, PyAny>) -> PyResult<(Scenario, String)> {
     Ok((s, text))
 }
 
-/// The summary of a run (the `metrics` of `hexapod sim --json`). Angles in rad, lengths in
-/// m, times in s.
-#[pyclass(frozen, get_all, module = "hexapod", name = "Metrics")]
+/// The summary of a run (the `metrics` of `hexapod sim --json`): the fields of
+/// [`MetricsReport`] (angles in rad, lengths in m, times in s), read-only attributes made
+/// from its serde form by [`convert::add_field_properties`] in [`register`].
+#[pyclass(frozen, module = "hexapod", name = "Metrics")]
 #[derive(Clone, Debug)]
 pub struct Metrics {
-    /// Simulated time (s).
-    duration: f64,
-    /// Planar distance the body travelled (m).
-    distance: f64,
-    /// Planar distance the rate-limited command asked for (m).
-    commanded_distance: f64,
-    /// distance / commanded_distance (0 if nothing was commanded).
-    distance_ratio: f64,
-    /// RMS body roll (rad).
-    roll_rms: f64,
-    /// Largest |roll| (rad).
-    roll_max: f64,
-    /// RMS body pitch (rad).
-    pitch_rms: f64,
-    /// Largest |pitch| (rad).
-    pitch_max: f64,
-    /// Largest tilt of the body z axis from vertical (rad).
-    tilt_max: f64,
-    /// RMS of true minus planned body height (m).
-    height_error_rms: f64,
-    /// Largest |true − planned body height| (m).
-    height_error_max: f64,
-    /// Horizontal sliding of stance feet in contact, summed over feet (m).
-    foot_slip: f64,
-    /// Fall events: tilt over 30° or body-ground contact.
-    falls: u32,
-    /// Touchdowns after which the foot was not on the ground at the start of its push.
-    hanging_legs: u32,
-    /// Swings in which the foot was pushed into the ground.
-    oversteps: u32,
-    /// Touchdowns counted.
-    touchdowns: u32,
-    /// Ticks whose IK failed for some leg.
-    ik_failures: u32,
-    /// Terrain-fit solves that did not converge.
-    fit_failures: u32,
-    /// Simulated time over wall-clock time.
-    real_time_factor: f64,
+    report: MetricsReport,
 }
 
 impl From<&MetricsReport> for Metrics {
     fn from(m: &MetricsReport) -> Self {
-        Metrics {
-            duration: m.duration,
-            distance: m.distance,
-            commanded_distance: m.commanded_distance,
-            distance_ratio: m.distance_ratio,
-            roll_rms: m.roll_rms,
-            roll_max: m.roll_max,
-            pitch_rms: m.pitch_rms,
-            pitch_max: m.pitch_max,
-            tilt_max: m.tilt_max,
-            height_error_rms: m.height_error_rms,
-            height_error_max: m.height_error_max,
-            foot_slip: m.foot_slip,
-            falls: m.falls,
-            hanging_legs: m.hanging_legs,
-            oversteps: m.oversteps,
-            touchdowns: m.touchdowns,
-            ik_failures: m.ik_failures,
-            fit_failures: m.fit_failures,
-            real_time_factor: m.real_time_factor,
-        }
+        Metrics { report: m.clone() }
+    }
+}
+
+impl Metrics {
+    /// The serde form of the report, as a dict.
+    fn fields<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        Ok(convert::to_py(py, &self.report)?.cast_into::<PyDict>()?)
     }
 }
 
 #[pymethods]
 impl Metrics {
     /// The fields as a dict, keyed as the CLI's JSON `metrics`.
-    fn to_dict<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyDict>> {
-        let py = slf.py();
-        let m = slf.get();
-        let d = PyDict::new(py);
-        let floats = [
-            ("duration", m.duration),
-            ("distance", m.distance),
-            ("commanded_distance", m.commanded_distance),
-            ("distance_ratio", m.distance_ratio),
-            ("roll_rms", m.roll_rms),
-            ("roll_max", m.roll_max),
-            ("pitch_rms", m.pitch_rms),
-            ("pitch_max", m.pitch_max),
-            ("tilt_max", m.tilt_max),
-            ("height_error_rms", m.height_error_rms),
-            ("height_error_max", m.height_error_max),
-            ("foot_slip", m.foot_slip),
-        ];
-        for (k, v) in floats {
-            d.set_item(k, v)?;
-        }
-        let counts = [
-            ("falls", m.falls),
-            ("hanging_legs", m.hanging_legs),
-            ("oversteps", m.oversteps),
-            ("touchdowns", m.touchdowns),
-            ("ik_failures", m.ik_failures),
-            ("fit_failures", m.fit_failures),
-        ];
-        for (k, v) in counts {
-            d.set_item(k, v)?;
-        }
-        d.set_item("real_time_factor", m.real_time_factor)?;
-        Ok(d)
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        self.fields(py)
     }
 
     fn __repr__(&self) -> String {
+        let m = &self.report;
         format!(
             "Metrics(duration={}, distance={:.4}, distance_ratio={:.3}, roll_max={:.4}, \
              pitch_max={:.4}, falls={}, ...)",
-            self.duration,
-            self.distance,
-            self.distance_ratio,
-            self.roll_max,
-            self.pitch_max,
-            self.falls
+            m.duration, m.distance, m.distance_ratio, m.roll_max, m.pitch_max, m.falls
         )
     }
 }
@@ -888,5 +803,10 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Simulation>()?;
     m.add_class::<SimState>()?;
     m.add_class::<Metrics>()?;
+    convert::add_field_properties(
+        m,
+        &Metrics::from(&MetricsReport::default()),
+        Metrics::fields,
+    )?;
     Ok(())
 }

@@ -59,3 +59,19 @@ pub enum DynamicsError {
         rot_y: f64,
     },
 }
+
+impl DynamicsError {
+    /// The failure's snake_case name, the `kind` of the command line's JSON error and of
+    /// the Python `DynamicsError`: `non_finite`, `overflow`, `too_few_stance_legs`,
+    /// `degenerate_support`, `singular_leg`, `gimbal_lock`.
+    pub const fn kind(&self) -> &'static str {
+        match self {
+            DynamicsError::NonFinite { .. } => "non_finite",
+            DynamicsError::Overflow { .. } => "overflow",
+            DynamicsError::TooFewStanceLegs { .. } => "too_few_stance_legs",
+            DynamicsError::DegenerateSupport { .. } => "degenerate_support",
+            DynamicsError::SingularLeg { .. } => "singular_leg",
+            DynamicsError::GimbalLock { .. } => "gimbal_lock",
+        }
+    }
+}

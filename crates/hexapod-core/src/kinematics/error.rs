@@ -49,3 +49,17 @@ pub enum IkError {
         leg: LegId,
     },
 }
+
+impl IkError {
+    /// The failure's snake_case name, as the command line's JSON `kind` and the Python
+    /// exception (`OutOfReachError`, ...) tell it: `out_of_reach`, `joint_limit`, `singular`,
+    /// `non_finite`.
+    pub const fn kind(&self) -> &'static str {
+        match self {
+            IkError::OutOfReach { .. } => "out_of_reach",
+            IkError::JointLimit { .. } => "joint_limit",
+            IkError::Singular { .. } => "singular",
+            IkError::NonFinite { .. } => "non_finite",
+        }
+    }
+}
