@@ -22,12 +22,12 @@ fn parse_mode(name: &str) -> PyResult<FitMode> {
 /// The solver named `name` ("fast" or "paper") with the parameters of `params` (the fields
 /// of its serde parameter type) overriding its defaults.
 fn parse_solver(name: &str, params: Option<&Bound<'_, PyDict>>) -> PyResult<Solver> {
-    let params = match params {
-        Some(p) => toml_value(p, "params")?,
-        None => toml::Value::Table(toml::Table::new()),
-    };
-    let tagged = toml::Value::Table(toml::Table::from_iter([(name.to_owned(), params)]));
-    from_toml(tagged, "solver")
+    let tagged = |params| toml::Value::Table(toml::Table::from_iter([(name.to_owned(), params)]));
+    let defaults: Solver = from_toml(tagged(toml::Value::Table(toml::Table::new())), "solver")?;
+    match params {
+        Some(p) => from_toml(tagged(toml_value(p, "params")?), "params"),
+        None => Ok(defaults),
+    }
 }
 
 /// The 4×4 homogeneous matrix of Q_ter (eq 19) for `pose`, row-major.

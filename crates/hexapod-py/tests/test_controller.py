@@ -4,6 +4,7 @@ its two leg triples in turn with lifted feet, the velocity is rate-limited, and 
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 import pytest
@@ -64,13 +65,15 @@ def test_errors(robot: hexapod.Robot) -> None:
         ctl.tick({}, 1.0)
     with pytest.raises(hexapod.ControllerError, match=r"time step dt = NaN"):
         ctl.tick({}, math.nan)
-    with pytest.raises(ValueError, match=r'unknown key "speed"'):
+    with pytest.raises(ValueError, match=r"^command: unknown field `speed`, expected one of `vx`"):
         ctl.tick({"speed": 1.0}, 0.02)
-    with pytest.raises(ValueError, match=r"unknown gait"):
+    with pytest.raises(ValueError, match=r"^command.gait: unknown variant `gallop`, expected one of"):
         ctl.tick({"gait": "gallop"}, 0.02)
-    with pytest.raises(ValueError, match=r'command\["vx"\]: expected a number'):
+    with pytest.raises(ValueError, match=r"^command.gait: unknown variant `ripple_smooth`"):
+        ctl.tick({"gait": "ripple_smooth"}, 0.02)  # one spelling: ripple-smooth
+    with pytest.raises(ValueError, match=r'^command.vx: invalid type: string "fast", expected f64'):
         ctl.tick({"vx": "fast"}, 0.02)
-    with pytest.raises(ValueError, match=r"pose"):
+    with pytest.raises(ValueError, match=r"^command.pose: invalid length 2"):
         ctl.tick({"pose": (0.0, 0.0)}, 0.02)
     with pytest.raises(hexapod.ControllerError, match=r"start position"):
         hexapod.Controller(start=(math.nan, 0.0))
@@ -166,8 +169,11 @@ def test_the_closed_loop_lowers_a_leg_that_finds_no_ground(robot: hexapod.Robot)
     [
         ({"threshold": -1.0}, hexapod.ControllerError, "threshold"),
         ({"min_ticks": 0}, hexapod.ControllerError, "min_ticks"),
-        ({"treshold": 8.0}, ValueError, "unknown setting `treshold`"),
-        ({"step": "far"}, ValueError, "touchdown.step"),
+        ({"treshold": 8.0}, ValueError, r"^touchdown: unknown field `treshold`, expected one of"),
+        ({"step": "far"}, ValueError, r'^touchdown.step: invalid type: string "far", expected f64'),
+        ({"search_speed": None}, TypeError, r"^touchdown.search_speed: None has no value"),
+        ({"min_ticks": -1}, ValueError, r"^touchdown.min_ticks: invalid value: integer `-1`"),
+        ({"min_ticks": 2.5}, ValueError, r"^touchdown.min_ticks: invalid type: floating point"),
         ("yes", ValueError, "touchdown must be"),
     ],
 )
@@ -196,3 +202,29 @@ def test_bad_q_ter_or_feedback_is_a_value_error(robot: hexapod.Robot, kwargs: di
     with pytest.raises(ValueError, match=match):
         ctl.tick({}, 0.02, **kwargs)  # type: ignore[arg-type]
     assert ctl.time == 0.0  # the rejected tick did not run
+
+
+@pytest.mark.parametrize(
+    "kwargs, error, match",
+    [
+        ({"command": {"vx": 0.05, "yaw": 0.1}}, ValueError, r"^command: unknown field `yaw`, expected one of"),
+        ({"command": {"lift_height": [0.03]}}, ValueError, r"^command.lift_height: invalid type: sequence, expected f64"),
+        ({"command": {"pose": (0.0, 0.0, 0.0, 0.0, 0.0, "up")}}, ValueError, r'^command.pose: invalid type: string "up"'),
+        ({"command": {1: 0.05}}, TypeError, r"^command: key 1 is not a str"),
+        ({"command": {"vx": object()}}, TypeError, r"^command.vx: expected a number, str, bool, list or dict, got object"),
+        ({"touchdown": {"threshold": 8.0, "max_dpeth": 0.02}}, ValueError, r"^touchdown: unknown field `max_dpeth`"),
+        ({"touchdown": {"stop_speed": "slow"}}, ValueError, r'^touchdown.stop_speed: invalid type: string "slow", expected f64'),
+    ],
+)
+def test_config_dicts_are_read_by_the_toml_types_naming_the_field(
+    robot: hexapod.Robot, kwargs: dict[str, Any], error: type[Exception], match: str
+) -> None:
+    with pytest.raises(error, match=match) as info:
+        hexapod.Controller(robot, **kwargs)
+    assert type(info.value) is error  # a plain ValueError/TypeError, not a HexapodError
+
+
+def test_config_dicts_accept_numpy_numbers_and_ints_for_floats(robot: hexapod.Robot) -> None:
+    a = hexapod.Controller(robot, command={"vx": np.float64(0.05), "yaw_rate": 0}, touchdown={"min_ticks": np.int64(3)})  # type: ignore[dict-item]
+    b = hexapod.Controller(robot, command={"vx": 0.05, "yaw_rate": 0.0}, touchdown={"min_ticks": 3})
+    np.testing.assert_array_equal(a.tick({"vx": 0.05}, 0.02), b.tick({"vx": 0.05}, 0.02))

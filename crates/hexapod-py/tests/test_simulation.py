@@ -387,3 +387,30 @@ def test_ctrl_c_interrupts_run_and_leaves_the_simulation_usable() -> None:
     assert sim.step(5) == 5
     sim.close()
     assert sim.closed and sim.metrics.duration == pytest.approx(sim.time)
+
+
+def test_metrics_fields_come_from_the_rust_struct_and_the_stub_lists_them() -> None:
+    import ast
+
+    import hexapod._hexapod as native
+
+    stub = Path(native.__file__).with_name("_hexapod.pyi")
+    if not stub.exists():  # an uninstalled build: the source tree's stub
+        stub = Path(__file__).resolve().parents[1] / "python" / "hexapod" / "_hexapod.pyi"
+    tree = ast.parse(stub.read_text())
+    (cls,) = [n for n in tree.body if isinstance(n, ast.ClassDef) and n.name == "Metrics"]
+    properties = [
+        n.name
+        for n in cls.body
+        if isinstance(n, ast.FunctionDef)
+        and any(isinstance(d, ast.Name) and d.id == "property" for d in n.decorator_list)
+    ]
+    metrics = hexapod.Simulation.from_scenario(scenario(duration=0.1)).run()
+    fields = metrics.to_dict()
+    assert sorted(properties) == sorted(fields)  # the same names
+    for name, value in fields.items():
+        assert getattr(metrics, name) == value, name
+    assert isinstance(metrics.falls, int) and isinstance(metrics.duration, float)
+    assert metrics.duration == pytest.approx(0.1)
+    with pytest.raises(AttributeError):
+        metrics.duration = 1.0  # type: ignore[misc]

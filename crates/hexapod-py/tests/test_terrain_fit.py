@@ -134,11 +134,11 @@ def test_solve_path_equals_solving_tick_by_tick(robot: hexapod.Robot) -> None:
 
 
 def test_errors(robot: hexapod.Robot) -> None:
-    with pytest.raises(ValueError, match=r'mode="tilted"'):
+    with pytest.raises(ValueError, match=r"^mode: unknown variant `tilted`, expected one of `full`, `height_only`, `off`"):
         hexapod.TerrainFit(robot, mode="tilted")  # type: ignore[arg-type]
-    with pytest.raises(ValueError, match=r'solver="newton"'):
+    with pytest.raises(ValueError, match=r"^solver: unknown variant `newton`, expected `paper` or `fast`"):
         hexapod.TerrainFit(robot, solver="newton")  # type: ignore[arg-type]
-    with pytest.raises(ValueError, match=r'unknown parameter "tol_trig" of the fast solver'):
+    with pytest.raises(ValueError, match=r"^params: unknown field `tol_trig`, expected one of `tol_height`"):
         hexapod.TerrainFit(robot, params={"tol_trig": 0.1})
     with pytest.raises(ValueError, match=r"tol_height"):
         hexapod.TerrainFit(robot, params={"tol_height": -1.0})
