@@ -1,6 +1,7 @@
 //! Conversions between Python arguments (numpy arrays, array-likes, leg names) and the core's
 //! types. Every array argument goes through [`read_batch`], every array result through
-//! [`to_numpy`], so shapes, dtypes and messages are the same everywhere.
+//! [`to_numpy`], every dict of settings through [`from_py`] (the serde types of the TOML
+//! files), so shapes, dtypes, field names and messages are the same everywhere.
 
 use crate::errors::value_error;
 use hexapod_core::{LegId, Matrix3, PerLeg, Vector3};
@@ -12,7 +13,9 @@ use numpy::{
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::intern;
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyString};
+use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
+use serde::Serialize;
+use serde::de::DeserializeOwned;
 
 /// One 3-vector per item: `(3,)` or `(N, 3)`.
 pub const VEC3: &[&[usize]] = &[&[3]];
@@ -260,4 +263,186 @@ impl OnError {
             ))),
         }
     }
+}
+
+/// A Python value as a TOML value, the form every config type's serde `Deserialize` reads
+/// (the same as in a TOML file): dicts with str keys, lists and tuples, str, bool, int,
+/// float, `os.PathLike`, numpy scalars and arrays (via `tolist()`). `field` is the dotted
+/// path of `obj`, for the errors.
+///
+/// # Errors
+/// `TypeError` naming the field for a non-str key or a value TOML cannot hold (None, an
+/// object), `ValueError` for an int outside 64 bits.
+pub fn toml_value(obj: &Bound<'_, PyAny>, field: &str) -> PyResult<toml::Value> {
+    if let Ok(d) = obj.cast::<PyDict>() {
+        let mut table = toml::Table::new();
+        for (key, value) in d.iter() {
+            let Ok(key) = key.extract::<String>() else {
+                return Err(PyTypeError::new_err(format!(
+                    "{field}: key {key} is not a str"
+                )));
+            };
+            let path = format!("{field}.{key}");
+            table.insert(key, toml_value(&value, &path)?);
+        }
+        return Ok(toml::Value::Table(table));
+    }
+    if obj.is_instance_of::<PyBool>() {
+        return Ok(toml::Value::Boolean(obj.is_truthy()?));
+    }
+    if obj.is_instance_of::<PyString>() {
+        return Ok(toml::Value::String(obj.extract()?));
+    }
+    if obj.is_instance_of::<PyInt>() {
+        return obj
+            .extract::<i64>()
+            .map(toml::Value::Integer)
+            .map_err(|_| value_error(format!("{field}: {obj} does not fit a 64-bit integer")));
+    }
+    if obj.is_instance_of::<PyFloat>() {
+        return Ok(toml::Value::Float(obj.extract()?));
+    }
+    if obj.is_instance_of::<PyList>() || obj.is_instance_of::<PyTuple>() {
+        let items = obj
+            .try_iter()?
+            .enumerate()
+            .map(|(k, item)| toml_value(&item?, &format!("{field}[{k}]")))
+            .collect::<PyResult<Vec<_>>>()?;
+        return Ok(toml::Value::Array(items));
+    }
+    if obj.hasattr(intern!(obj.py(), "__fspath__"))? {
+        let path: std::path::PathBuf = obj.extract()?;
+        return Ok(toml::Value::String(path.display().to_string()));
+    }
+    // numpy scalars and arrays.
+    if obj.hasattr(intern!(obj.py(), "tolist"))? {
+        let plain = obj.call_method0(intern!(obj.py(), "tolist"))?;
+        if !plain.is(obj) {
+            return toml_value(&plain, field);
+        }
+    }
+    let what = if obj.is_none() {
+        "None has no value here (leave the key out)".to_owned()
+    } else {
+        format!(
+            "expected a number, str, bool, list or dict, got {}",
+            obj.get_type().name()?
+        )
+    };
+    Err(PyTypeError::new_err(format!("{field}: {what}")))
+}
+
+/// `obj` (a dict of settings, a name, ...) as the Rust type `T`, read by `T`'s serde
+/// `Deserialize`, the same as `T` in a TOML file, so unknown keys are refused where the TOML
+/// type refuses them. `name` is what the user called it (e.g. `touchdown`).
+///
+/// # Errors
+/// `TypeError` for a value TOML cannot hold; `ValueError` for anything `T` rejects (an
+/// unknown key, a wrong type, a missing field, an unknown name), naming the dotted field,
+/// e.g. `touchdown.search_speed: invalid type: string "fast", expected f64`.
+pub fn from_py<T: DeserializeOwned>(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<T> {
+    from_toml(toml_value(obj, name)?, name)
+}
+
+/// `value` as the Rust type `T` by its serde `Deserialize`; see [`from_py`].
+///
+/// # Errors
+/// `ValueError` naming the dotted field under `name`.
+pub fn from_toml<T: DeserializeOwned>(value: toml::Value, name: &str) -> PyResult<T> {
+    value.try_into().map_err(|e: toml::de::Error| {
+        // Without source text, the parser names the field in a trailing ``in `a.b` `` line.
+        let text = e.to_string();
+        let text = text.trim_end();
+        let (message, path) = match text.rsplit_once('\n') {
+            Some((m, last)) => match last.strip_prefix("in `").and_then(|l| l.strip_suffix('`')) {
+                Some(path) => (m.trim_end(), Some(path)),
+                None => (text, None),
+            },
+            None => (text, None),
+        };
+        match path {
+            Some(path) => value_error(format!("{name}.{path}: {message}")),
+            None => value_error(format!("{name}: {message}")),
+        }
+    })
+}
+
+/// The serde spelling of a unit enum variant (e.g. `height_only`), as [`from_py`] reads it.
+pub fn serde_name<T: Serialize>(value: &T) -> String {
+    match toml::Value::try_from(value) {
+        Ok(toml::Value::String(s)) => s,
+        _ => String::new(),
+    }
+}
+
+/// `value` as a Python object through its serde `Serialize` (the TOML data model): tables
+/// become dicts, arrays lists, numbers int or float (NaN and infinities kept).
+///
+/// # Errors
+/// `InternalError` if `T` has no TOML form (a bug: e.g. a `None` at the top).
+pub fn to_py<'py, T: Serialize>(py: Python<'py>, value: &T) -> PyResult<Bound<'py, PyAny>> {
+    let value = toml::Value::try_from(value)
+        .map_err(|e| crate::errors::internal_error(py, &format!("serialization: {e}")))?;
+    toml_to_py(py, &value)
+}
+
+fn toml_to_py<'py>(py: Python<'py>, value: &toml::Value) -> PyResult<Bound<'py, PyAny>> {
+    Ok(match value {
+        toml::Value::String(s) => s.into_pyobject(py)?.into_any(),
+        toml::Value::Integer(i) => i.into_pyobject(py)?.into_any(),
+        toml::Value::Float(f) => f.into_pyobject(py)?.into_any(),
+        toml::Value::Boolean(b) => b.into_pyobject(py)?.to_owned().into_any(),
+        toml::Value::Datetime(d) => d.to_string().into_pyobject(py)?.into_any(),
+        toml::Value::Array(items) => {
+            let items = items
+                .iter()
+                .map(|v| toml_to_py(py, v))
+                .collect::<PyResult<Vec<_>>>()?;
+            PyList::new(py, items)?.into_any()
+        }
+        toml::Value::Table(table) => {
+            let d = PyDict::new(py);
+            for (k, v) in table {
+                d.set_item(k, toml_to_py(py, v)?)?;
+            }
+            d.into_any()
+        }
+    })
+}
+
+/// Adds to the Python class `C` one read-only property per key of `fields(instance)` (the
+/// serde form of the Rust struct `C` wraps, see [`to_py`]), taken from the dict of `sample`:
+/// a field added to the Rust struct reaches Python without editing the bindings.
+///
+/// # Errors
+/// A Python error from building the properties.
+pub fn add_field_properties<C>(
+    m: &Bound<'_, PyModule>,
+    sample: &C,
+    fields: for<'py> fn(&C, Python<'py>) -> PyResult<Bound<'py, PyDict>>,
+) -> PyResult<()>
+where
+    C: pyo3::PyClass,
+{
+    let py = m.py();
+    let class = py.get_type::<C>();
+    let property = py.import("builtins")?.getattr("property")?;
+    for key in fields(sample, py)?.keys() {
+        let name: String = key.extract()?;
+        let getter = pyo3::types::PyCFunction::new_closure(
+            py,
+            None,
+            None,
+            move |args: &Bound<'_, PyTuple>, _kwargs| -> PyResult<Py<PyAny>> {
+                let slf = args.get_item(0)?;
+                let slf = slf.cast::<C>()?;
+                let dict = fields(&slf.borrow(), slf.py())?;
+                dict.get_item(&name)?.map(Bound::unbind).ok_or_else(|| {
+                    pyo3::exceptions::PyAttributeError::new_err(format!("no field {name}"))
+                })
+            },
+        )?;
+        class.setattr(key.extract::<String>()?, property.call1((getter,))?)?;
+    }
+    Ok(())
 }
