@@ -185,10 +185,10 @@ fn main() {
     let mut probe = Some(probe);
     // The run loop owns the platform: the gate counts only from 0.5 s after the walk starts.
     let parts = RunParts {
-        model: &built.model,
+        model: built.model.clone(),
         controller,
         fit: built.fit.clone(),
-        believed: &built.believed,
+        believed: std::sync::Arc::new(built.believed.clone()),
         walk: built.walk,
         start,
         stop: s.command.stop,

@@ -449,10 +449,10 @@ pub fn run_hardware(
     let mut first_step = None;
     let outcome = runtime::run(
         RunParts {
-            model: &model,
+            model: model.clone(),
             controller,
             fit,
-            believed: &run.terrain,
+            believed: std::sync::Arc::new(run.terrain.clone()),
             walk,
             start: STAND_TICKS / run.control_rate,
             stop: run.duration.map(|d| d + STAND_TICKS / run.control_rate),

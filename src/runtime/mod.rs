@@ -13,5 +13,5 @@ mod truth;
 
 pub use drift::{DriftOffset, DriftedTerrain, OdometryDrift};
 pub use metrics::{Metrics, MetricsReport};
-pub use run_loop::{Run, RunError, RunOutcome, RunParts, TickView, q_ter_for, run};
+pub use run_loop::{Run, RunError, RunOutcome, RunParts, SharedTerrain, TickView, q_ter_for, run};
 pub use truth::{Observe, Truth};

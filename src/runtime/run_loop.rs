@@ -10,6 +10,7 @@ use hexapod_core::{
 };
 use std::fmt::Display;
 use std::path::PathBuf;
+use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
@@ -38,16 +39,21 @@ pub enum RunError {
     Recorder(#[from] RecorderError),
 }
 
-/// Everything a run joins.
-pub struct RunParts<'a, P> {
+/// The terrain a run's controller believes in, shared with whoever built it (a scenario, a
+/// test) and movable to another thread with the run.
+pub type SharedTerrain = Arc<dyn Terrain + Send + Sync>;
+
+/// Everything a run joins. The run owns it (the terrain shared), so a run can be kept and
+/// stepped on any thread ([`Run`] is `Send` when its platform is).
+pub struct RunParts<P> {
     /// The robot.
-    pub model: &'a HexapodModel,
+    pub model: HexapodModel,
     /// The controller.
     pub controller: Controller,
     /// The terrain fit providing Q_ter each tick (mode `off` gives the identity).
     pub fit: TerrainFit,
     /// What the controller believes the terrain is.
-    pub believed: &'a dyn Terrain,
+    pub believed: SharedTerrain,
     /// The walking command.
     pub walk: Command,
     /// Standing time before walking (s).
@@ -137,11 +143,11 @@ pub struct TickView<'a> {
 /// A run in progress, one control tick per [`Run::step`]: the steppable form of [`run`]
 /// (scripting, Python bindings). [`Run::finish`] ends it and finishes the log; dropping an
 /// unfinished run finishes the log too (the recorder's `Drop`).
-pub struct Run<'a, P> {
-    model: &'a HexapodModel,
+pub struct Run<P> {
+    model: HexapodModel,
     controller: Controller,
     fit: TerrainFit,
-    believed: &'a dyn Terrain,
+    believed: SharedTerrain,
     drift: OdometryDrift,
     walk: Command,
     stand: Command,
@@ -164,7 +170,7 @@ pub struct Run<'a, P> {
     model_torque: Option<[f64; 18]>,
 }
 
-impl<'a, P> Run<'a, P>
+impl<P> Run<P>
 where
     P: Platform + Observe,
     P::Error: Display,
@@ -174,7 +180,7 @@ where
     /// # Errors
     /// [`RunError::Controller`] if the controller cannot start (the log is finished by the
     /// recorder's `Drop`).
-    pub fn new(parts: RunParts<'a, P>) -> Result<Self, RunError> {
+    pub fn new(parts: RunParts<P>) -> Result<Self, RunError> {
         let RunParts {
             model,
             controller,
@@ -196,10 +202,10 @@ where
         };
         let [x0, y0] = controller.config().start;
         let start_frame = Isometry3::translation(x0, y0, model.stance().body_height);
-        let now = &DriftedTerrain::at(believed, &drift, 0.0);
+        let now = &DriftedTerrain::at(believed.as_ref(), &drift, 0.0);
         let (q_ter0, _) = q_ter_for(&mut fit, now, &start_frame, model.stance().body_height);
         let data = controller
-            .init(model, &stand, &q_ter0, now)
+            .init(&model, &stand, &q_ter0, now)
             .map_err(|source| RunError::Controller { time: 0.0, source })?;
         Ok(Run {
             model,
@@ -307,7 +313,7 @@ where
             done,
             ..
         } = self;
-        let (model, believed, dt, k) = (*model, *believed, *dt, *done);
+        let (model, believed, dt, k) = (&*model, believed.as_ref(), *dt, *done);
         let platform_err = |time: f64, e: P::Error| RunError::Platform {
             time,
             message: e.to_string(),
@@ -418,7 +424,7 @@ where
 /// # Errors
 /// [`RunError`] naming the failing part and the time.
 pub fn run<P>(
-    parts: RunParts<'_, P>,
+    parts: RunParts<P>,
     stop: &AtomicBool,
     mut observe: impl FnMut(&TickView<'_>),
 ) -> Result<RunOutcome<P>, RunError>
@@ -443,4 +449,20 @@ where
     };
     let outcome = run.finish()?;
     result.map(|()| outcome)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Run;
+
+    /// A run moves between threads with its platform (Python steps it with the GIL
+    /// released): this compiles only if `Run<P>` is `Send` for every `Send` platform.
+    #[test]
+    fn a_run_is_send_when_its_platform_is() {
+        fn send<T: Send>() {}
+        fn check<P: Send>() {
+            send::<Run<P>>();
+        }
+        check::<()>();
+    }
 }

@@ -13,6 +13,7 @@ use hexapod_core::{
 };
 use hexapod_sim::{Ground, Obstacle, Rect, Scene, SimConfig};
 use std::path::Path;
+use std::sync::Arc;
 
 /// The built-in robot description, used when a scenario names none.
 pub const PHANTOMX_URDF: &str = include_str!("../../robots/phantomx_mk2.urdf");
@@ -264,7 +265,7 @@ impl BuiltScenario {
     }
 
     /// Everything the run loop needs to run this scenario on `platform`, logging to
-    /// `recorder` if given.
+    /// `recorder` if given (the run gets its own copies of the model and believed terrain).
     ///
     /// # Errors
     /// As [`BuiltScenario::controller`].
@@ -272,13 +273,13 @@ impl BuiltScenario {
         &self,
         platform: P,
         recorder: Option<Recorder>,
-    ) -> Result<RunParts<'_, P>, ControllerError> {
+    ) -> Result<RunParts<P>, ControllerError> {
         let s = &self.scenario;
         Ok(RunParts {
-            model: &self.model,
+            model: self.model.clone(),
             controller: self.controller()?,
             fit: self.fit.clone(),
-            believed: &self.believed,
+            believed: Arc::new(self.believed.clone()),
             walk: self.walk,
             start: s.command.start,
             stop: s.command.stop,
