@@ -667,11 +667,7 @@ pub fn guard<T>(py: Python<'_>, f: impl FnOnce() -> PyResult<T>) -> PyResult<T> 
             .map(|s| (*s).to_owned())
             .or_else(|| payload.downcast_ref::<String>().cloned())
             .unwrap_or_else(|| "(no message)".to_owned());
-        Err(INTERNAL_ERROR.error(
-            py,
-            format!("hexapod internal error (a bug, please report it): {what}"),
-            &[],
-        ))
+        Err(internal_error(py, &what))
     })
 }
 

@@ -2,11 +2,10 @@
 //! or to completion, with the state as numpy arrays, the metrics of `hexapod sim` and an
 //! optional MCAP log.
 //!
-//! The run is the root crate's [`Run`] (the same loop as `hexapod sim`) on a worker thread
-//! that owns the built scenario the run borrows from; Python talks to it over channels and
-//! waits with the GIL released, so other Python threads run during `run()` and `step(n)`.
-//! Dropping the `Simulation` (or `close()`, `__exit__`, an error) ends the run and finishes
-//! the log.
+//! The run is the root crate's [`Run`] (the same loop as `hexapod sim`), held by the
+//! `Simulation` and stepped with the GIL released, so other Python threads run during
+//! `run()` and `step(n)`. Dropping the `Simulation` (or `close()`, `__exit__`, an error)
+//! ends the run and finishes the log (the recorder's `Drop`).
 
 use crate::convert::to_numpy;
 use crate::errors::{
@@ -23,8 +22,6 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
-use std::sync::mpsc::{Receiver, Sender, channel};
-use std::thread::JoinHandle;
 
 /// The `path` of a scenario given as a dict (errors name it; relative paths inside it are
 /// resolved against the working directory).
@@ -85,7 +82,7 @@ impl TickState {
     }
 }
 
-/// A failure of the worker, to become a Python exception on the caller's thread.
+/// A failure of the run, to become a Python exception once the GIL is held again.
 #[derive(Debug)]
 struct Failure {
     message: String,
@@ -104,141 +101,78 @@ impl From<RunError> for Failure {
     }
 }
 
-/// What the caller asks the worker.
-enum Request {
-    /// Run up to this many ticks.
-    Step(u64),
-    /// Finish the run and the log, and stop.
-    Finish,
+impl Failure {
+    fn into_py(self, py: Python<'_>) -> PyErr {
+        simulation_error(py, self.message, self.part, self.time)
+    }
 }
 
-/// The metrics and log of a finished run.
-struct Finished {
+/// What up to `n` ticks of [`step_run`] did.
+struct Stepped {
+    /// Ticks run.
+    ran: u64,
+    /// The state after the last of them, if any ran.
+    state: Option<TickState>,
+    /// Whether the run is over.
+    over: bool,
+    /// The metrics so far.
     metrics: MetricsReport,
-    log: Option<PathBuf>,
+    /// The failure that ended the steps early, if one did (the run is then over).
+    failure: Option<RunError>,
 }
 
-/// What the worker answers.
-enum Reply {
-    /// The run started (ticks it will run).
-    Started(u64),
-    /// Ticks run by a `Step`, the latest state, whether the run is over, the metrics so far,
-    /// and the failure that ended the step early, if one did (the run is then over).
+/// Runs up to `n` ticks of `run` (called with the GIL released).
+fn step_run(run: &mut Run<SimPlatform>, n: u64) -> Stepped {
+    let mut ran = 0;
+    let mut state = None;
+    let mut failure = None;
+    while ran < n {
+        match run.step() {
+            Ok(Some(view)) => {
+                ran += 1;
+                state = Some(TickState::of(&view));
+            }
+            Ok(None) => break,
+            Err(e) => {
+                failure = Some(e);
+                break;
+            }
+        }
+    }
+    if let Some(s) = state.as_mut() {
+        s.ticks = run.ticks_done();
+    }
     Stepped {
-        ran: u64,
-        state: Option<Box<TickState>>,
-        over: bool,
-        metrics: Box<MetricsReport>,
-        failure: Option<Failure>,
-    },
-    /// The start failed.
-    Failed(Failure),
-    /// The answer to `Finish`.
-    Finished(Result<Finished, Failure>),
+        ran,
+        state,
+        over: run.is_over(),
+        metrics: run.metrics(),
+        failure,
+    }
 }
 
-/// The worker thread: builds the run from `built`, then serves requests until `Finish` or
-/// until the caller hangs up (the `Simulation` was dropped), when dropping the run finishes
-/// the log.
-fn serve(
-    built: BuiltScenario,
+/// The run of `built` on the simulator, logging to `log` (its path and the scenario's TOML
+/// text) if given.
+fn start_run(
+    built: &BuiltScenario,
     log: Option<(PathBuf, String)>,
-    requests: Receiver<Request>,
-    replies: Sender<Reply>,
-) {
-    let started = (|| -> Result<Run<'_, SimPlatform>, Failure> {
-        let platform =
-            SimPlatform::new(&built.model, &built.sim, &built.scene).map_err(|e| Failure {
-                message: e.to_string(),
-                part: "sim",
-                time: None,
-            })?;
-        let recorder = log
-            .map(|(path, toml)| built.recorder(&path, &toml))
-            .transpose()
-            .map_err(|e| Failure::from(RunError::from(e)))?;
-        let parts = built.run_parts(platform, recorder).map_err(|e| Failure {
+) -> Result<Run<SimPlatform>, Failure> {
+    let platform =
+        SimPlatform::new(&built.model, &built.sim, &built.scene).map_err(|e| Failure {
             message: e.to_string(),
-            part: "controller",
-            time: Some(0.0),
+            part: "sim",
+            time: None,
         })?;
-        Ok(Run::new(parts)?)
-    })();
-    let mut run = match started {
-        Ok(run) => {
-            let _ = replies.send(Reply::Started(run.ticks_total()));
-            run
-        }
-        Err(f) => {
-            let _ = replies.send(Reply::Failed(f));
-            return;
-        }
-    };
-    for request in requests {
-        match request {
-            Request::Step(n) => {
-                let mut ran = 0;
-                let mut state = None;
-                let mut failure = None;
-                while ran < n {
-                    match run.step() {
-                        Ok(Some(view)) => {
-                            ran += 1;
-                            state = Some(TickState::of(&view));
-                        }
-                        Ok(None) => break,
-                        Err(e) => {
-                            failure = Some(Failure::from(e));
-                            break;
-                        }
-                    }
-                }
-                if let Some(s) = state.as_mut() {
-                    s.ticks = run.ticks_done();
-                }
-                let reply = Reply::Stepped {
-                    ran,
-                    state: state.map(Box::new),
-                    over: run.is_over(),
-                    metrics: Box::new(run.metrics()),
-                    failure,
-                };
-                if replies.send(reply).is_err() {
-                    return;
-                }
-            }
-            Request::Finish => {
-                let finished = run
-                    .finish()
-                    .map(|o| Finished {
-                        metrics: o.metrics,
-                        log: o.log,
-                    })
-                    .map_err(Failure::from);
-                let _ = replies.send(Reply::Finished(finished));
-                return;
-            }
-        }
-    }
-}
-
-/// The caller's end of a worker.
-struct Worker {
-    requests: Sender<Request>,
-    replies: Receiver<Reply>,
-    thread: JoinHandle<()>,
-}
-
-impl Worker {
-    /// Sends `request` and waits for the answer (with the GIL released).
-    fn ask(&mut self, py: Python<'_>, request: Request) -> PyResult<Reply> {
-        let (requests, replies) = (&self.requests, &mut self.replies);
-        py.detach(move || {
-            requests.send(request).ok()?;
-            replies.recv().ok()
-        })
-        .ok_or_else(|| crate::errors::internal_error(py, "the simulation worker stopped"))
-    }
+    let recorder = log
+        .map(|(path, toml)| built.recorder(&path, &toml))
+        .transpose()
+        .map_err(|e| Failure::from(RunError::from(e)))?;
+    let parts = built.run_parts(platform, recorder).map_err(|e| Failure {
+        message: e.to_string(),
+        part: "controller",
+        time: Some(0.0),
+    })?;
+    Ok(Run::new(parts)?)
 }
 
 /// The scenario as a TOML value: a dict of str keys, lists/tuples, str, bool, int, float,
@@ -597,7 +531,9 @@ impl SimState {
 /// at the end of `run()`, on leaving a `with` block, on an error and when garbage-collected.
 #[pyclass(module = "hexapod", name = "Simulation")]
 pub struct Simulation {
-    worker: Mutex<Option<Worker>>,
+    /// The run, until it is finished (the `Mutex` makes the class `Sync`; every method has
+    /// `&mut self` and reaches it with `get_mut`, never blocking).
+    run: Mutex<Option<Run<SimPlatform>>>,
     name: String,
     seed: u64,
     dt: f64,
@@ -611,72 +547,45 @@ pub struct Simulation {
 }
 
 impl Simulation {
-    /// Runs up to `n` ticks; the ticks run.
+    /// Runs up to `n` ticks with the GIL released; the ticks run.
     fn advance(&mut self, py: Python<'_>, n: u64) -> PyResult<u64> {
         if self.over || n == 0 {
             return Ok(0);
         }
-        let reply = {
-            let mut guard = self.worker.lock().unwrap_or_else(|p| p.into_inner());
-            let Some(worker) = guard.as_mut() else {
-                return Ok(0);
-            };
-            worker.ask(py, Request::Step(n))?
+        let Some(run) = self.run.get_mut().unwrap_or_else(|p| p.into_inner()) else {
+            return Ok(0);
         };
-        match reply {
-            Reply::Stepped {
-                ran,
-                state,
-                over,
-                metrics,
-                failure,
-            } => {
-                self.ticks += ran;
-                if let Some(s) = state {
-                    self.state = Some(*s);
-                }
-                self.over = over;
-                self.metrics = *metrics;
-                match failure {
-                    None => Ok(ran),
-                    Some(f) => {
-                        // Finish the log now; the run's error is the one to report.
-                        let _ = self.finish(py);
-                        Err(simulation_error(py, f.message, f.part, f.time))
-                    }
-                }
+        let stepped = py.detach(|| step_run(run, n));
+        self.ticks += stepped.ran;
+        if let Some(s) = stepped.state {
+            self.state = Some(s);
+        }
+        self.over = stepped.over;
+        self.metrics = stepped.metrics;
+        match stepped.failure {
+            None => Ok(stepped.ran),
+            Some(e) => {
+                // Finish the log now; the run's error is the one to report.
+                let _ = self.finish(py);
+                Err(Failure::from(e).into_py(py))
             }
-            _ => Err(crate::errors::internal_error(py, "unexpected worker reply")),
         }
     }
 
-    /// Finishes the run and the log (once).
+    /// Finishes the run and the log (once), with the GIL released.
     fn finish(&mut self, py: Python<'_>) -> PyResult<()> {
-        let worker = self.worker.lock().unwrap_or_else(|p| p.into_inner()).take();
+        let run = self.run.get_mut().unwrap_or_else(|p| p.into_inner()).take();
         self.over = true;
         self.closed = true;
-        let Some(mut worker) = worker else {
+        let Some(run) = run else {
             return Ok(());
         };
-        let reply = worker.ask(py, Request::Finish);
-        let joined = py.detach(|| worker.thread.join());
-        if joined.is_err() {
-            return Err(crate::errors::internal_error(
-                py,
-                "the simulation worker panicked",
-            ));
+        let outcome = py.detach(|| run.finish()).map_err(|e| Failure::from(e).into_py(py))?;
+        self.metrics = outcome.metrics;
+        if outcome.log.is_some() {
+            self.log = outcome.log;
         }
-        match reply? {
-            Reply::Finished(Ok(f)) => {
-                self.metrics = f.metrics;
-                if f.log.is_some() {
-                    self.log = f.log;
-                }
-                Ok(())
-            }
-            Reply::Finished(Err(f)) => Err(simulation_error(py, f.message, f.part, f.time)),
-            _ => Err(crate::errors::internal_error(py, "unexpected worker reply")),
-        }
+        Ok(())
     }
 }
 
@@ -705,37 +614,13 @@ impl Simulation {
             }
             let built = s.build().map_err(|e| scenario_error(py, &e))?;
             let (name, seed, dt) = (s.name.clone(), s.seed, 1.0 / s.controller.control_rate);
-            let (requests, worker_requests) = channel();
-            let (worker_replies, mut replies) = channel::<Reply>();
             let log_spec = log.clone().map(|p| (p, text));
-            let thread = std::thread::Builder::new()
-                .name("hexapod-sim".into())
-                .spawn(move || serve(built, log_spec, worker_requests, worker_replies))
-                .map_err(|e| simulation_error(py, e.to_string(), "sim", None))?;
-            let first = {
-                let replies = &mut replies;
-                py.detach(move || replies.recv().ok())
-            };
-            let total = match first {
-                Some(Reply::Started(total)) => total,
-                Some(Reply::Failed(f)) => {
-                    let _ = py.detach(|| thread.join());
-                    return Err(simulation_error(py, f.message, f.part, f.time));
-                }
-                _ => {
-                    let _ = py.detach(|| thread.join());
-                    return Err(crate::errors::internal_error(
-                        py,
-                        "the simulation worker stopped while starting",
-                    ));
-                }
-            };
+            let run = py
+                .detach(|| start_run(&built, log_spec))
+                .map_err(|f| f.into_py(py))?;
+            let total = run.ticks_total();
             Ok(Simulation {
-                worker: Mutex::new(Some(Worker {
-                    requests,
-                    replies,
-                    thread,
-                })),
+                run: Mutex::new(Some(run)),
                 name,
                 seed,
                 dt,
@@ -862,24 +747,6 @@ impl Simulation {
             "Simulation(name={:?}, seed={}, ticks={}/{}, finished={})",
             self.name, self.seed, self.ticks, self.total, self.over
         )
-    }
-}
-
-impl Drop for Simulation {
-    /// Hangs up on the worker, which drops the run (finishing the log) and exits.
-    fn drop(&mut self) {
-        let worker = self
-            .worker
-            .get_mut()
-            .unwrap_or_else(|p| p.into_inner())
-            .take();
-        if let Some(Worker {
-            requests, thread, ..
-        }) = worker
-        {
-            drop(requests);
-            let _ = thread.join();
-        }
     }
 }
 
