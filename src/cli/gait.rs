@@ -1,5 +1,7 @@
 //! `hexapod gait`: walk the kinematic controller open loop over a known terrain and write the
-//! joint and foot trajectories (CSV or JSON lines) for inspection and plotting.
+//! joint and foot trajectories (CSV or JSON lines) for inspection and plotting. The walk is
+//! the run loop of `hexapod sim` ([`crate::runtime::Run`]) on a [`KinematicPlatform`], whose
+//! joints follow the targets exactly.
 //!
 //! One row per control tick (the first is the initial stance at t = 0): time, gait mode and
 //! phase, the body pose T_gb (world x, y, z and roll, pitch, yaw with R = Rz·Ry·Rx), and per
@@ -9,15 +11,16 @@
 use super::{CliError, common};
 use clap::{Args, ValueEnum};
 use hexapod_core::gait::{GaitKind, LegPhase, SwingPart, gait_from_toml_str};
-use hexapod_core::terrain::{Flat, Sine, Terrain};
-use hexapod_core::terrain_fit::{FitMode, Solver, TerrainFit, TrPose};
+use crate::runtime::{KinematicPlatform, OdometryDrift, Run, RunError, RunParts, SharedTerrain};
+use hexapod_core::terrain::{Flat, Sine};
+use hexapod_core::terrain_fit::{FitMode, Solver, TerrainFit};
 use hexapod_core::{
-    Command, Controller, ControllerConfig, ControllerData, Feedback, Gait, HexapodModel, Isometry3,
-    LegId, TickInput, Twist,
+    Command, Controller, ControllerConfig, ControllerData, Gait, HexapodModel, LegId, Twist,
 };
 use serde_json::{Value, json};
 use std::io::Write;
 use std::path::PathBuf;
+use std::sync::Arc;
 
 /// Terrain to walk on.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -228,6 +231,30 @@ fn json_row(d: &ControllerData) -> Value {
     })
 }
 
+/// `--stop-at` as the run loop's stop time. The gait stops from the first tick that *ends*
+/// at or after `--stop-at` (its row is the first with t ≥ `--stop-at`), the run loop from
+/// the first tick that *starts* at or after its stop time: that tick's start, found in the
+/// loop's own tick times `k · dt` so that no rounding moves it.
+fn stop_time(stop_at: f64, dt: f64, ticks: u64) -> f64 {
+    let ends_after = |i: u64| i as f64 * dt >= stop_at;
+    let mut i = (stop_at / dt).ceil().clamp(1.0, (ticks + 1) as f64) as u64;
+    while i > 1 && ends_after(i - 1) {
+        i -= 1;
+    }
+    while i <= ticks && !ends_after(i) {
+        i += 1;
+    }
+    (i - 1) as f64 * dt
+}
+
+/// A failure of the playback: a refused start or tick (the kinematic platform never fails).
+fn run_error(e: RunError) -> CliError {
+    match e {
+        RunError::Controller { source, .. } => CliError::new("controller", source.to_string()),
+        other => CliError::new("run", other.to_string()),
+    }
+}
+
 /// Runs `gait`.
 ///
 /// # Errors
@@ -257,9 +284,9 @@ pub fn run(args: GaitArgs) -> Result<(), CliError> {
             1.0 / gait.max_time_step()
         )));
     }
-    let terrain: Box<dyn Terrain> = match args.terrain {
-        TerrainArg::Flat => Box::new(Flat::default()),
-        TerrainArg::Sine => Box::new(
+    let believed: SharedTerrain = match args.terrain {
+        TerrainArg::Flat => Arc::new(Flat::default()),
+        TerrainArg::Sine => Arc::new(
             Sine::new(args.amplitude, args.length)
                 .map_err(|e| CliError::invalid(format!("--terrain sine: {e}")))?,
         ),
@@ -269,17 +296,8 @@ pub fn run(args: GaitArgs) -> Result<(), CliError> {
         FitArg::Full => FitMode::Full,
         FitArg::HeightOnly => FitMode::HeightOnly,
     };
-    let mut fit = TerrainFit::for_model(&model, mode, Solver::default())
+    let fit = TerrainFit::for_model(&model, mode, Solver::default())
         .map_err(|e| CliError::new("terrain_fit", e.to_string()))?;
-    let mut solve = |t_tr: &Isometry3<f64>| -> Isometry3<f64> {
-        let tr = TrPose {
-            x: t_tr.translation.x,
-            y: t_tr.translation.y,
-            yaw: t_tr.rotation.euler_angles().2,
-            height: t_tr.translation.z,
-        };
-        fit.solve(terrain.as_ref(), &tr).pose.q_ter()
-    };
     let controller = Controller::new(ControllerConfig::default())
         .map_err(|e| CliError::new("controller", e.to_string()))?;
     let walk = Command {
@@ -296,12 +314,22 @@ pub fn run(args: GaitArgs) -> Result<(), CliError> {
             "--stop-at {stop} must be a finite time (s)"
         )));
     }
-    let [x0, y0] = controller.config().start;
-    let start = Isometry3::translation(x0, y0, model.stance().body_height);
-    let q_ter0 = solve(&start);
-    let mut data = controller
-        .init(&model, &walk, &q_ter0, terrain.as_ref())
-        .map_err(|e| CliError::new("controller", e.to_string()))?;
+    let ticks = (duration * rate).round() as u64;
+    let mut run = Run::new(RunParts {
+        model,
+        controller,
+        fit,
+        believed,
+        walk,
+        start: 0.0,
+        stop: args.stop_at.map(|t| stop_time(t, dt, ticks)),
+        duration,
+        control_rate: rate,
+        drift: OdometryDrift::default(),
+        platform: KinematicPlatform::default(),
+        recorder: None,
+    })
+    .map_err(run_error)?;
     let mut out: Box<dyn Write> = match &args.out {
         Some(path) => Box::new(std::io::BufWriter::new(
             std::fs::File::create(path).map_err(|e| super::files::io_error(path, &e))?,
@@ -322,37 +350,42 @@ pub fn run(args: GaitArgs) -> Result<(), CliError> {
     if args.format == Format::Csv {
         writeln!(out, "{}", csv_header()).map_err(werr)?;
     }
-    emit(out.as_mut(), &data).map_err(werr)?;
-    let feedback = Feedback::default();
-    let ticks = (duration * rate).round() as usize;
-    let stopped = Command {
-        twist: Twist::default(),
-        ..walk
-    };
+    emit(out.as_mut(), run.data()).map_err(werr)?;
     let interrupt = super::interrupt::install();
-    for i in 1..=ticks {
-        if interrupt.raised().is_some() {
+    while interrupt.raised().is_none() {
+        let Some(view) = run.step().map_err(run_error)? else {
             break;
-        }
-        let t = i as f64 * dt;
-        let cmd = match args.stop_at {
-            Some(stop) if t >= stop => &stopped,
-            _ => &walk,
         };
-        let q_ter = solve(data.locomotion().t_tr());
-        let input = TickInput {
-            command: cmd,
-            feedback: &feedback,
-            q_ter: &q_ter,
-            terrain: terrain.as_ref(),
-            dt,
-        };
-        controller
-            .tick(&model, &mut data, &input)
-            .map_err(|e| CliError::new("controller", e.to_string()))?;
-        emit(out.as_mut(), &data).map_err(werr)?;
+        emit(out.as_mut(), view.data).map_err(werr)?;
     }
     // Interrupted: the rows written so far are whole.
     out.flush().map_err(werr)?;
     interrupt.check()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::stop_time;
+
+    /// The run loop's tick k stands from `stop_time` on exactly when the gait's tick k + 1
+    /// (ending at (k + 1) · dt) is at or after `--stop-at`, in floating point, for stop times
+    /// on and between tick boundaries, before the first and after the last.
+    #[test]
+    fn stop_time_stands_the_same_ticks_as_stop_at_on_tick_ends() {
+        for rate in [7.0, 30.0, 50.0, 100.0, 200.0, 333.0, 1000.0] {
+            let dt = 1.0 / rate;
+            let ticks = (3.0 * rate as f64).round() as u64;
+            let mut stops: Vec<f64> = (0..=ticks + 2).map(|i| i as f64 * dt).collect();
+            stops.extend((0..=300).map(|i| i as f64 * 0.01));
+            stops.extend([-1.0, 1e-9, 0.1 + 0.2, 1e300]);
+            for stop_at in stops {
+                let s = stop_time(stop_at, dt, ticks);
+                for k in 0..ticks {
+                    let gait = (k + 1) as f64 * dt >= stop_at;
+                    let run = k as f64 * dt >= s;
+                    assert_eq!(run, gait, "rate {rate} Hz, --stop-at {stop_at}, tick {k}");
+                }
+            }
+        }
+    }
 }

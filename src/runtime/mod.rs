@@ -1,5 +1,6 @@
 //! The run loop: one loop that joins a controller, a platform and a recorder, for every
-//! platform (the simulator, the emulated Dynamixel bus, a real robot).
+//! platform (the simulator, the emulated Dynamixel bus, a real robot, the kinematic
+//! playback of `hexapod gait`).
 //!
 //! Each control tick: [`Platform::read`](hexapod_core::Platform::read) → terrain fit Q_ter
 //! (19)-(34) → [`Controller::tick`](hexapod_core::Controller::tick) → `write` → `advance`
@@ -7,11 +8,13 @@
 //! at its own rate inside `advance`.
 
 mod drift;
+mod kinematic;
 mod metrics;
 mod run_loop;
 mod truth;
 
 pub use drift::{DriftOffset, DriftedTerrain, OdometryDrift};
+pub use kinematic::KinematicPlatform;
 pub use metrics::{Metrics, MetricsReport};
 pub use run_loop::{Run, RunError, RunOutcome, RunParts, SharedTerrain, TickView, q_ter_for, run};
 pub use truth::{Observe, Truth};

@@ -276,6 +276,12 @@ where
         self.ticks
     }
 
+    /// The controller's data now: after the last tick, or the initial stance before the
+    /// first.
+    pub fn data(&self) -> &ControllerData {
+        &self.data
+    }
+
     /// The metrics so far.
     pub fn metrics(&self) -> MetricsReport {
         self.metrics.report(self.wall.elapsed().as_secs_f64())
