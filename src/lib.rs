@@ -12,6 +12,7 @@ pub mod cli;
 pub mod experiment;
 #[cfg(feature = "cli")]
 pub mod fuzz;
+pub mod hardware;
 pub mod recorder;
 pub mod runtime;
 pub mod scenario;

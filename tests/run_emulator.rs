@@ -13,7 +13,7 @@
 //! only what a healthy servo's single late reply cannot change (the fault policy needs
 //! several consecutive misses, every read and readback is retried).
 
-use hexapod::cli::run::{HardwareRun, run_hardware, sitting_pose};
+use hexapod::hardware::{HardwareRun, SIT_HEIGHT, run_hardware, sitting_pose};
 use hexapod::core::gait::GaitKind;
 use hexapod::core::terrain::{Flat, TerrainModel};
 use hexapod::core::terrain_fit::FitMode;
@@ -90,7 +90,7 @@ fn hardware_run(config: RobotConfig, duration: Option<f64>, log: PathBuf) -> Har
         terrain: TerrainModel::Flat(Flat { height: 0.0 }),
         stand_time: 1.0,
         sit_time: 1.0,
-        sit_height: hexapod::cli::run::SIT_HEIGHT,
+        sit_height: SIT_HEIGHT,
         log,
     }
 }
@@ -132,7 +132,7 @@ fn stands_walks_sits_and_logs_on_the_emulator() {
     let emu = EmulatorHandle::spawn(Emulator::phantomx(EmulatorOptions::default())).unwrap();
     let model = HexapodModel::phantomx();
     let neutral = model.neutral_joints().to_array();
-    let sit = sitting_pose(&model, hexapod::cli::run::SIT_HEIGHT).unwrap();
+    let sit = sitting_pose(&model, SIT_HEIGHT).unwrap();
     let log = out_dir("walk").join("run.mcap");
     let walk = 2.5;
     let run = hardware_run(config(&emu), Some(walk), log.clone());
@@ -244,7 +244,7 @@ fn stands_walks_sits_and_logs_on_the_emulator() {
 fn an_overheating_servo_stops_the_gait_and_sits() {
     let _g = serial();
     let emu = EmulatorHandle::spawn(Emulator::phantomx(EmulatorOptions::default())).unwrap();
-    let sit = sitting_pose(&HexapodModel::phantomx(), hexapod::cli::run::SIT_HEIGHT).unwrap();
+    let sit = sitting_pose(&HexapodModel::phantomx(), SIT_HEIGHT).unwrap();
     let run = hardware_run(config(&emu), None, out_dir("alarm").join("run.mcap"));
     let stop = AtomicBool::new(false);
     let rm_femur = PHANTOMX_IDS[13];
@@ -554,7 +554,7 @@ fn a_servo_dying_mid_walk_sits_the_others_slowly_and_exits_naming_it() {
     let last_walk = stand_writes + ticks as usize;
     let sit_packets = &packets[last_walk - 1..];
     let model = HexapodModel::phantomx();
-    let sit = sitting_pose(&model, hexapod::cli::run::SIT_HEIGHT).unwrap();
+    let sit = sitting_pose(&model, SIT_HEIGHT).unwrap();
     let ticks_of = |q: f64| ax12::rad_to_ticks(q).unwrap();
     let limits = RobotConfig::phantomx("unused")
         .joints

@@ -50,7 +50,7 @@ mod log;
 mod shipped;
 mod spec;
 
-pub use build::{BuiltScenario, ControllerTerrain};
+pub use build::{BuiltScenario, ControllerTerrain, PHANTOMX_URDF};
 pub use conditions::{Conditions, ConditionsSpec};
 pub use shipped::{SHIPPED, shipped, shipped_names};
 pub use spec::{

@@ -10,10 +10,14 @@
 //!   (a corrupted reply on a noisy bus, a late reply on a loaded host) does not.
 //! - After the run ends on a fault the other servos sit down ([`FaultPolicy::sit_speed`]
 //!   bounds every joint's speed, so the sit takes longer for a robot far from sitting) and
-//!   then go limp: [`crate::DxlPlatform::fault_stop`].
+//!   then go limp: [`crate::DxlPlatform::fault_stop`]; after any other end the robot sits
+//!   down at the usual speed ([`crate::DxlPlatform::safe_stop`]). A servo that missed the
+//!   last read may have been reset to ID 1, which is then checked
+//!   ([`crate::DxlPlatform::detect_reset_servo`]). [`crate::DxlPlatform::stop_run`] does all
+//!   of this.
 
 use crate::config::{PHANTOMX_IDS, joint_name};
-use crate::platform::JointFault;
+use crate::platform::{DxlPlatform, JointFault, PlatformError, ResetServo, StopReport};
 use crate::protocol1::ErrorBits;
 use core::fmt;
 
@@ -166,6 +170,51 @@ impl Default for ServoWatch {
     /// The default policy over the stock PhantomX IDs.
     fn default() -> Self {
         ServoWatch::new(FaultPolicy::default(), PHANTOMX_IDS)
+    }
+}
+
+/// How [`DxlPlatform::stop_run`] brought the robot down.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunStop {
+    /// The faults that ended the run, in joint order (empty: it ended otherwise).
+    pub faulty: Vec<ServoFault>,
+    /// The sit-down and torque-off.
+    pub stop: StopReport,
+    /// A servo found reset to ID 1 (checked only when a servo missed the last read).
+    pub reset_servo: Option<ResetServo>,
+}
+
+impl DxlPlatform {
+    /// Ends a run by the fault policy: after servo faults [`DxlPlatform::fault_stop`], the
+    /// bounded-speed sit, otherwise [`DxlPlatform::safe_stop`], to `sit` (model joint angles,
+    /// rad) in `duration` seconds at `rate` Hz; then, if a servo missed the last read, the
+    /// reset-to-ID-1 check.
+    ///
+    /// # Errors
+    /// As [`DxlPlatform::safe_stop`] and [`DxlPlatform::detect_reset_servo`].
+    pub fn stop_run(
+        &mut self,
+        sit: &[f64; 18],
+        duration: f64,
+        rate: f64,
+    ) -> Result<RunStop, PlatformError> {
+        let faulty = self.servo_faults().to_vec();
+        let lost = self.faults().iter().any(Option::is_some);
+        let stop = if faulty.is_empty() {
+            self.safe_stop(sit, duration, rate)
+        } else {
+            self.fault_stop(sit, duration, rate)
+        }?;
+        let reset_servo = if lost {
+            self.detect_reset_servo()?
+        } else {
+            None
+        };
+        Ok(RunStop {
+            faulty,
+            stop,
+            reset_servo,
+        })
     }
 }
 

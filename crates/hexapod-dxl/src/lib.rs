@@ -63,5 +63,5 @@ pub mod protocol2;
 pub use bus::{Bus, BusError, BusOptions, BusStats};
 pub use config::{ConfigError, RobotConfig};
 pub use emulator::{Emulator, EmulatorHandle, EmulatorOptions};
-pub use fault::{FaultPolicy, ServoFault};
+pub use fault::{FaultPolicy, RunStop, ServoFault};
 pub use platform::{DxlPlatform, PlatformError};

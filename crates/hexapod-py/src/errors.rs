@@ -646,8 +646,7 @@ pub fn value_error(message: impl Into<String>) -> PyErr {
     PyValueError::new_err(message.into())
 }
 
-/// `hexapod.InternalError` for a bug detected without a panic (a worker thread that
-/// stopped answering).
+/// `hexapod.InternalError` for a bug: `what` went wrong (a panic's message, [`guard`]).
 pub fn internal_error(py: Python<'_>, what: &str) -> PyErr {
     INTERNAL_ERROR.error(
         py,

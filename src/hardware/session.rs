@@ -1,0 +1,266 @@
+//! [`run_hardware`]: stand up, walk, sit down, report.
+
+use super::metered::Metered;
+use super::{FaultyServo, HardwareError, HardwareReport, ResetServoReport};
+use crate::recorder::Recorder;
+use crate::runtime::{self, OdometryDrift, RunParts, TickView};
+use crate::scenario::PHANTOMX_URDF;
+use hexapod_core::gait::GaitKind;
+use hexapod_core::terrain::TerrainModel;
+use hexapod_core::terrain_fit::{FitMode, Solver, TerrainFit};
+use hexapod_core::{Command, Controller, ControllerConfig, HexapodModel, Stance, Twist};
+use hexapod_dxl::config::joint_name;
+use hexapod_dxl::{DxlPlatform, PlatformError, RobotConfig};
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
+
+/// Body height SP_z of the sitting pose (m) [assumption: the coxa plane 35 mm over the
+/// ground puts the PhantomX body plates on the floor, feet at the stance radius].
+pub const SIT_HEIGHT: f64 = 0.035;
+
+/// The fastest control rate (Hz): one bus exchange of all 18 servos per tick.
+pub const MAX_CONTROL_RATE: f64 = 1000.0;
+
+/// The longest safe start or safe stop (s): the sit-down after Ctrl-C takes this long.
+pub const MAX_POSE_TIME: f64 = 60.0;
+
+/// Control ticks the loop stands before walking, so that its first targets show the step
+/// from the safe-start pose into the controller's stance ([`HardwareReport::first_step`]).
+const STAND_TICKS: f64 = 2.0;
+
+/// "Until the stop flag": a run length no one reaches (s).
+const FOREVER: f64 = 1e9;
+
+/// Everything a hardware run needs.
+#[derive(Clone, Debug)]
+pub struct HardwareRun {
+    /// The robot on its bus.
+    pub config: RobotConfig,
+    /// The gait.
+    pub gait: GaitKind,
+    /// The walking velocity.
+    pub twist: Twist,
+    /// Walking time (s); `None` = until the stop flag.
+    pub duration: Option<f64>,
+    /// Control rate (Hz).
+    pub control_rate: f64,
+    /// Terrain compensation mode.
+    pub fit: FitMode,
+    /// The terrain the controller believes in (the robot starts at the origin on it).
+    pub terrain: TerrainModel,
+    /// Safe-start interpolation time (s).
+    pub stand_time: f64,
+    /// Safe-stop interpolation time (s).
+    pub sit_time: f64,
+    /// Body height of the sitting pose (m).
+    pub sit_height: f64,
+    /// MCAP log path.
+    pub log: PathBuf,
+}
+
+fn setting(field: &'static str, value: f64, expected: impl Into<String>) -> HardwareError {
+    HardwareError::Setting {
+        field,
+        value,
+        expected: expected.into(),
+    }
+}
+
+/// Checks the settings that need no bus.
+fn check(run: &HardwareRun) -> Result<(), HardwareError> {
+    let rate = run.control_rate;
+    if !(rate.is_finite() && rate > 0.0) {
+        return Err(setting("control_rate", rate, "a finite rate > 0 Hz"));
+    }
+    if rate > MAX_CONTROL_RATE {
+        return Err(setting(
+            "control_rate",
+            rate,
+            format!("at most {MAX_CONTROL_RATE} Hz"),
+        ));
+    }
+    // A longer stand or sit would outlast Ctrl-C.
+    for (field, t) in [("stand_time", run.stand_time), ("sit_time", run.sit_time)] {
+        if !(t.is_finite() && t > 0.0 && t <= MAX_POSE_TIME) {
+            return Err(setting(
+                field,
+                t,
+                format!("a finite time > 0 s and at most {MAX_POSE_TIME} s"),
+            ));
+        }
+    }
+    if let Some(d) = run.duration
+        && !(d.is_finite() && d > 0.0)
+    {
+        return Err(setting(
+            "duration",
+            d,
+            "a finite time > 0 s (0 = until Ctrl-C)",
+        ));
+    }
+    Ok(())
+}
+
+/// The sitting pose: the neutral feet radius at body height `height` (rad, leg-major).
+///
+/// # Errors
+/// [`HardwareError::SitHeight`] if the pose is not reachable within the joint limits.
+pub fn sitting_pose(model: &HexapodModel, height: f64) -> Result<[f64; 18], HardwareError> {
+    let stance = Stance {
+        body_height: height,
+        ..*model.stance()
+    };
+    let sit = model
+        .with_stance(stance)
+        .map_err(|source| HardwareError::SitHeight { height, source })?;
+    Ok(sit.neutral_joints().to_array())
+}
+
+/// A platform error before the loop; missing servos come with the result of the
+/// reset-to-ID-1 check.
+fn start_error(dxl: &mut DxlPlatform, e: PlatformError) -> HardwareError {
+    if !matches!(e, PlatformError::MissingServos { .. }) {
+        return e.into();
+    }
+    let reset_servo = dxl
+        .detect_reset_servo()
+        .ok()
+        .flatten()
+        .map(ResetServoReport::from);
+    HardwareError::MissingServos {
+        source: e,
+        reset_servo,
+    }
+}
+
+fn max_difference(a: &[f64; 18], b: &[f64; 18]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+}
+
+/// Runs the robot: safe start, the run loop, the stop of the fault policy. `stop` ends the
+/// run (Ctrl-C); `observe` sees each loop tick.
+///
+/// # Errors
+/// An invalid setting (before the bus is touched), a port, bus, controller or log failure.
+/// After a failure inside the loop the safe stop is still attempted.
+pub fn run_hardware(
+    run: &HardwareRun,
+    stop: &AtomicBool,
+    mut observe: impl FnMut(&TickView<'_>),
+) -> Result<HardwareReport, HardwareError> {
+    check(run)?;
+    let model = HexapodModel::phantomx();
+    let standing = model.neutral_joints().to_array();
+    let sit = sitting_pose(&model, run.sit_height)?;
+    let controller = Controller::new(ControllerConfig::default())?;
+    let fit = TerrainFit::for_model(&model, run.fit, Solver::default())?;
+    // The port is checked (opened, every servo pinged) before anything is created or moves.
+    let mut dxl = DxlPlatform::open(run.config.clone())?;
+    if let Err(e) = dxl.check_servos() {
+        return Err(start_error(&mut dxl, e));
+    }
+    if let Some(parent) = run.log.parent() {
+        std::fs::create_dir_all(parent).map_err(|source| HardwareError::LogDir {
+            path: parent.to_path_buf(),
+            source,
+        })?;
+    }
+    let stood = match dxl.safe_start(&standing, run.stand_time, run.control_rate) {
+        Ok(f) => f,
+        Err(e) => return Err(start_error(&mut dxl, e)),
+    };
+    let stand_error = max_difference(&stood.position, &standing);
+    let metadata = BTreeMap::from([
+        ("platform".to_owned(), "dynamixel".to_owned()),
+        ("port".to_owned(), run.config.port.clone()),
+        ("robot_config".to_owned(), run.config.to_toml()),
+        ("gait".to_owned(), run.gait.name().to_owned()),
+        (
+            "hexapod_version".to_owned(),
+            env!("CARGO_PKG_VERSION").to_owned(),
+        ),
+    ]);
+    let mut recorder = Recorder::create(&run.log, &model, PHANTOMX_URDF, metadata)?;
+    recorder.record_terrain(&run.terrain, [-1.0, -1.0], [1.0, 1.0], 0.02);
+    let walk = Command {
+        twist: run.twist,
+        gait: run.gait.gait(),
+        ..Command::default()
+    };
+    let settle = walk.gait.cycle_time();
+    let stand = STAND_TICKS / run.control_rate;
+    let mut first_step = None;
+    let outcome = runtime::run(
+        RunParts {
+            model,
+            controller,
+            fit,
+            believed: Arc::new(run.terrain.clone()),
+            walk,
+            start: stand,
+            stop: run.duration.map(|d| d + stand),
+            duration: run.duration.map_or(FOREVER, |d| stand + d + settle),
+            control_rate: run.control_rate,
+            drift: OdometryDrift::default(),
+            platform: Metered::new(dxl),
+            recorder: Some(recorder),
+        },
+        stop,
+        |v| {
+            if first_step.is_none() {
+                first_step = Some(max_difference(&v.data.targets().position, &standing));
+            }
+            observe(v);
+        },
+    );
+    let outcome = match outcome {
+        Ok(o) => o,
+        Err(e) => {
+            // The platform moved into the loop is gone; sit down on a fresh connection.
+            if let Ok(mut p) = DxlPlatform::open(run.config.clone()) {
+                let _ = p.safe_stop(&sit, run.sit_time, run.control_rate);
+            }
+            return Err(e.into());
+        }
+    };
+    let mut platform = outcome.platform;
+    let end = platform
+        .inner
+        .stop_run(&sit, run.sit_time, run.control_rate)?;
+    let stopped_by = if outcome.fault.is_some() {
+        "fault"
+    } else if outcome.interrupted {
+        "interrupt"
+    } else {
+        "duration"
+    };
+    Ok(HardwareReport {
+        ticks: outcome.ticks,
+        duration: outcome.ticks as f64 / run.control_rate,
+        stopped_by,
+        fault: outcome.fault,
+        faulty_servos: end
+            .faulty
+            .iter()
+            .map(|f| FaultyServo {
+                id: f.id,
+                joint: joint_name(f.joint),
+            })
+            .collect(),
+        stand_error,
+        first_step: first_step.unwrap_or(0.0),
+        clamps: platform.clamps(),
+        traffic: platform.traffic(),
+        overruns: platform.inner.overruns(),
+        ik_failures: outcome.metrics.ik_failures,
+        torque_off: end.stop.torque_off,
+        torque_unconfirmed: end.stop.unconfirmed,
+        reset_servo: end.reset_servo.map(ResetServoReport::from),
+        log: outcome.log.unwrap_or_else(|| run.log.clone()),
+    })
+}
