@@ -264,3 +264,54 @@ pub fn run_hardware(
         log: outcome.log.unwrap_or_else(|| run.log.clone()),
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use hexapod_core::terrain::Flat;
+
+    fn settings() -> HardwareRun {
+        HardwareRun {
+            config: RobotConfig::phantomx("/nonexistent/port"),
+            gait: GaitKind::Tripod,
+            twist: Twist::default(),
+            duration: Some(1.0),
+            control_rate: 50.0,
+            fit: FitMode::Off,
+            terrain: TerrainModel::Flat(Flat { height: 0.0 }),
+            stand_time: 2.0,
+            sit_time: 2.0,
+            sit_height: SIT_HEIGHT,
+            log: PathBuf::from("/nonexistent/dir/run.mcap"),
+        }
+    }
+
+    #[test]
+    fn bad_settings_are_typed_errors_naming_the_field_before_the_port_is_opened() {
+        let stop = AtomicBool::new(false);
+        let cases: [(fn(&mut HardwareRun), &str, &str); 4] = [
+            (|r| r.control_rate = 2000.0, "control_rate", "at most 1000 Hz"),
+            (|r| r.stand_time = f64::NAN, "stand_time", "at most 60 s"),
+            (|r| r.sit_time = 61.0, "sit_time", "at most 60 s"),
+            (|r| r.duration = Some(-1.0), "duration", "> 0 s"),
+        ];
+        for (change, name, needle) in cases {
+            let mut run = settings();
+            change(&mut run);
+            let e = run_hardware(&run, &stop, |_| {}).unwrap_err();
+            assert!(
+                matches!(e, HardwareError::Setting { field, .. } if field == name),
+                "{e:?}"
+            );
+            assert!(e.to_string().contains(needle), "{e}");
+        }
+        let mut run = settings();
+        run.sit_height = 1.0;
+        let e = run_hardware(&run, &stop, |_| {}).unwrap_err();
+        assert!(matches!(e, HardwareError::SitHeight { height, .. } if height == 1.0), "{e:?}");
+        // Valid settings reach the port, which names itself.
+        let e = run_hardware(&settings(), &stop, |_| {}).unwrap_err();
+        assert!(matches!(e, HardwareError::Platform(_)), "{e:?}");
+        assert!(e.to_string().contains("/nonexistent/port"), "{e}");
+    }
+}
