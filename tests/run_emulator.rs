@@ -13,11 +13,11 @@
 //! only what a healthy servo's single late reply cannot change (the fault policy needs
 //! several consecutive misses, every read and readback is retried).
 
-use hexapod::hardware::{HardwareRun, SIT_HEIGHT, run_hardware, sitting_pose};
 use hexapod::core::gait::GaitKind;
 use hexapod::core::terrain::{Flat, TerrainModel};
 use hexapod::core::terrain_fit::FitMode;
 use hexapod::core::{HexapodModel, Twist};
+use hexapod::hardware::{HardwareRun, SIT_HEIGHT, run_hardware, sitting_pose};
 use hexapod_dxl::ax12;
 use hexapod_dxl::config::PHANTOMX_IDS;
 use hexapod_dxl::config::joint_name;

@@ -9,9 +9,9 @@
 //! angles (rad) and whether its IK succeeded.
 
 use super::{CliError, common};
+use crate::runtime::{KinematicPlatform, OdometryDrift, Run, RunError, RunParts, SharedTerrain};
 use clap::{Args, ValueEnum};
 use hexapod_core::gait::{GaitKind, LegPhase, SwingPart, gait_from_toml_str};
-use crate::runtime::{KinematicPlatform, OdometryDrift, Run, RunError, RunParts, SharedTerrain};
 use hexapod_core::terrain::{Flat, Sine};
 use hexapod_core::terrain_fit::{FitMode, Solver, TerrainFit};
 use hexapod_core::{
@@ -372,9 +372,9 @@ mod tests {
     /// on and between tick boundaries, before the first and after the last.
     #[test]
     fn stop_time_stands_the_same_ticks_as_stop_at_on_tick_ends() {
-        for rate in [7.0, 30.0, 50.0, 100.0, 200.0, 333.0, 1000.0] {
+        for rate in [7.0_f64, 30.0, 50.0, 100.0, 200.0, 333.0, 1000.0] {
             let dt = 1.0 / rate;
-            let ticks = (3.0 * rate as f64).round() as u64;
+            let ticks = (3.0 * rate).round() as u64;
             let mut stops: Vec<f64> = (0..=ticks + 2).map(|i| i as f64 * dt).collect();
             stops.extend((0..=300).map(|i| i as f64 * 0.01));
             stops.extend([-1.0, 1e-9, 0.1 + 0.2, 1e300]);

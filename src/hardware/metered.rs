@@ -112,4 +112,3 @@ impl Observe for Metered {
         self.inner.fault()
     }
 }
-

@@ -104,4 +104,3 @@ impl From<ResetServo> for ResetServoReport {
         }
     }
 }
-

@@ -289,8 +289,13 @@ mod tests {
     #[test]
     fn bad_settings_are_typed_errors_naming_the_field_before_the_port_is_opened() {
         let stop = AtomicBool::new(false);
-        let cases: [(fn(&mut HardwareRun), &str, &str); 4] = [
-            (|r| r.control_rate = 2000.0, "control_rate", "at most 1000 Hz"),
+        type Change = fn(&mut HardwareRun);
+        let cases: [(Change, &str, &str); 4] = [
+            (
+                |r| r.control_rate = 2000.0,
+                "control_rate",
+                "at most 1000 Hz",
+            ),
             (|r| r.stand_time = f64::NAN, "stand_time", "at most 60 s"),
             (|r| r.sit_time = 61.0, "sit_time", "at most 60 s"),
             (|r| r.duration = Some(-1.0), "duration", "> 0 s"),
@@ -308,7 +313,10 @@ mod tests {
         let mut run = settings();
         run.sit_height = 1.0;
         let e = run_hardware(&run, &stop, |_| {}).unwrap_err();
-        assert!(matches!(e, HardwareError::SitHeight { height, .. } if height == 1.0), "{e:?}");
+        assert!(
+            matches!(e, HardwareError::SitHeight { height, .. } if height == 1.0),
+            "{e:?}"
+        );
         // Valid settings reach the port, which names itself.
         let e = run_hardware(&settings(), &stop, |_| {}).unwrap_err();
         assert!(matches!(e, HardwareError::Platform(_)), "{e:?}");

@@ -66,14 +66,21 @@ mod tests {
     #[test]
     fn reads_the_targets_after_time_passes_with_the_velocity_that_reached_them() {
         let mut p = KinematicPlatform::default();
-        assert_eq!(p.read().unwrap().valid, [false; 18], "no pose before targets");
+        assert_eq!(
+            p.read().unwrap().valid,
+            [false; 18],
+            "no pose before targets"
+        );
         let mut t = JointTargets::default();
         t.position[4] = 0.5;
         p.write(&t).unwrap();
         assert_eq!(p.read().unwrap().valid, [false; 18], "targets take time");
         p.advance(0.01).unwrap();
         let f = p.read().unwrap();
-        assert_eq!((f.valid, f.position[4], f.velocity[4]), ([true; 18], 0.5, 0.0));
+        assert_eq!(
+            (f.valid, f.position[4], f.velocity[4]),
+            ([true; 18], 0.5, 0.0)
+        );
         t.position[4] = 0.6;
         p.write(&t).unwrap();
         p.advance(0.01).unwrap();

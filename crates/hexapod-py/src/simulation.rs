@@ -580,7 +580,9 @@ impl Simulation {
         let Some(run) = run else {
             return Ok(());
         };
-        let outcome = py.detach(|| run.finish()).map_err(|e| Failure::from(e).into_py(py))?;
+        let outcome = py
+            .detach(|| run.finish())
+            .map_err(|e| Failure::from(e).into_py(py))?;
         self.metrics = outcome.metrics;
         if outcome.log.is_some() {
             self.log = outcome.log;
