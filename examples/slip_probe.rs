@@ -190,7 +190,7 @@ fn main() {
     // The run loop owns the platform: the gate counts only from 0.5 s after the walk starts.
     let parts = RunParts {
         controller,
-        believed: &built.believed,
+        believed: std::sync::Arc::new(built.believed.clone()),
         walk: built.walk,
         start,
         stop: s.command.stop,

@@ -9,6 +9,7 @@ use hexapod_core::{
 };
 use std::fmt::Display;
 use std::path::PathBuf;
+use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
@@ -37,12 +38,17 @@ pub enum RunError {
     Recorder(#[from] RecorderError),
 }
 
-/// Everything a run joins.
-pub struct RunParts<'a, P> {
+/// The terrain a run's controller believes in, shared with whoever built it (a scenario, a
+/// test) and movable to another thread with the run.
+pub type SharedTerrain = Arc<dyn Terrain + Send + Sync>;
+
+/// Everything a run joins. The run owns it (the terrain shared), so a run can be kept and
+/// stepped on any thread ([`Run`] is `Send` when its platform is).
+pub struct RunParts<P> {
     /// The controller (with its robot model and terrain fit).
     pub controller: Controller,
     /// What the controller believes the terrain is.
-    pub believed: &'a dyn Terrain,
+    pub believed: SharedTerrain,
     /// The walking command.
     pub walk: Command,
     /// Standing time before walking (s).
@@ -112,9 +118,9 @@ pub struct TickView<'a> {
 /// A run in progress, one control tick per [`Run::step`]: the steppable form of [`run`]
 /// (scripting, Python bindings). [`Run::finish`] ends it and finishes the log; dropping an
 /// unfinished run finishes the log too (the recorder's `Drop`).
-pub struct Run<'a, P> {
+pub struct Run<P> {
     controller: Controller,
-    believed: &'a dyn Terrain,
+    believed: SharedTerrain,
     drift: OdometryDrift,
     walk: Command,
     stand: Command,
@@ -137,7 +143,7 @@ pub struct Run<'a, P> {
     model_torque: Option<[f64; 18]>,
 }
 
-impl<'a, P> Run<'a, P>
+impl<P> Run<P>
 where
     P: Platform + Observe,
     P::Error: Display,
@@ -147,7 +153,7 @@ where
     /// # Errors
     /// [`RunError::Controller`] if the controller cannot start (the log is finished by the
     /// recorder's `Drop`).
-    pub fn new(parts: RunParts<'a, P>) -> Result<Self, RunError> {
+    pub fn new(parts: RunParts<P>) -> Result<Self, RunError> {
         let RunParts {
             controller,
             believed,
@@ -165,7 +171,7 @@ where
             twist: Twist::default(),
             ..walk
         };
-        let now = &DriftedTerrain::at(believed, &drift, 0.0);
+        let now = &DriftedTerrain::at(believed.as_ref(), &drift, 0.0);
         let data = controller
             .init(&stand, now)
             .map_err(|source| RunError::Controller { time: 0.0, source })?;
@@ -236,6 +242,12 @@ where
         self.ticks
     }
 
+    /// The controller's data now: after the last tick, or the initial stance before the
+    /// first.
+    pub fn data(&self) -> &ControllerData {
+        &self.data
+    }
+
     /// The metrics so far.
     pub fn metrics(&self) -> MetricsReport {
         self.metrics.report(self.wall.elapsed().as_secs_f64())
@@ -271,7 +283,7 @@ where
             done,
             ..
         } = self;
-        let (believed, dt, k) = (*believed, *dt, *done);
+        let (believed, dt, k) = (believed.as_ref(), *dt, *done);
         let platform_err = |time: f64, e: P::Error| RunError::Platform {
             time,
             message: e.to_string(),
@@ -374,7 +386,7 @@ where
 /// # Errors
 /// [`RunError`] naming the failing part and the time.
 pub fn run<P>(
-    parts: RunParts<'_, P>,
+    parts: RunParts<P>,
     stop: &AtomicBool,
     mut observe: impl FnMut(&TickView<'_>),
 ) -> Result<RunOutcome<P>, RunError>
@@ -399,4 +411,20 @@ where
     };
     let outcome = run.finish()?;
     result.map(|()| outcome)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Run;
+
+    /// A run moves between threads with its platform (Python steps it with the GIL
+    /// released): this compiles only if `Run<P>` is `Send` for every `Send` platform.
+    #[test]
+    fn a_run_is_send_when_its_platform_is() {
+        fn send<T: Send>() {}
+        fn check<P: Send>() {
+            send::<Run<P>>();
+        }
+        check::<()>();
+    }
 }

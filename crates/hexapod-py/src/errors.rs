@@ -637,8 +637,7 @@ pub fn value_error(message: impl Into<String>) -> PyErr {
     PyValueError::new_err(message.into())
 }
 
-/// `hexapod.InternalError` for a bug detected without a panic (a worker thread that
-/// stopped answering).
+/// `hexapod.InternalError` for a bug: `what` went wrong (a panic's message, [`guard`]).
 pub fn internal_error(py: Python<'_>, what: &str) -> PyErr {
     INTERNAL_ERROR.error(
         py,
@@ -658,11 +657,7 @@ pub fn guard<T>(py: Python<'_>, f: impl FnOnce() -> PyResult<T>) -> PyResult<T> 
             .map(|s| (*s).to_owned())
             .or_else(|| payload.downcast_ref::<String>().cloned())
             .unwrap_or_else(|| "(no message)".to_owned());
-        Err(INTERNAL_ERROR.error(
-            py,
-            format!("hexapod internal error (a bug, please report it): {what}"),
-            &[],
-        ))
+        Err(internal_error(py, &what))
     })
 }
 
