@@ -265,25 +265,57 @@ impl OnError {
     }
 }
 
+/// What [`toml_value_with`] found wrong, for the caller to turn into its exception.
+pub enum TomlProblem {
+    /// A dict key that is not a str (`TypeError` by default).
+    Key(String),
+    /// An int outside 64 bits (`ValueError` by default).
+    Range(String),
+    /// A value TOML cannot hold: None, an object (`TypeError` by default).
+    Type(String),
+}
+
 /// A Python value as a TOML value, the form every config type's serde `Deserialize` reads
 /// (the same as in a TOML file): dicts with str keys, lists and tuples, str, bool, int,
 /// float, `os.PathLike`, numpy scalars and arrays (via `tolist()`). `field` is the dotted
-/// path of `obj`, for the errors.
+/// path of `obj` ("" at the top), for the errors.
 ///
 /// # Errors
 /// `TypeError` naming the field for a non-str key or a value TOML cannot hold (None, an
 /// object), `ValueError` for an int outside 64 bits.
 pub fn toml_value(obj: &Bound<'_, PyAny>, field: &str) -> PyResult<toml::Value> {
+    toml_value_with(obj, field, &|field, problem| match problem {
+        TomlProblem::Key(what) | TomlProblem::Type(what) => {
+            PyTypeError::new_err(format!("{field}: {what}"))
+        }
+        TomlProblem::Range(what) => value_error(format!("{field}: {what}")),
+    })
+}
+
+/// [`toml_value`] with the caller's exceptions: `bad(field, problem)`.
+///
+/// # Errors
+/// What `bad` makes of the first problem, or the error of a failing Python call.
+pub fn toml_value_with(
+    obj: &Bound<'_, PyAny>,
+    field: &str,
+    bad: &dyn Fn(&str, TomlProblem) -> PyErr,
+) -> PyResult<toml::Value> {
     if let Ok(d) = obj.cast::<PyDict>() {
         let mut table = toml::Table::new();
         for (key, value) in d.iter() {
             let Ok(key) = key.extract::<String>() else {
-                return Err(PyTypeError::new_err(format!(
-                    "{field}: key {key} is not a str"
-                )));
+                return Err(bad(
+                    field,
+                    TomlProblem::Key(format!("key {key} is not a str")),
+                ));
             };
-            let path = format!("{field}.{key}");
-            table.insert(key, toml_value(&value, &path)?);
+            let path = if field.is_empty() {
+                key.clone()
+            } else {
+                format!("{field}.{key}")
+            };
+            table.insert(key, toml_value_with(&value, &path, bad)?);
         }
         return Ok(toml::Value::Table(table));
     }
@@ -294,10 +326,12 @@ pub fn toml_value(obj: &Bound<'_, PyAny>, field: &str) -> PyResult<toml::Value> 
         return Ok(toml::Value::String(obj.extract()?));
     }
     if obj.is_instance_of::<PyInt>() {
-        return obj
-            .extract::<i64>()
-            .map(toml::Value::Integer)
-            .map_err(|_| value_error(format!("{field}: {obj} does not fit a 64-bit integer")));
+        return obj.extract::<i64>().map(toml::Value::Integer).map_err(|_| {
+            bad(
+                field,
+                TomlProblem::Range(format!("{obj} does not fit a 64-bit integer")),
+            )
+        });
     }
     if obj.is_instance_of::<PyFloat>() {
         return Ok(toml::Value::Float(obj.extract()?));
@@ -306,7 +340,7 @@ pub fn toml_value(obj: &Bound<'_, PyAny>, field: &str) -> PyResult<toml::Value> 
         let items = obj
             .try_iter()?
             .enumerate()
-            .map(|(k, item)| toml_value(&item?, &format!("{field}[{k}]")))
+            .map(|(k, item)| toml_value_with(&item?, &format!("{field}[{k}]"), bad))
             .collect::<PyResult<Vec<_>>>()?;
         return Ok(toml::Value::Array(items));
     }
@@ -318,7 +352,7 @@ pub fn toml_value(obj: &Bound<'_, PyAny>, field: &str) -> PyResult<toml::Value> 
     if obj.hasattr(intern!(obj.py(), "tolist"))? {
         let plain = obj.call_method0(intern!(obj.py(), "tolist"))?;
         if !plain.is(obj) {
-            return toml_value(&plain, field);
+            return toml_value_with(&plain, field, bad);
         }
     }
     let what = if obj.is_none() {
@@ -329,7 +363,7 @@ pub fn toml_value(obj: &Bound<'_, PyAny>, field: &str) -> PyResult<toml::Value> 
             obj.get_type().name()?
         )
     };
-    Err(PyTypeError::new_err(format!("{field}: {what}")))
+    Err(bad(field, TomlProblem::Type(what)))
 }
 
 /// `obj` (a dict of settings, a name, ...) as the Rust type `T`, read by `T`'s serde

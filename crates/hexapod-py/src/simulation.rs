@@ -7,7 +7,7 @@
 //! `run()` and `step(n)`. Dropping the `Simulation` (or `close()`, `__exit__`, an error)
 //! ends the run and finishes the log (the recorder's `Drop`).
 
-use crate::convert::{self, to_numpy};
+use crate::convert::{self, TomlProblem, to_numpy, toml_value_with};
 use crate::errors::{
     guard, run_error_part, scenario_error, scenario_error_with, simulation_error, value_error,
 };
@@ -19,7 +19,7 @@ use hexapod_sim::SimPlatform;
 use numpy::{PyArray1, PyArrayDyn};
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
+use pyo3::types::{PyDict, PyTuple};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
@@ -175,94 +175,42 @@ fn start_run(
     Ok(Run::new(parts)?)
 }
 
-/// The scenario as a TOML value: a dict of str keys, lists/tuples, str, bool, int, float,
-/// `os.PathLike`, numpy scalars and arrays (via `tolist()`). `field` is the dotted path.
-fn toml_value(obj: &Bound<'_, PyAny>, field: &str) -> PyResult<toml::Value> {
-    let py = obj.py();
-    let bad = |what: String| {
-        scenario_error_with(
+/// The scenario dict as a TOML table ([`toml_value_with`]): a value TOML cannot hold is a
+/// `ScenarioError` naming its field, a non-str key a `TypeError`.
+fn toml_table(dict: &Bound<'_, PyDict>) -> PyResult<toml::Table> {
+    let py = dict.py();
+    let bad = |field: &str, problem: TomlProblem| match problem {
+        TomlProblem::Key(what) => PyTypeError::new_err(format!(
+            "scenario: `{}`: {what}",
+            if field.is_empty() {
+                "(top level)"
+            } else {
+                field
+            }
+        )),
+        TomlProblem::Range(what) | TomlProblem::Type(what) => scenario_error_with(
             py,
             format!("scenario {DICT_SOURCE}: `{field}`: {what}"),
             "parse",
             DICT_SOURCE,
             Some(field),
             None,
-        )
+        ),
     };
-    if let Ok(d) = obj.cast::<PyDict>() {
-        return toml_table(d, field).map(toml::Value::Table);
+    match toml_value_with(dict.as_any(), "", &bad)? {
+        toml::Value::Table(table) => Ok(table),
+        other => Err(PyTypeError::new_err(format!(
+            "scenario: expected a table, got {}",
+            other.type_str()
+        ))),
     }
-    if obj.is_instance_of::<PyBool>() {
-        return Ok(toml::Value::Boolean(obj.is_truthy()?));
-    }
-    if obj.is_instance_of::<PyString>() {
-        return Ok(toml::Value::String(obj.extract()?));
-    }
-    if obj.is_instance_of::<PyInt>() {
-        return obj
-            .extract::<i64>()
-            .map(toml::Value::Integer)
-            .map_err(|_| bad(format!("{obj} does not fit a 64-bit integer")));
-    }
-    if obj.is_instance_of::<PyFloat>() {
-        return Ok(toml::Value::Float(obj.extract()?));
-    }
-    if obj.is_instance_of::<PyList>() || obj.is_instance_of::<PyTuple>() {
-        let items = obj
-            .try_iter()?
-            .enumerate()
-            .map(|(k, item)| toml_value(&item?, &format!("{field}[{k}]")))
-            .collect::<PyResult<Vec<_>>>()?;
-        return Ok(toml::Value::Array(items));
-    }
-    if obj.hasattr("__fspath__")? {
-        let path: PathBuf = obj.extract()?;
-        return Ok(toml::Value::String(path.display().to_string()));
-    }
-    // numpy scalars and arrays.
-    if obj.hasattr("tolist")? {
-        let plain = obj.call_method0("tolist")?;
-        if !plain.is(obj) {
-            return toml_value(&plain, field);
-        }
-    }
-    if obj.is_none() {
-        return Err(bad("None has no TOML value (leave the key out)".to_owned()));
-    }
-    Err(bad(format!(
-        "a {} has no TOML value",
-        obj.get_type().name()?
-    )))
-}
-
-fn toml_table(dict: &Bound<'_, PyDict>, prefix: &str) -> PyResult<toml::Table> {
-    let mut table = toml::Table::new();
-    for (key, value) in dict.iter() {
-        let Ok(key) = key.extract::<String>() else {
-            return Err(PyTypeError::new_err(format!(
-                "scenario: key {key} of `{}` is not a str",
-                if prefix.is_empty() {
-                    "(top level)"
-                } else {
-                    prefix
-                }
-            )));
-        };
-        let field = if prefix.is_empty() {
-            key.clone()
-        } else {
-            format!("{prefix}.{key}")
-        };
-        table.insert(key, toml_value(&value, &field)?);
-    }
-    Ok(table)
 }
 
 /// The scenario of `scenario` (a path or a dict) and its TOML text (for the log).
 fn load(scenario: &Bound<'_, PyAny>) -> PyResult<(Scenario, String)> {
     let py = scenario.py();
     if let Ok(dict) = scenario.cast::<PyDict>() {
-        let table = toml_table(dict, "")?;
+        let table = toml_table(dict)?;
         let text = toml::to_string(&table).unwrap_or_default();
         let s = Scenario::from_table(table, Path::new(DICT_SOURCE))
             .map_err(|e| scenario_error(py, &e))?;
