@@ -1,6 +1,7 @@
 //! Helpers shared by the subcommands.
 
 use super::{CliError, output};
+use crate::scenario::ScenarioError;
 use hexapod_core::command::{CommandLimits, CommandState};
 use hexapod_core::{Command, HexapodModel};
 use serde::Deserialize;
@@ -258,4 +259,11 @@ mod tests {
         let e = r.expect_err("failed lines");
         assert_eq!((e.kind, e.message.as_str()), ("batch", "4 line(s) failed"));
     }
+}
+
+/// A scenario error as a CLI error of kind `scenario`, with its kind of problem
+/// ([`ScenarioError::kind`]) in `details.problem`.
+pub fn scenario_error(e: ScenarioError) -> CliError {
+    CliError::new("scenario", e.to_string())
+        .with_details(serde_json::json!({ "problem": e.kind() }))
 }

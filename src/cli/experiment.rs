@@ -59,7 +59,7 @@ pub const OBSTACLE_GOAL: f64 = 0.8;
 pub const RAMP_GOAL: f64 = 0.9;
 
 fn load(arg: &str) -> Result<Scenario, CliError> {
-    Scenario::open(arg).map_err(|e| CliError::new("scenario", e.to_string()))
+    Scenario::open(arg).map_err(super::common::scenario_error)
 }
 
 /// The experiment configuration of `args`.

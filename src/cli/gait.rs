@@ -251,8 +251,8 @@ fn stop_time(stop_at: f64, dt: f64, ticks: u64) -> f64 {
 /// A failure of the playback: a refused start or tick (the kinematic platform never fails).
 fn run_error(e: RunError) -> CliError {
     match e {
-        RunError::Controller { source, .. } => CliError::new("controller", source.to_string()),
-        other => CliError::new("run", other.to_string()),
+        RunError::Controller { source, .. } => CliError::new(e.kind(), source.to_string()),
+        other => CliError::new(other.kind(), other.to_string()),
     }
 }
 

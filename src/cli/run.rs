@@ -105,7 +105,7 @@ fn hardware_error(e: HardwareError) -> CliError {
         HardwareError::Platform(e) => platform_error(&e),
         HardwareError::LogDir { path, source } => super::files::io_error(&path, &source),
         HardwareError::Log(e) => CliError::new("log", e.to_string()),
-        HardwareError::Run(e) => CliError::new("run", e.to_string()),
+        HardwareError::Run(e) => CliError::new(e.kind(), e.to_string()),
     }
 }
 

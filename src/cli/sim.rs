@@ -1,5 +1,6 @@
 //! `hexapod sim <scenario>`: a simulated run, end to end, with metrics, an MCAP log and plots.
 
+use super::common::scenario_error;
 use super::{CliError, interrupt, output};
 use crate::recorder::DEFAULT_MAX_BYTES;
 use crate::runtime::{self, TickView};
@@ -32,10 +33,6 @@ pub struct SimArgs {
     /// holds this much (the log is finished).
     #[arg(long, value_name = "BYTES", default_value_t = DEFAULT_MAX_BYTES)]
     pub max_log_bytes: u64,
-}
-
-fn scenario_error(e: impl std::fmt::Display) -> CliError {
-    CliError::new("scenario", e.to_string())
 }
 
 /// One simulated run of a built scenario, writing the log to `log` (with the default
@@ -73,10 +70,7 @@ pub fn simulate_with_budget(
     let parts = built
         .run_parts(platform, Some(recorder))
         .map_err(|e| CliError::new("controller", e.to_string()))?;
-    runtime::run(parts, stop, observe).map_err(|e| match e {
-        runtime::RunError::Recorder(e) => CliError::new("log", e.to_string()),
-        e => CliError::new("run", e.to_string()),
-    })
+    runtime::run(parts, stop, observe).map_err(|e| CliError::new(e.kind(), e.to_string()))
 }
 
 /// Runs `hexapod sim`.

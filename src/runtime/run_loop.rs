@@ -38,6 +38,26 @@ pub enum RunError {
     Recorder(#[from] RecorderError),
 }
 
+impl RunError {
+    /// The failing part, one word: `controller`, `platform` or `log` (the CLI's JSON error
+    /// `kind`, Python's `SimulationError.part`).
+    pub fn kind(&self) -> &'static str {
+        match self {
+            RunError::Controller { .. } => "controller",
+            RunError::Platform { .. } => "platform",
+            RunError::Recorder(_) => "log",
+        }
+    }
+
+    /// The run time of the failure (s), where the run was ticking.
+    pub fn time(&self) -> Option<f64> {
+        match self {
+            RunError::Controller { time, .. } | RunError::Platform { time, .. } => Some(*time),
+            RunError::Recorder(_) => None,
+        }
+    }
+}
+
 /// The terrain a run's controller believes in, shared with whoever built it (a scenario, a
 /// test) and movable to another thread with the run.
 pub type SharedTerrain = Arc<dyn Terrain + Send + Sync>;
@@ -415,7 +435,31 @@ where
 
 #[cfg(test)]
 mod tests {
-    use super::Run;
+    use super::{Run, RunError};
+    use hexapod_core::ControllerError;
+
+    /// The failing part and time the CLI and Python report come from the error itself.
+    #[test]
+    fn a_run_error_names_its_part_and_time() {
+        let controller = RunError::Controller {
+            time: 1.25,
+            source: ControllerError::TimeStep { dt: 0.0, max: 0.1 },
+        };
+        let platform = RunError::Platform {
+            time: 2.5,
+            message: "bus".to_owned(),
+        };
+        assert_eq!(
+            (controller.kind(), controller.time()),
+            ("controller", Some(1.25))
+        );
+        assert_eq!((platform.kind(), platform.time()), ("platform", Some(2.5)));
+        assert!(
+            controller
+                .to_string()
+                .starts_with("controller at t = 1.250 s")
+        );
+    }
 
     /// A run moves between threads with its platform (Python steps it with the GIL
     /// released): this compiles only if `Run<P>` is `Send` for every `Send` platform.

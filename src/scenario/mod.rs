@@ -118,6 +118,20 @@ pub enum ScenarioError {
     },
 }
 
+impl ScenarioError {
+    /// What kind of problem it is, one word: `io`, `parse`, `invalid`, `terrain` or
+    /// `unknown` (the CLI's JSON error `details.problem`, Python's `ScenarioError.kind`).
+    pub fn kind(&self) -> &'static str {
+        match self {
+            ScenarioError::Io { .. } => "io",
+            ScenarioError::Parse { .. } => "parse",
+            ScenarioError::Invalid { .. } => "invalid",
+            ScenarioError::Unknown { .. } => "unknown",
+            ScenarioError::Terrain { .. } => "terrain",
+        }
+    }
+}
+
 impl Scenario {
     /// Reads and validates a scenario file. Relative paths inside it (heightmaps) are
     /// resolved against its directory.

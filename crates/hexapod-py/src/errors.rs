@@ -472,33 +472,23 @@ pub fn controller_error(py: Python<'_>, e: &hexapod_core::ControllerError) -> Py
 /// The Python exception of a rejected scenario: `ScenarioError`, or the `OSError` of an
 /// unreadable file.
 pub fn scenario_error(py: Python<'_>, e: &ScenarioError) -> PyErr {
-    let (kind, path, field, value) = match e {
+    let (path, field, value) = match e {
         ScenarioError::Io { path, source } => return os_error(source, path),
-        ScenarioError::Parse { path, message } => {
-            let field = parse_error_field(message);
-            return scenario_error_with(
-                py,
-                e.to_string(),
-                "parse",
-                &path.display().to_string(),
-                field.as_deref(),
-                None,
-            );
-        }
+        ScenarioError::Parse { path, message } => (path, parse_error_field(message), None),
         ScenarioError::Invalid {
             path, field, value, ..
-        } => ("invalid", path, Some(field.as_str()), Some(value.as_str())),
-        ScenarioError::Terrain { path, field, .. } => ("terrain", path, Some(*field), None),
+        } => (path, Some(field.clone()), Some(value.as_str())),
+        ScenarioError::Terrain { path, field, .. } => (path, Some((*field).to_owned()), None),
         ScenarioError::Unknown { arg, .. } => {
-            return scenario_error_with(py, e.to_string(), "unknown", arg, None, None);
+            return scenario_error_with(py, e.to_string(), e.kind(), arg, None, None);
         }
     };
     scenario_error_with(
         py,
         e.to_string(),
-        kind,
+        e.kind(),
         &path.display().to_string(),
-        field,
+        field.as_deref(),
         value,
     )
 }
@@ -564,11 +554,7 @@ pub fn simulation_error(py: Python<'_>, message: String, part: &str, time: Optio
 
 /// The failing part and run time of a [`RunError`] (`SimulationError.part` and `.time`).
 pub fn run_error_part(e: &RunError) -> (&'static str, Option<f64>) {
-    match e {
-        RunError::Controller { time, .. } => ("controller", Some(*time)),
-        RunError::Platform { time, .. } => ("platform", Some(*time)),
-        RunError::Recorder(_) => ("log", None),
-    }
+    (e.kind(), e.time())
 }
 
 /// The Python exception of a failed bus transaction: a `ServoError` subclass naming the

@@ -433,8 +433,8 @@ const SHIFT_PRIOR: f64 = 0.02;
 /// Lever (m) that scales the yaw's prior to the shift's: a yaw is weighed like the shift it
 /// makes 0.5 m away, about three times a foot's distance from the stance feet's centroid,
 /// so three feet cannot fit a yaw to their touchdown noise. Measured on the paper's ramp
-/// (10 seeds, max tilt mean / worst): 0.15 m 0.92° / 1.20°, 0.3 m 0.81° / 1.17°,
-/// 0.5 m 0.77° / 1.16°, 1 m 0.83° / 1.35°.
+/// (10 seeds, max tilt mean / worst): 0.15 m 0.94° / 1.25°, 0.3 m 0.81° / 1.17°,
+/// 0.5 m 0.80° / 1.13°, 1 m 0.86° / 1.39°.
 const SHIFT_YAW_LEVER: f64 = 0.5;
 
 /// Residual scale of [`ground_shift_step`]'s Cauchy weights (m): a foot 10 mm off the

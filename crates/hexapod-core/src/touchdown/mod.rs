@@ -35,9 +35,10 @@
 //! 5. **Release**: a held foot keeps being tested until the gait lands it; if the evidence
 //!    turns against contact (the same CUSUM with the hypotheses swapped), its support gave
 //!    way (it was stopped on an edge and slid off) and it is released to lower again.
-//! 6. **Follow the ground**: the body is kept SP_z above the believed terrain raised by the
-//!    median height of the stance feet above it ([`ClosedLoopData::ground_offset`],
-//!    followed at the body speed limit), and swings plan their touchdowns on that ground.
+//! 6. **Follow the ground**: the believed terrain is raised by the median height of the
+//!    stance feet above it ([`ClosedLoopData::ground_offset`], followed at the body speed
+//!    limit); the controller's terrain fit Q_ter then keeps the body SP_z above that ground,
+//!    and swings plan their touchdowns on it.
 //!    Re-reading each touchdown by FK re-bases the feet; without this the body would ride
 //!    up or sink with the sensing errors step after step, and a terrain mismodelled by a
 //!    constant offset would make every touchdown a search. The median ignores one foot on
@@ -50,8 +51,8 @@
 //!    [`ClosedLoopData::ground_yaw`], terrain-aided odometry; zero on flat terrain),
 //!    and everything is planned on the moved terrain ([`crate::terrain::Displaced`],
 //!    [`ClosedLoopData::believed_ground`]). Measured on the paper's ramp (10 seeds,
-//!    `docs/results.md`): max tilt mean / worst 0.77° / 1.16° with it, 1.74° / 2.13° without,
-//!    2.01° / 2.50° for stock.
+//!    `docs/results.md`): max tilt mean / worst 0.80° / 1.13° with it, 1.77° / 2.18° without,
+//!    2.00° / 2.51° for stock.
 //!
 //! A leg whose feedback is invalid in a tick (lost servo) is not tested: it swings and lands
 //! open loop, as the stock controller does.
