@@ -209,6 +209,13 @@ pub fn check_command(cmd: &Command, limits: &CommandLimits) -> Result<(), CliErr
     Err(CliError::invalid(problem))
 }
 
+/// A scenario error as a CLI error of kind `scenario`, with its kind of problem
+/// ([`ScenarioError::kind`]) in `details.problem`.
+pub fn scenario_error(e: ScenarioError) -> CliError {
+    CliError::new("scenario", e.to_string())
+        .with_details(serde_json::json!({ "problem": e.kind() }))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -259,11 +266,4 @@ mod tests {
         let e = r.expect_err("failed lines");
         assert_eq!((e.kind, e.message.as_str()), ("batch", "4 line(s) failed"));
     }
-}
-
-/// A scenario error as a CLI error of kind `scenario`, with its kind of problem
-/// ([`ScenarioError::kind`]) in `details.problem`.
-pub fn scenario_error(e: ScenarioError) -> CliError {
-    CliError::new("scenario", e.to_string())
-        .with_details(serde_json::json!({ "problem": e.kind() }))
 }
