@@ -32,7 +32,7 @@ fn knee_angle(lf: f64, lt: f64, im: f64) -> f64 {
 /// - (3) trueX = √(x² + y²) − l_c, (4) im = √(trueX² + z²),
 /// - (5) θ = −atan2(y, x) − ε, wrapped to (−π, π] (the paper's atan is ambiguous for the
 ///   rear and left legs),
-/// - (7) ψ = π − acos((l_f² + l_t² − im²) / (2 l_f l_t)), evaluated by [`knee_angle`],
+/// - (7) ψ = π − acos((l_f² + l_t² − im²) / (2 l_f l_t)), evaluated by `knee_angle`,
 /// - (6) φ = π/2 − atan2(trueX, z) − acos((l_f² + im² − l_t²) / (2 im l_f)), where the acos
 ///   (the angle between the femur and the femur-to-foot line) is evaluated as
 ///   atan2(l_t sin ψ, l_f + l_t cos ψ) of the solved knee: the same angle of the same

@@ -12,7 +12,7 @@
 //!
 //! Heightmap files (CSV, 16-bit grayscale PNG) load into a [`HeightGrid`] with `std`
 //! ([`HeightGrid::from_csv_file`], [`HeightGrid::from_png_file`]). [`TerrainModel`] holds
-//! any of the types; with the `serde` feature [`TerrainDesc`] describes one in TOML or JSON.
+//! any of the types; with the `serde` feature `TerrainDesc` describes one in TOML or JSON.
 //!
 //! Gradient convention at discontinuities (step edges, block edges, the ramp's start line):
 //! every point belongs to exactly one smooth piece, stated by each type, and
