@@ -13,6 +13,7 @@ pub mod experiment;
 #[cfg(feature = "cli")]
 pub mod fuzz;
 pub mod hardware;
+pub mod physics_bus;
 pub mod recorder;
 pub mod runtime;
 pub mod scenario;

@@ -82,35 +82,17 @@ pub struct Metrics {
 impl Metrics {
     /// Adds one tick: the truth after it, the controller's data, the tick length (s).
     pub fn update(&mut self, truth: &Truth, data: &ControllerData, dt: f64) {
-        self.ticks += 1;
+        self.update_body(truth, dt);
         let r = &mut self.report;
-        r.duration += dt;
-        let (roll, pitch, _) = truth.body.rotation.euler_angles();
-        self.roll_sq += roll * roll;
-        self.pitch_sq += pitch * pitch;
-        r.roll_max = r.roll_max.max(roll.abs());
-        r.pitch_max = r.pitch_max.max(pitch.abs());
-        let up = truth.body.rotation * Vector3::z();
-        let tilt = up.z.clamp(-1.0, 1.0).acos();
-        r.tilt_max = r.tilt_max.max(tilt);
         let dz = truth.body.translation.vector.z - data.locomotion().t_gb().translation.vector.z;
         self.height_sq += dz * dz;
         r.height_error_max = r.height_error_max.max(dz.abs());
-        let p = truth.body.translation.vector;
-        let start = *self.start.get_or_insert(p);
-        r.distance = (p.x - start.x).hypot(p.y - start.y);
         let tw = data.twist();
         r.commanded_distance += tw.vx.hypot(tw.vy) * dt;
-        let supported = truth.body_contact || truth.contact.iter().any(|c| *c);
-        self.airborne = if supported { 0.0 } else { self.airborne + dt };
-        let fallen = tilt > FALL_TILT || truth.body_contact || self.airborne >= FALL_AIRBORNE;
-        if fallen && !self.fallen {
-            r.falls += 1;
-        }
-        self.fallen = fallen;
         if data.any_ik_error() {
             r.ik_failures += 1;
         }
+        let mut stance = [false; 6];
         for leg in LegId::ALL {
             let i = leg.index();
             let swing = data.leg_phase(leg).is_swing();
@@ -140,18 +122,63 @@ impl Metrics {
                     r.oversteps += 1;
                 }
             }
-            if let Some(last) = &self.last
-                && !swing
-                && !self.was_swing[i]
-                && truth.contact[i]
-                && last.contact[i]
-            {
-                let d = truth.feet[i] - last.feet[i];
-                r.foot_slip += d.x.hypot(d.y);
-            }
+            stance[i] = !swing && !self.was_swing[i];
             self.was_swing[i] = swing;
         }
+        for i in (0..6).filter(|&i| stance[i]) {
+            self.add_slip(truth, i);
+        }
         self.last = Some(*truth);
+    }
+
+    /// Adds one tick of the true state alone, for a world whose controller runs elsewhere
+    /// (a client of the physics-backed servo bus): the body, distance and fall metrics; what
+    /// needs the controller's plan (height error, commanded distance, touchdowns, oversteps,
+    /// IK and fit failures) stays 0. Foot slip counts every foot in contact at both ends of
+    /// the tick (a foot on the ground is in stance).
+    pub fn update_world(&mut self, truth: &Truth, dt: f64) {
+        self.update_body(truth, dt);
+        for i in 0..6 {
+            self.add_slip(truth, i);
+        }
+        self.last = Some(*truth);
+    }
+
+    /// The metrics of the body alone: duration, roll, pitch, tilt, distance, falls.
+    fn update_body(&mut self, truth: &Truth, dt: f64) {
+        self.ticks += 1;
+        let r = &mut self.report;
+        r.duration += dt;
+        let (roll, pitch, _) = truth.body.rotation.euler_angles();
+        self.roll_sq += roll * roll;
+        self.pitch_sq += pitch * pitch;
+        r.roll_max = r.roll_max.max(roll.abs());
+        r.pitch_max = r.pitch_max.max(pitch.abs());
+        let up = truth.body.rotation * Vector3::z();
+        let tilt = up.z.clamp(-1.0, 1.0).acos();
+        r.tilt_max = r.tilt_max.max(tilt);
+        let p = truth.body.translation.vector;
+        let start = *self.start.get_or_insert(p);
+        r.distance = (p.x - start.x).hypot(p.y - start.y);
+        let supported = truth.body_contact || truth.contact.iter().any(|c| *c);
+        self.airborne = if supported { 0.0 } else { self.airborne + dt };
+        let fallen = tilt > FALL_TILT || truth.body_contact || self.airborne >= FALL_AIRBORNE;
+        if fallen && !self.fallen {
+            r.falls += 1;
+        }
+        self.fallen = fallen;
+    }
+
+    /// Adds the horizontal sliding of foot `i` since the last tick if it touched the ground
+    /// at both ends.
+    fn add_slip(&mut self, truth: &Truth, i: usize) {
+        if let Some(last) = &self.last
+            && truth.contact[i]
+            && last.contact[i]
+        {
+            let d = truth.feet[i] - last.feet[i];
+            self.report.foot_slip += d.x.hypot(d.y);
+        }
     }
 
     /// Counts a terrain-fit solve that did not converge.

@@ -85,6 +85,11 @@ pub trait Plant: Send {
     /// Advances `servos` by `dt` seconds (their goals, speeds and torque flags are in their
     /// control tables).
     fn step(&mut self, servos: &mut [EmulatedServo], dt: f64);
+
+    /// Called after every instruction packet has been executed (its reply already composed):
+    /// for a plant whose time advances with the client's packets instead of the wall clock
+    /// (one control period per goal SYNC_WRITE). Does nothing by default.
+    fn after_instruction(&mut self, _frame: &Frame, _servos: &mut [EmulatedServo]) {}
 }
 
 /// The built-in servo dynamics ([`EmulatedServo::step`]).
@@ -247,6 +252,7 @@ impl Emulator {
         if let Ok(f) = frame {
             self.stats.instructions += 1;
             self.stats.rx_bytes += f.wire_len() as u64;
+            self.plant.after_instruction(f, &mut self.servos);
             if let Some(tap) = self.tap.as_mut() {
                 tap(f, &mut self.servos);
             }

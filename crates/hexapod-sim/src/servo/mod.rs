@@ -146,6 +146,31 @@ impl Ax12 {
         self.overloaded_for = 0.0;
     }
 
+    /// Writes the compliance registers: CW/CCW Compliance Margin (26, 27, ticks), CW/CCW
+    /// Compliance Slope (28, 29) and Punch (48), as a bus client does at run time. Values
+    /// outside their register ranges are refused with the register named, nothing changed.
+    ///
+    /// # Errors
+    /// [`crate::SimError::InvalidParameter`] naming the first bad register.
+    pub fn set_compliance(
+        &mut self,
+        margin: [u8; 2],
+        slope: [u8; 2],
+        punch: u16,
+    ) -> Result<(), crate::SimError> {
+        let params = ServoParams {
+            cw_compliance_margin: margin[0],
+            ccw_compliance_margin: margin[1],
+            cw_compliance_slope: slope[0],
+            ccw_compliance_slope: slope[1],
+            punch,
+            ..self.params
+        };
+        params.validate()?;
+        self.params = params;
+        Ok(())
+    }
+
     /// Torque Limit (register value; 0 after a shutdown).
     pub fn torque_limit(&self) -> u16 {
         self.torque_limit
