@@ -180,6 +180,28 @@ pub struct EmulateArgs {
     /// Stop after this many seconds (default: run until interrupted).
     #[arg(long)]
     pub seconds: Option<f64>,
+    /// Move the servos by the simulated world of this scenario (file, or the name of a
+    /// shipped one) instead of a first-order lag; the run ends when the client switches
+    /// every servo off (or on a signal) and writes metrics.json and an MCAP log.
+    #[arg(long, value_name = "NAME|FILE", conflicts_with = "ids")]
+    pub scenario: Option<String>,
+    /// With --scenario: the seed, overriding the scenario's.
+    #[arg(long, requires = "scenario")]
+    pub seed: Option<u64>,
+    /// With --scenario: directory for metrics.json and the MCAP log; default `out/<name>-bus`.
+    #[arg(long, value_name = "DIR", requires = "scenario")]
+    pub out: Option<PathBuf>,
+    /// With --scenario: advance the world by one control period per goal SYNC_WRITE instead
+    /// of by the wall clock (deterministic; replies at once).
+    #[arg(long, requires = "scenario")]
+    pub lock_step: bool,
+    /// With --lock-step: the control period (s); default 1 / the scenario's control rate.
+    #[arg(long, value_name = "SECONDS", requires = "lock_step")]
+    pub period: Option<f64>,
+    /// With --scenario: the robot config whose servo IDs, directions and offsets the bus
+    /// answers with (default: the stock, uncalibrated PhantomX).
+    #[arg(long, value_name = "FILE", requires = "scenario")]
+    pub config: Option<PathBuf>,
 }
 
 /// A bus error as a CLI error naming the servo.
@@ -466,6 +488,9 @@ fn monitor(a: MonitorArgs, out: &mut dyn Write) -> Result<(), CliError> {
 }
 
 fn emulate(a: EmulateArgs, out: &mut dyn Write) -> Result<(), CliError> {
+    if a.scenario.is_some() {
+        return super::physics_bus::emulate(a, out);
+    }
     let reg =
         ax12::register_of_baud(a.baud).map_err(|e| CliError::invalid(format!("--baud: {e}")))?;
     let ids = a.ids.unwrap_or_else(|| PHANTOMX_IDS.to_vec());
@@ -705,6 +730,12 @@ mod tests {
             ids: Some(vec![1, 1]),
             return_delay: 0,
             seconds: Some(0.1),
+            scenario: None,
+            seed: None,
+            out: None,
+            lock_step: false,
+            period: None,
+            config: None,
         }))
         .unwrap_err();
         assert!(e.message.contains("twice"), "{}", e.message);

@@ -16,6 +16,7 @@ pub mod interrupt;
 pub mod kinematics;
 pub mod log;
 pub mod output;
+pub mod physics_bus;
 pub mod plot;
 pub mod run;
 pub mod sim;

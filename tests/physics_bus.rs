@@ -1,0 +1,201 @@
+//! The physics-backed servo bus in lock step, driven by `DxlPlatform` over its pty: the
+//! simulated joints reach a goal pose sent over the bus, Present Load is the simulated motor
+//! torque in AX-12A load units, and each goal SYNC_WRITE is exactly one control period of
+//! simulated time. Serialised: pty pairs are not thread-safe. Reply timeouts are wide (see
+//! `run_emulator.rs`): a reply that comes is taken at once, and in lock step the first READ
+//! after a goal write waits for one period of physics.
+
+use hexapod::physics_bus::{Pacing, PhysicsBus, PhysicsBusOptions};
+use hexapod::scenario::Scenario;
+use hexapod_core::{JointTargets, Platform};
+use hexapod_dxl::ax12;
+use hexapod_dxl::{DxlPlatform, RobotConfig};
+use serde_json::Value;
+use std::io::{BufRead, BufReader};
+use std::process::{Command, Stdio};
+use std::sync::Mutex;
+use std::time::Duration;
+
+static PTY: Mutex<()> = Mutex::new(());
+
+/// Control ticks (goal writes) of the pose test.
+const TICKS: u64 = 40;
+/// flat_walk's control period (s): 50 Hz.
+const PERIOD: f64 = 0.02;
+
+fn serial() -> std::sync::MutexGuard<'static, ()> {
+    PTY.lock().unwrap_or_else(|p| p.into_inner())
+}
+
+/// A calibrated robot: right legs' servos reversed, every servo offset by a few ticks, so the
+/// test sees the bus undo the calibration the driver applies.
+fn calibrated(port: &str) -> RobotConfig {
+    let mut c = RobotConfig::phantomx(port);
+    for (k, j) in c.joints.iter_mut().enumerate() {
+        j.direction = if k >= 9 { -1.0 } else { 1.0 };
+        j.offset = (k % 3) as f64 * 3.0 * ax12::RAD_PER_TICK;
+    }
+    c.bus.timeout_margin = Duration::from_secs(10);
+    c
+}
+
+/// Present Load units (signed) of a torque (N·m) at the AX-12A's full scale.
+fn load_units(torque: f64) -> f64 {
+    torque / ax12::STALL_TORQUE * f64::from(ax12::MAGNITUDE_MASK)
+}
+
+#[test]
+fn lock_step_reaches_the_goal_reports_the_motor_torque_and_counts_periods() {
+    let _g = serial();
+    let mut built = Scenario::open("flat_walk").unwrap().build().unwrap();
+    // Noise-free Present Load, so the reported load is the motor torque's conversion alone.
+    built.sim.servo.load_noise_std = 0.0;
+    let log = std::env::temp_dir().join(format!("hexapod-physbus-{}.mcap", std::process::id()));
+    let bus = PhysicsBus::spawn(
+        &built,
+        PhysicsBusOptions {
+            pacing: Pacing::LockStep { period: None },
+            robot: calibrated(""),
+            log: Some(log.clone()),
+            ..PhysicsBusOptions::default()
+        },
+    )
+    .unwrap();
+    let config = calibrated(bus.port_name());
+    let mut platform = DxlPlatform::open(config).unwrap();
+    let start = platform.read().unwrap();
+    let spawn = bus.state();
+    assert!(start.valid.iter().all(|v| *v));
+    for k in 0..18 {
+        // The client reads the simulated joints through the inverse calibration.
+        assert!(
+            (start.position[k] - spawn.joints[k]).abs() <= ax12::RAD_PER_TICK,
+            "joint {k}: read {} vs simulated {}",
+            start.position[k],
+            spawn.joints[k]
+        );
+    }
+    // Lift the body: every femur 0.1 rad further down, every tibia 0.05 rad.
+    let mut goal = JointTargets {
+        position: start.position,
+        speed: [1.0; 18],
+        ..JointTargets::default()
+    };
+    for leg in 0..6 {
+        goal.position[3 * leg + 1] += 0.1;
+        goal.position[3 * leg + 2] += 0.05;
+    }
+    let mut fb = start;
+    for _ in 0..TICKS {
+        platform.write(&goal).unwrap();
+        fb = platform.read().unwrap();
+    }
+    let end = bus.state();
+    // (c) N goal writes advanced simulated time by exactly N periods.
+    assert_eq!(end.goal_writes, TICKS);
+    assert!(
+        (end.time - TICKS as f64 * PERIOD).abs() < 1e-9,
+        "simulated {} s after {TICKS} goal writes",
+        end.time
+    );
+    // (a) The simulated joints reached the goal.
+    for k in 0..18 {
+        let err = end.joints[k] - goal.position[k];
+        // The compliance sag under the body's weight is 1-7 ticks (0.036 rad at most).
+        assert!(err.abs() < 0.05, "joint {k}: {err:+.4} rad from the goal");
+    }
+    // (b) Present Load is the motor torque in load units, within one unit: in the servo's
+    // own direction on the wire, in the model's after the driver's calibration.
+    let robot = calibrated("");
+    for k in 0..18 {
+        let torque = end.truth.motor_torque[k];
+        let raw = bus
+            .emulator()
+            .lock()
+            .servo(robot.joints[k].id)
+            .unwrap()
+            .get(&ax12::PRESENT_LOAD);
+        let wire = f64::from(ax12::signed_from_direction(raw));
+        let servo_frame = load_units(robot.joints[k].direction * torque);
+        assert!(
+            (wire - servo_frame).abs() <= 1.0,
+            "joint {k}: Present Load {wire} vs simulated {servo_frame:.1} units"
+        );
+        let (reported, simulated) = (load_units(fb.load[k]), load_units(torque));
+        assert!(
+            (reported - simulated).abs() <= 1.0,
+            "joint {k}: read {reported:.1} vs simulated {simulated:.1} units"
+        );
+    }
+    let femur_load = (0..6)
+        .map(|l| load_units(fb.load[3 * l + 1]).abs())
+        .fold(0.0, f64::max);
+    assert!(femur_load > 20.0, "femur load {femur_load:.1} units");
+    // Switching every servo off releases the bus; the metrics cover the simulated time.
+    assert!(!bus.released());
+    goal.enabled = [false; 18];
+    platform.write(&goal).unwrap();
+    // A READ is answered after the SYNC_WRITE before it was executed.
+    platform.read().unwrap();
+    assert!(bus.released());
+    let (metrics, written) = bus.finish().unwrap();
+    assert!(
+        (metrics.duration - TICKS as f64 * PERIOD).abs() < 1e-9,
+        "{metrics:?}"
+    );
+    assert_eq!(metrics.falls, 0);
+    assert_eq!(written.as_deref(), Some(log.as_path()));
+    assert!(std::fs::metadata(&log).unwrap().len() > 1000);
+    let _ = std::fs::remove_file(&log);
+}
+
+/// `hexapod dxl emulate --scenario flat_walk --lock-step` end to end: it prints its port,
+/// serves a client's goal writes, and when the client switches every servo off it writes
+/// metrics.json (the simulated time of the writes) and the MCAP log, and exits 0.
+#[test]
+fn cli_emulate_a_scenario_in_lock_step() {
+    let _g = serial();
+    let dir = std::env::temp_dir().join(format!("hexapod-physbus-cli-{}", std::process::id()));
+    let mut child = Command::new(env!("CARGO_BIN_EXE_hexapod"))
+        .args([
+            "dxl",
+            "emulate",
+            "--scenario",
+            "flat_walk",
+            "--lock-step",
+            "--out",
+        ])
+        .arg(&dir)
+        .stdout(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut lines = BufReader::new(child.stdout.take().unwrap()).lines();
+    let first: Value = serde_json::from_str(&lines.next().unwrap().unwrap()).unwrap();
+    let port = first["port"].as_str().unwrap().to_owned();
+    assert_eq!(first["lock_step"], Value::Bool(true));
+    let mut config = RobotConfig::phantomx(&port);
+    config.bus.timeout_margin = Duration::from_secs(10);
+    let mut platform = DxlPlatform::open(config).unwrap();
+    let fb = platform.read().unwrap();
+    let mut targets = JointTargets {
+        position: fb.position,
+        speed: [1.0; 18],
+        ..JointTargets::default()
+    };
+    for _ in 0..10 {
+        platform.write(&targets).unwrap();
+        platform.read().unwrap();
+    }
+    targets.enabled = [false; 18];
+    platform.write(&targets).unwrap();
+    let report: Value = serde_json::from_str(&lines.next().unwrap().unwrap()).unwrap();
+    assert!(child.wait().unwrap().success());
+    let file: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("metrics.json")).unwrap()).unwrap();
+    assert_eq!(file, report);
+    assert_eq!(report["goal_writes"], 10);
+    let duration = report["metrics"]["duration"].as_f64().unwrap();
+    assert!((duration - 10.0 * PERIOD).abs() < 1e-9, "{report}");
+    assert!(std::fs::metadata(dir.join("flat_walk.mcap")).unwrap().len() > 1000);
+    let _ = std::fs::remove_dir_all(&dir);
+}
