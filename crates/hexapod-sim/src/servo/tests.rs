@@ -206,3 +206,24 @@ fn control_runs_at_its_own_period() {
     assert_eq!(s.control(5e-4, 0.0, 0.0), first); // held
     assert_eq!(s.control(5e-4, 0.0, 0.0).torque, 0.0); // updated
 }
+
+/// A stiffer compliance slope holds an external load with less sag; a slope outside its
+/// register range is refused, naming it, and changes nothing.
+#[test]
+fn compliance_written_at_run_time_changes_the_sag() {
+    let sag = |slope: u8| {
+        let mut b = Bench::new(ServoParams::default());
+        b.servo.set_compliance([1, 1], [slope, slope], 32).unwrap();
+        b.run(1.0, 0.3);
+        b.angle.abs()
+    };
+    let (soft, stiff) = (sag(128), sag(8));
+    assert!(
+        stiff < 0.5 * soft,
+        "slope 8: {stiff} rad, slope 128: {soft} rad"
+    );
+    let mut s = Ax12::new(ServoParams::default(), 0.0).unwrap();
+    let e = s.set_compliance([1, 1], [0, 32], 32).unwrap_err();
+    assert!(e.to_string().contains("cw_compliance_slope"), "{e}");
+    assert_eq!(s.params().cw_compliance_slope, 32);
+}
