@@ -33,7 +33,7 @@ mod world;
 pub use clock::Pacing;
 
 use crate::recorder::RecorderError;
-use crate::runtime::{MetricsReport, Observe, Truth};
+use crate::runtime::{MetricsReport, Truth};
 use crate::scenario::BuiltScenario;
 use hexapod_dxl::emulator::{Emulator, EmulatorHandle, EmulatorOptions};
 use hexapod_dxl::{RobotConfig, ax12};
@@ -179,7 +179,7 @@ impl PhysicsBus {
             time: w.sim.time(),
             goal_writes: w.goal_writes,
             joints: w.sim.world().joint_positions(),
-            truth: w.sim.truth().expect("the simulator always knows its truth"),
+            truth: Truth::of_sim(&w.sim),
         }
     }
 

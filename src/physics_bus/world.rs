@@ -5,7 +5,7 @@
 
 use super::clock::Clock;
 use crate::recorder::{Recorder, Snapshot};
-use crate::runtime::{Metrics, Observe};
+use crate::runtime::{Metrics, Truth};
 use hexapod_core::{JointTargets, Platform};
 use hexapod_dxl::ax12;
 use hexapod_dxl::config::{JointConfig, joint_name};
@@ -178,9 +178,7 @@ impl World {
     /// One control period of metrics and log, from the truth and the simulated servos'
     /// noise-free registers (the log's sensed torque is the motor torque).
     fn observe(&mut self) {
-        let Some(t) = self.sim.truth() else {
-            return;
-        };
+        let t = Truth::of_sim(&self.sim);
         let dt = self.clock.period_steps() as f64 * self.sim.world().physics_dt();
         self.metrics.update_world(&t, dt);
         let Some(rec) = self.recorder.as_mut() else {

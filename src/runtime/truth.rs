@@ -33,17 +33,25 @@ pub trait Observe {
     }
 }
 
-impl Observe for SimPlatform {
-    fn truth(&self) -> Option<Truth> {
-        let w = self.world();
+impl Truth {
+    /// The simulated world's state now: body pose, feet, contacts, motor torques.
+    pub fn of_sim(sim: &SimPlatform) -> Truth {
+        let w = sim.world();
         let feet = w.feet();
-        Some(Truth {
+        Truth {
             body: w.body_pose().isometry,
             feet: feet.0.map(|f| f.position),
             contact: feet.0.map(|f| f.in_contact),
             body_contact: w.body_in_contact(),
-            motor_torque: self.motor_torques(),
-        })
+            motor_torque: sim.motor_torques(),
+        }
+    }
+}
+
+/// The simulator always knows its truth ([`Truth::of_sim`]).
+impl Observe for SimPlatform {
+    fn truth(&self) -> Option<Truth> {
+        Some(Truth::of_sim(self))
     }
 }
 
