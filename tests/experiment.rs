@@ -190,7 +190,61 @@ fn reduced_config(threads: usize) -> PaperConfig {
         seeds: vec![1, 2],
         threads,
         duration: Some(2.0),
+        over_bus: false,
     }
+}
+
+/// The closed loop over the physics-backed servo bus (lock step, through a pty) against the
+/// pure simulation, seed 1, 3 s of each experiment: the same conditions, no fall, the tilt
+/// within 0.5° of the pure simulation's, and the driver's traffic per tick.
+#[test]
+fn a_short_run_over_the_servo_bus_matches_the_pure_simulation() {
+    let config = PaperConfig {
+        seeds: vec![1],
+        duration: Some(3.0),
+        over_bus: true,
+        ..reduced_config(2)
+    };
+    let r = run_paper(&config).unwrap();
+    assert_eq!(r.over_bus.len(), 2);
+    for bus in &r.over_bus {
+        let sim = r
+            .runs
+            .iter()
+            .find(|s| s.experiment == bus.experiment && s.seed == bus.seed && s.mode == bus.mode)
+            .unwrap();
+        let (b, s) = (&bus.metrics, &sim.metrics);
+        assert_eq!(bus.conditions, sim.conditions);
+        assert_eq!((b.falls, s.falls), (0, 0));
+        assert!(
+            (b.duration - s.duration).abs() < 1e-9,
+            "{} vs {}",
+            b.duration,
+            s.duration
+        );
+        // The simulator's servo readings are already in AX-12A register resolution, so the
+        // bus is transparent: the same run, tick for tick.
+        assert_eq!(
+            b.tilt_max.to_bits(),
+            s.tilt_max.to_bits(),
+            "tilt {} vs {}",
+            b.tilt_max,
+            s.tilt_max
+        );
+        assert_eq!(
+            (b.hanging_legs, b.oversteps, b.touchdowns),
+            (s.hanging_legs, s.oversteps, s.touchdowns)
+        );
+        assert_eq!(b.distance.to_bits(), s.distance.to_bits());
+        let wire = bus.wire.expect("a run over the bus reports its wire");
+        assert_eq!((wire.ticks, wire.retries), (150, 0));
+        // Each tick: the goal SYNC_WRITE and 18 reads, 458 bytes; once: the torque-on
+        // SYNC_WRITE (7 + 2 × 18 + 1 = 44 bytes).
+        let bytes = (wire.bytes_per_tick * wire.ticks as f64).round() as u64;
+        assert_eq!(bytes, 458 * wire.ticks + 44);
+        assert!(wire.achieved_rate > 0.0);
+    }
+    assert!(r.runs.iter().all(|s| s.wire.is_none()));
 }
 
 #[test]
@@ -359,6 +413,7 @@ fn runs_end_when_the_body_passes_the_goal() {
         seeds: vec![1],
         threads: 2,
         duration: None,
+        over_bus: false,
     };
     let mut walk = config.walk.clone();
     walk.duration = 2.0;

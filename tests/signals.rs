@@ -407,6 +407,7 @@ fn a_raised_interrupt_stops_the_paper_experiments_with_no_results() {
         seeds: vec![1, 2],
         threads: 2,
         duration: Some(1800.0),
+        over_bus: false,
     };
     let r = run_paper_with(&config, &AtomicBool::new(true), &|_, _| {});
     assert!(

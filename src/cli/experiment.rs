@@ -46,6 +46,11 @@ pub struct PaperArgs {
     /// Flat-walk scenario of the torque validation.
     #[arg(long, default_value = "flat_walk")]
     pub walk: String,
+    /// Also runs each experiment's closed loop over the physics-backed servo bus: the
+    /// Dynamixel driver of `hexapod run` through a pty to the emulator moved by the
+    /// scenario's world (lock step), seed by seed, beside the pure simulation.
+    #[arg(long)]
+    pub over_bus: bool,
     /// Print the numbers as JSON.
     #[arg(long)]
     pub json: bool,
@@ -91,6 +96,7 @@ pub fn config(args: &PaperArgs) -> Result<PaperConfig, CliError> {
         seeds: (1..=args.seeds).collect(),
         threads: args.threads,
         duration: args.duration,
+        over_bus: args.over_bus,
     })
 }
 

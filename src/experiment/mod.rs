@@ -7,11 +7,13 @@
 //! thread count. [`summary`] aggregates them, [`report`] writes `docs/results.md` and the
 //! figures.
 
+mod over_bus;
 pub mod report;
 pub mod summary;
 mod torque;
 mod trace;
 
+pub use over_bus::{OverBus, WireReport};
 pub use summary::{Aggregate, ExperimentSummary, Stat};
 pub use torque::TorqueComparison;
 pub use trace::{RunTrace, TraceRecorder};
@@ -91,6 +93,9 @@ pub struct PaperConfig {
     pub threads: usize,
     /// Shortens every run to this simulated time (s), for tests; the scenarios' own if None.
     pub duration: Option<f64>,
+    /// Also runs every experiment's closed loop over the physics-backed servo bus
+    /// ([`OverBus`]: the driver of `hexapod run` through a pty, lock step), seed by seed.
+    pub over_bus: bool,
 }
 
 /// The closed loop's event counts of a run (`hexapod_core::touchdown::TouchdownCounts`), all
@@ -143,6 +148,8 @@ pub struct RunRecord {
     pub time_to_goal: Option<f64>,
     /// The closed loop's events.
     pub touchdown: TouchdownTally,
+    /// What the wire carried, for a run over the servo bus; `None` in the pure simulation.
+    pub wire: Option<WireReport>,
     /// The time series for the figures.
     #[serde(skip)]
     pub trace: RunTrace,
@@ -157,6 +164,9 @@ pub struct PaperResults {
     pub seeds: Vec<u64>,
     /// Every run, ordered by experiment, controller (stock first), seed.
     pub runs: Vec<RunRecord>,
+    /// The closed loop's runs over the servo bus ([`PaperConfig::over_bus`]), ordered by
+    /// experiment and seed; empty without it.
+    pub over_bus: Vec<RunRecord>,
     /// Per experiment and controller: mean and worst of each metric over the seeds.
     pub summaries: Vec<ExperimentSummary>,
     /// Model vs simulated torques of the right-front leg in the flat walk.
@@ -173,6 +183,7 @@ type RunOut = (
     TouchdownTally,
     RunTrace,
     Option<f64>,
+    Option<WireReport>,
 );
 
 /// How long a run may last and where it ends.
@@ -188,14 +199,18 @@ struct Job {
     experiment: usize,
     mode: ControllerMode,
     seed: u64,
+    /// Over the servo bus instead of the pure simulation.
+    over_bus: bool,
 }
 
-/// Runs `scenario` with `mode` and `seed` over `course`, recording the trace.
+/// Runs `scenario` with `mode` and `seed` over `course`, recording the trace, in the pure
+/// simulation or with the controller over the servo bus (`over_bus`).
 fn run_one(
     scenario: &Scenario,
     mode: ControllerMode,
     seed: u64,
     course: Course,
+    over_bus: bool,
     interrupt: &AtomicBool,
 ) -> Result<RunOut, String> {
     let mut s = scenario.clone();
@@ -205,13 +220,10 @@ fn run_one(
         s.duration = d;
     }
     let built = s.build().map_err(|e| e.to_string())?;
-    let platform =
-        SimPlatform::new(&built.model, &built.sim, &built.scene).map_err(|e| e.to_string())?;
-    let parts = built.run_parts(platform, None).map_err(|e| e.to_string())?;
     let stop = AtomicBool::new(false);
     let mut rec = TraceRecorder::default();
     let mut reached = None;
-    let out = runtime::run(parts, &stop, |v| {
+    let mut observe = |v: &runtime::TickView<'_>| {
         rec.push(v);
         if interrupt.load(Ordering::Relaxed) {
             stop.store(true, Ordering::Relaxed);
@@ -223,15 +235,29 @@ fn run_one(
             reached = Some(v.time);
             stop.store(true, Ordering::Relaxed);
         }
-    })
-    .map_err(|e| e.to_string())?;
-    let counts = out
-        .data
-        .closed_loop()
-        .map(|c| *c.counts())
-        .unwrap_or_default();
+    };
+    let (metrics, data, wire) = if over_bus {
+        let platform = OverBus::open(&built)?;
+        let parts = built.run_parts(platform, None).map_err(|e| e.to_string())?;
+        let out = runtime::run(parts, &stop, &mut observe).map_err(|e| e.to_string())?;
+        (out.metrics, out.data, Some(out.platform.finish()))
+    } else {
+        let platform =
+            SimPlatform::new(&built.model, &built.sim, &built.scene).map_err(|e| e.to_string())?;
+        let parts = built.run_parts(platform, None).map_err(|e| e.to_string())?;
+        let out = runtime::run(parts, &stop, &mut observe).map_err(|e| e.to_string())?;
+        (out.metrics, out.data, None)
+    };
+    let counts = data.closed_loop().map(|c| *c.counts()).unwrap_or_default();
     let tally = TouchdownTally::from(&counts);
-    Ok((built.conditions, out.metrics, tally, rec.finish(), reached))
+    Ok((
+        built.conditions,
+        metrics,
+        tally,
+        rec.finish(),
+        reached,
+        wire,
+    ))
 }
 
 /// Runs `jobs` on `threads` workers; result k belongs to job k whatever the scheduling.
@@ -334,6 +360,19 @@ pub fn run_paper_with(
                     experiment,
                     mode,
                     seed,
+                    over_bus: false,
+                });
+            }
+        }
+    }
+    if config.over_bus {
+        for experiment in 0..config.experiments.len() {
+            for &seed in &config.seeds {
+                jobs.push(Job {
+                    experiment,
+                    mode: ControllerMode::ClosedLoop,
+                    seed,
+                    over_bus: true,
                 });
             }
         }
@@ -360,6 +399,7 @@ pub fn run_paper_with(
                     j.mode,
                     j.seed,
                     course,
+                    j.over_bus,
                     interrupt,
                 )))
             }
@@ -372,9 +412,10 @@ pub fn run_paper_with(
                         duration: config.duration,
                         goal_x: None,
                     },
+                    false,
                     interrupt,
                 )
-                .and_then(|(_, _, _, trace, _)| {
+                .and_then(|(_, _, _, trace, _, _)| {
                     TorqueComparison::from_trace(&trace, config.walk.command.start)
                 }),
             ),
@@ -385,12 +426,21 @@ pub fn run_paper_with(
         return Err(ExperimentError::Interrupted);
     }
     let mut runs = Vec::with_capacity(jobs.len());
+    let mut over_bus = Vec::new();
     let mut torque = None;
     for (k, out) in outs.into_iter().enumerate() {
         let fail = |message: String| {
             let (experiment, mode, seed) = match jobs.get(k) {
                 Some(j) => (
-                    config.experiments[j.experiment].name.clone(),
+                    format!(
+                        "{}{}",
+                        config.experiments[j.experiment].name,
+                        if j.over_bus {
+                            " over the servo bus"
+                        } else {
+                            ""
+                        }
+                    ),
                     j.mode.name(),
                     j.seed,
                 ),
@@ -409,9 +459,10 @@ pub fn run_paper_with(
         };
         match out {
             Out::Run(r) => {
-                let (conditions, metrics, touchdown, trace, time_to_goal) = (*r).map_err(fail)?;
+                let (conditions, metrics, touchdown, trace, time_to_goal, wire) =
+                    (*r).map_err(fail)?;
                 let j = &jobs[k];
-                runs.push(RunRecord {
+                let record = RunRecord {
                     experiment: j.experiment,
                     mode: j.mode,
                     seed: j.seed,
@@ -420,8 +471,14 @@ pub fn run_paper_with(
                     time_to_goal,
                     metrics,
                     touchdown,
+                    wire,
                     trace,
-                });
+                };
+                if j.over_bus {
+                    over_bus.push(record);
+                } else {
+                    runs.push(record);
+                }
             }
             Out::Walk(r) => {
                 debug_assert_eq!(k, walk_job);
@@ -451,6 +508,7 @@ pub fn run_paper_with(
             .collect(),
         seeds: config.seeds.clone(),
         runs,
+        over_bus,
         summaries,
         torque,
     })
