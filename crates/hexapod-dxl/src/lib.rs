@@ -9,7 +9,8 @@
 //! - [`config`]: the robot configuration file (servo IDs, directions, offsets, limits);
 //! - [`calibration`]: NUKE-style calibration steps over a bus;
 //! - [`fault`]: the fault policy of a running robot (alarms, lost servos, the sit after);
-//! - [`platform`]: [`DxlPlatform`], the `hexapod_core::Platform` of a real robot.
+//! - [`platform`]: [`DxlPlatform`], the `hexapod_core::Platform` of a real robot;
+//! - [`timing`]: the bytes and modelled bus time of one control tick.
 //!
 //! # Sources
 //! - *AX-12A e-Manual*: ROBOTIS e-Manual, AX-12A (specifications and control table),
@@ -57,9 +58,10 @@ pub mod emulator;
 pub mod fault;
 pub mod platform;
 pub mod protocol1;
+pub mod timing;
 
 pub use bus::{Bus, BusError, BusOptions, BusStats};
 pub use config::{ConfigError, RobotConfig};
 pub use emulator::{Emulator, EmulatorHandle, EmulatorOptions};
 pub use fault::{FaultPolicy, RunStop, ServoFault};
-pub use platform::{DxlPlatform, PlatformError};
+pub use platform::{DxlPlatform, Pacing, PlatformError};

@@ -99,6 +99,18 @@ pub struct StopReport {
     pub unconfirmed: Vec<String>,
 }
 
+/// How [`Platform::advance`] keeps time.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Pacing {
+    /// Sleep until each tick's wall-clock deadline; a missed one is an overrun (a real robot).
+    #[default]
+    RealTime,
+    /// Never sleep: the next tick starts as soon as the last one ends. Only for lock-step
+    /// emulators that advance their simulated time by one control period per goal
+    /// SYNC_WRITE and reply at once; a real robot would be driven as fast as the bus allows.
+    Unpaced,
+}
+
 /// The PhantomX on a Dynamixel bus.
 pub struct DxlPlatform {
     bus: Bus,
@@ -114,6 +126,7 @@ pub struct DxlPlatform {
     goals: [(u8, [u8; 4]); 18],
     flags: [(u8, [u8; 1]); 18],
     overruns: u64,
+    pacing: Pacing,
 }
 
 impl DxlPlatform {
@@ -134,7 +147,19 @@ impl DxlPlatform {
             goals: [(0, [0; 4]); 18],
             flags: [(0, [0]); 18],
             overruns: 0,
+            pacing: Pacing::default(),
         }
+    }
+
+    /// Replaces the pacing ([`Pacing::RealTime`] until then).
+    pub fn with_pacing(mut self, pacing: Pacing) -> Self {
+        self.pacing = pacing;
+        self
+    }
+
+    /// The pacing.
+    pub fn pacing(&self) -> Pacing {
+        self.pacing
     }
 
     /// Opens the configured port.
@@ -193,7 +218,8 @@ impl DxlPlatform {
         &self.clamps
     }
 
-    /// How many [`Platform::advance`] calls found their deadline already passed.
+    /// How many [`Platform::advance`] calls found their deadline already passed (always 0
+    /// under [`Pacing::Unpaced`]).
     pub fn overruns(&self) -> u64 {
         self.overruns
     }
@@ -556,9 +582,13 @@ impl Platform for DxlPlatform {
     }
 
     /// Sleeps until the next tick deadline (`dt` after the previous one); a missed deadline
-    /// is counted ([`DxlPlatform::overruns`]) and the schedule restarts from now.
+    /// is counted ([`DxlPlatform::overruns`]) and the schedule restarts from now. Returns at
+    /// once under [`Pacing::Unpaced`] (no deadline, no overrun).
     fn advance(&mut self, dt: f64) -> Result<(), PlatformError> {
         check_positive("dt", dt)?;
+        if self.pacing == Pacing::Unpaced {
+            return Ok(());
+        }
         let step = Duration::from_secs_f64(dt);
         let now = Instant::now();
         let deadline = self.deadline.map_or(now + step, |d| d + step);

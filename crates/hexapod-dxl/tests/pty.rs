@@ -583,3 +583,22 @@ fn calibration_captures_limits_neutral_and_directions() {
         );
     }
 }
+
+/// Unpaced, `advance` never waits for a deadline: an hour-long tick returns at once (paced,
+/// this test would sleep for the hour) and counts no overrun.
+#[test]
+fn an_unpaced_platform_does_not_sleep_to_its_deadline() {
+    let _g = serial();
+    let h = phantomx(1_000_000);
+    let mut p = platform(&h, RobotConfig::phantomx(h.port_name()))
+        .with_pacing(hexapod_dxl::Pacing::Unpaced);
+    assert_eq!(p.pacing(), hexapod_dxl::Pacing::Unpaced);
+    for _ in 0..3 {
+        p.advance(3600.0).unwrap();
+    }
+    assert_eq!(p.overruns(), 0);
+    assert!(matches!(
+        p.advance(f64::NAN),
+        Err(PlatformError::Argument { name: "dt", .. })
+    ));
+}
