@@ -16,14 +16,18 @@
 use hexapod::core::gait::GaitKind;
 use hexapod::core::terrain::{Flat, TerrainModel};
 use hexapod::core::terrain_fit::FitMode;
-use hexapod::core::{HexapodModel, Twist};
-use hexapod::hardware::{HardwareRun, SIT_HEIGHT, run_hardware, sitting_pose};
+use hexapod::core::terrain::TerrainDesc;
+use hexapod::core::{HexapodModel, LegId, Twist};
+use hexapod::hardware::{
+    HardwareRun, RunPlan, SETTLE_MARGIN, SIT_HEIGHT, Walk, run_hardware, sitting_pose,
+};
+use hexapod::scenario::ControllerMode;
 use hexapod_dxl::ax12;
 use hexapod_dxl::config::PHANTOMX_IDS;
 use hexapod_dxl::config::joint_name;
 use hexapod_dxl::emulator::EmulatedServo;
 use hexapod_dxl::protocol1::{ErrorBits, Frame, Instruction};
-use hexapod_dxl::{Emulator, EmulatorHandle, EmulatorOptions, FaultPolicy, RobotConfig};
+use hexapod_dxl::{Emulator, EmulatorHandle, EmulatorOptions, FaultPolicy, Pacing, RobotConfig};
 use serde_json::Value;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -82,12 +86,17 @@ fn out_dir(name: &str) -> PathBuf {
 fn hardware_run(config: RobotConfig, duration: Option<f64>, log: PathBuf) -> HardwareRun {
     HardwareRun {
         config,
-        gait: GaitKind::Tripod,
-        twist: Twist::new(0.04, 0.0, 0.0),
-        duration,
-        control_rate: RATE,
-        fit: FitMode::Off,
-        terrain: TerrainModel::Flat(Flat { height: 0.0 }),
+        plan: RunPlan::Walk(Walk {
+            gait: GaitKind::Tripod,
+            twist: Twist::new(0.04, 0.0, 0.0),
+            duration,
+            control_rate: RATE,
+            fit: FitMode::Off,
+            mode: ControllerMode::Stock,
+            terrain: TerrainModel::Flat(Flat { height: 0.0 }),
+        }),
+        urdf: None,
+        pacing: Pacing::RealTime,
         stand_time: 1.0,
         sit_time: 1.0,
         sit_height: SIT_HEIGHT,
@@ -167,7 +176,14 @@ fn stands_walks_sits_and_logs_on_the_emulator() {
     // Walked: the loop ran walk + one tripod cycle; the LF coxa swung back and forth once
     // per cycle (0.392 s): ≥ 2 reversals per cycle over the 2.5 s walk, tens of mrad apart.
     let cycle = GaitKind::Tripod.gait().cycle_time();
-    assert_eq!(report.ticks, ((walk + cycle) * RATE).round() as u64 + 2);
+    // Walk + one tripod cycle + the ticks that the stop still needed to set the last feet
+    // down (the extra cycle ends on a gait-table step, not on a tick).
+    assert!(report.settle.standing, "{:?}", report.settle);
+    assert!(report.settle.ticks <= 3, "{:?}", report.settle);
+    assert_eq!(
+        report.ticks,
+        ((walk + cycle) * RATE).round() as u64 + 2 + report.settle.ticks
+    );
     assert_eq!(report.stopped_by, "duration");
     assert!(report.fault.is_none());
     let range = coxa.iter().cloned().fold(f64::MIN, f64::max)
@@ -266,8 +282,14 @@ fn an_overheating_servo_stops_the_gait_and_sits() {
     let fault = report.fault.as_deref().unwrap();
     assert!(fault.contains("rm.femur"), "{fault}");
     assert!(fault.to_lowercase().contains("overheat"), "{fault}");
-    // The fault is seen by the next read: one tick after the injection.
-    assert_eq!(report.ticks, (injected_at.unwrap() * RATE).round() as u64);
+    // The fault is seen by the next read: one tick after the injection. The RM leg was in
+    // stance then, so the other legs still set their feet down before the sit.
+    assert_eq!(report.settle.skipped, None);
+    assert!(report.settle.standing && report.settle.ticks > 0, "{:?}", report.settle);
+    assert_eq!(
+        report.ticks,
+        (injected_at.unwrap() * RATE).round() as u64 + report.settle.ticks
+    );
     assert_eq!(report.torque_off, 18);
     for (k, &id) in PHANTOMX_IDS.iter().enumerate() {
         let (q, on) = servo_state(&emu, id);
@@ -281,19 +303,18 @@ fn an_overheating_servo_stops_the_gait_and_sits() {
         }
     }
     assert!(report.reset_servo.is_none());
-    // The log says why the run stopped.
-    let bytes = std::fs::read(&report.log).expect("log");
-    let logs: Vec<_> = mcap::MessageStream::new(&bytes)
-        .unwrap()
-        .map(Result::unwrap)
-        .filter(|m| m.channel.topic == "/log")
-        .collect();
-    assert_eq!(logs.len(), 1);
-    let text = String::from_utf8_lossy(&logs[0].data);
+    // The log says why the run stopped, then how the stop began.
+    let logs = log_messages(&report.log);
+    assert_eq!(logs.len(), 2, "{logs:?}");
     assert!(
-        text.contains("platform fault: servo 16 (rm.femur): alarm overheating"),
-        "{text}"
+        logs[0].contains("platform fault: servo 16 (rm.femur): alarm overheating"),
+        "{logs:?}"
     );
+    let settled = format!(
+        "stop: every leg in stance after {} ticks",
+        report.settle.ticks
+    );
+    assert!(logs[1].contains(&settled), "{logs:?}");
 }
 
 #[test]
@@ -302,18 +323,110 @@ fn the_stop_flag_ends_the_walk_and_sits() {
     let emu = EmulatorHandle::spawn(Emulator::phantomx(EmulatorOptions::default())).unwrap();
     let run = hardware_run(config(&emu), None, out_dir("stop").join("run.mcap"));
     let stop = AtomicBool::new(false);
+    let mut swinging_at_stop = 0;
+    let mut last_swinging = usize::MAX;
     let report = run_hardware(&run, &stop, |v| {
-        if v.time >= 1.0 {
+        let swinging = LegId::ALL
+            .into_iter()
+            .filter(|&l| v.data.leg_phase(l).is_swing())
+            .count();
+        if v.time >= 1.0 && !stop.load(Ordering::Relaxed) {
             stop.store(true, Ordering::Relaxed); // what the Ctrl-C handler does
+            swinging_at_stop = swinging;
         }
+        last_swinging = swinging;
     })
     .expect("run");
     assert_eq!(report.stopped_by, "interrupt");
-    assert_eq!(report.ticks, 50);
+    // Stopped mid-stride at 1 s (tick 50, a tripod has three feet up), then the feet were
+    // set down within one cycle and the margin before the sit: the last tick had none up.
+    assert_eq!(swinging_at_stop, 3);
+    assert!(report.settle.standing, "{:?}", report.settle);
+    assert_eq!(last_swinging, 0);
+    let bound = ((GaitKind::Tripod.gait().cycle_time() + SETTLE_MARGIN) * RATE).ceil() as u64;
+    assert!(
+        report.settle.ticks > 0 && report.settle.ticks <= bound,
+        "{:?}",
+        report.settle
+    );
+    assert_eq!(report.ticks, 50 + report.settle.ticks);
     assert_eq!(report.torque_off, 18);
     for &id in &PHANTOMX_IDS {
         assert!(!servo_state(&emu, id).1, "servo {id} still has torque");
     }
+    let logs = log_messages(&report.log);
+    assert!(
+        logs.iter().any(|m| m.contains(&format!(
+            "stop: every leg in stance after {} ticks; sitting down",
+            report.settle.ticks
+        ))),
+        "{logs:?}"
+    );
+}
+
+/// The text of every MCAP `/log` message of the log at `path`.
+fn log_messages(path: &Path) -> Vec<String> {
+    let bytes = std::fs::read(path).expect("log");
+    mcap::MessageStream::new(&bytes)
+        .unwrap()
+        .map(Result::unwrap)
+        .filter(|m| m.channel.topic == "/log")
+        .map(|m| String::from_utf8_lossy(&m.data).into_owned())
+        .collect()
+}
+
+/// The `run` metadata of the log at `path`.
+fn run_metadata(path: &Path) -> std::collections::BTreeMap<String, String> {
+    let bytes = std::fs::read(path).expect("log");
+    let summary = mcap::read::Summary::read(&bytes).unwrap().unwrap();
+    let index = summary
+        .metadata_indexes
+        .iter()
+        .find(|m| m.name == "run")
+        .expect("run metadata");
+    mcap::read::metadata(&bytes, index).unwrap().metadata
+}
+
+/// The safe start stands the robot on the believed terrain: on a 0.2 rad ramp starting under the body the servos
+/// reach the controller's initial stance (not the flat one), so the first tick asks for no
+/// step.
+#[test]
+fn the_safe_start_stands_on_the_believed_terrain() {
+    let _g = serial();
+    let emu = EmulatorHandle::spawn(Emulator::phantomx(EmulatorOptions::default())).unwrap();
+    let mut run = hardware_run(config(&emu), Some(0.2), out_dir("ramp").join("run.mcap"));
+    let ramp: TerrainDesc = toml::from_str("type = \"ramp\"\nangle = 0.2\nstart = [0.0, 0.0]\ndirection = 0.0\n").unwrap();
+    let RunPlan::Walk(w) = &mut run.plan else {
+        unreachable!()
+    };
+    w.terrain = ramp.build_in(Path::new(".")).unwrap();
+    w.twist = Twist::default();
+    let parts = run.plan.clone();
+    let stop = AtomicBool::new(false);
+    let mut first: Option<[f64; 18]> = None;
+    let report = run_hardware(&run, &stop, |v| {
+        first.get_or_insert(v.feedback.position);
+    })
+    .expect("run");
+    // The controller's own initial stance on the ramp, from the library function.
+    let target = hexapod::hardware::stand_up_target(&parts.run_parts(None).unwrap()).unwrap();
+    let neutral = HexapodModel::phantomx().neutral_joints().to_array();
+    let offset = (0..18)
+        .map(|k| (target[k] - neutral[k]).abs())
+        .fold(0.0, f64::max);
+    assert!(offset > 0.05, "the ramp moves the stance by {offset} rad");
+    assert!((report.stand_offset - offset).abs() < 1e-12);
+    let first = first.unwrap();
+    for k in 0..18 {
+        assert!(
+            (first[k] - target[k]).abs() < 0.03,
+            "joint {k}: {} vs the controller's {}",
+            first[k],
+            target[k]
+        );
+    }
+    assert!(report.stand_error < 0.03, "{}", report.stand_error);
+    assert!(report.first_step < 1e-9, "{}", report.first_step);
 }
 
 #[test]
@@ -339,6 +452,69 @@ fn clamped_targets_are_counted_per_joint_and_never_exceed_the_limit() {
     assert!(
         widest <= 0.02 + ax12::RAD_PER_TICK,
         "LF coxa reached {widest} rad"
+    );
+    // Logged once per clamping episode: at least one warning naming the joint, at most one
+    // per clamped tick.
+    let warnings: Vec<String> = log_messages(&report.log)
+        .into_iter()
+        .filter(|m| m.contains("targets clamped into the joint limits: lf.coxa by"))
+        .collect();
+    assert!(
+        !warnings.is_empty() && warnings.len() as u64 <= c.count,
+        "{warnings:?}"
+    );
+}
+
+/// `hexapod run --scenario flat_walk --controller closed_loop`: the scenario's command and the
+/// closed loop drive the robot; the report and the log's metadata name both, and the stop
+/// set every foot down before the sit.
+#[test]
+fn cli_runs_a_scenario_with_the_closed_loop_and_sets_the_feet_down() {
+    let _g = serial();
+    let emu = EmulatorHandle::spawn(Emulator::phantomx(EmulatorOptions::default())).unwrap();
+    let out = out_dir("scenario");
+    let cfg = config_file(&emu, &out, LOST_MARGIN);
+    let o = hexapod(&[
+        "run",
+        "--config",
+        cfg.to_str().unwrap(),
+        "--scenario",
+        "flat_walk",
+        "--controller",
+        "closed_loop",
+        "--duration",
+        "1.7",
+        "--stand-time",
+        "0.5",
+        "--sit-time",
+        "0.5",
+        "--json",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: Value = serde_json::from_slice(&o.stdout).expect("JSON report");
+    assert_eq!(v["scenario"], "flat_walk");
+    assert_eq!(v["controller"], "closed_loop");
+    assert_eq!(v["pacing"], "real_time");
+    assert_eq!(v["stopped_by"], "duration");
+    // flat_walk stands 1 s, then walks: 1.7 s at its 50 Hz, ending mid-stride, so the stop
+    // had feet to set down.
+    let settle = v["settle"]["ticks"].as_u64().unwrap();
+    assert_eq!(v["settle"]["standing"], true, "{v}");
+    assert!(settle > 0, "{v}");
+    assert_eq!(v["ticks"].as_u64().unwrap(), 85 + settle);
+    assert_eq!(v["torque_off"], 18);
+    let meta = run_metadata(&out.join("run.mcap"));
+    assert_eq!(meta["controller"], "closed_loop");
+    assert_eq!(meta["scenario"], "flat_walk");
+    assert_eq!(meta["platform"], "dynamixel");
+    assert!(meta["scenario_toml"].contains("vx = 0.05"));
+    let logs = log_messages(&out.join("run.mcap"));
+    assert!(
+        logs.iter()
+            .any(|m| m.contains(&format!("stop: every leg in stance after {settle} ticks"))),
+        "{logs:?}"
     );
 }
 
@@ -627,19 +803,19 @@ fn a_servo_dying_mid_walk_sits_the_others_slowly_and_exits_naming_it() {
             sit[k]
         );
     }
-    let bytes = std::fs::read(out.join("run.mcap")).expect("log");
-    let logs: Vec<String> = mcap::MessageStream::new(&bytes)
-        .unwrap()
-        .map(Result::unwrap)
-        .filter(|m| m.channel.topic == "/log")
-        .map(|m| String::from_utf8_lossy(&m.data).into_owned())
-        .collect();
-    assert_eq!(logs.len(), 1);
+    let logs = log_messages(&out.join("run.mcap"));
+    assert_eq!(logs.len(), 2, "{logs:?}");
     assert!(
         logs[0].contains(&format!("platform fault: {msg}")),
         "{}",
         logs[0]
     );
+    // A lost servo's leg cannot be trusted to set its foot down: straight to the slow sit.
+    let refused = format!(
+        "stop: feet not set down before sitting: {} does not answer",
+        joint_name(PHANTOMX_IDS.iter().position(|&id| id == victim).unwrap())
+    );
+    assert!(logs[1].contains(&refused), "{logs:?}");
 }
 
 #[test]

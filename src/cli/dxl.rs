@@ -1,4 +1,4 @@
-//! `hexapod dxl scan|ping|read|write|torque|set-id|monitor|emulate`: the Dynamixel AX-12A bus
+//! `hexapod dxl scan|ping|read|write|torque|set-id|monitor|emulate|timing`: the Dynamixel AX-12A bus
 //! from the command line (hexapod-dxl, which cites its sources). Output is JSON.
 
 use super::CliError;
@@ -34,6 +34,8 @@ pub enum DxlCommand {
     Monitor(MonitorArgs),
     /// Start an AX-12A emulator on a pseudo-terminal and print its port path.
     Emulate(EmulateArgs),
+    /// The bytes and modelled bus time of one PhantomX control tick (no bus needed).
+    Timing(super::dxl_timing::TimingArgs),
 }
 
 /// Port options shared by the bus subcommands.
@@ -422,6 +424,7 @@ pub fn run_to(cmd: DxlCommand, out: &mut dyn Write) -> Result<(), CliError> {
         }
         DxlCommand::Monitor(a) => monitor(a, out)?,
         DxlCommand::Emulate(a) => emulate(a, out)?,
+        DxlCommand::Timing(a) => super::dxl_timing::run(&a, out)?,
     }
     Ok(())
 }

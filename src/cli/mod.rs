@@ -7,6 +7,7 @@
 pub mod calibrate;
 pub mod common;
 pub mod dxl;
+pub mod dxl_timing;
 pub mod dynamics;
 mod error;
 pub mod experiment;

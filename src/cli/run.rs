@@ -1,17 +1,19 @@
-//! `hexapod run --port PORT [--config robot.toml]`: a session on the robot
-//! ([`crate::hardware::run_hardware`]: stand up, walk, sit down) with a progress spinner,
-//! its report printed as JSON and written to `report.json`. A run ended by a servo fault
-//! exits non-zero naming the servo's ID and joint.
+//! `hexapod run --port PORT [--config robot.toml] [--scenario NAME|FILE]`: a session on the
+//! robot ([`crate::hardware::run_hardware`]: stand up, walk, set the feet down, sit down)
+//! with a progress spinner, its report printed as JSON and written to `report.json`. A run
+//! ended by a servo fault exits non-zero naming the servo's ID and joint.
 
 use super::CliError;
+use super::common::scenario_error;
 use super::dxl::{config_error, platform_error};
-use crate::hardware::{HardwareError, HardwareRun, SIT_HEIGHT, run_hardware};
+use crate::hardware::{HardwareError, HardwareRun, RunPlan, SIT_HEIGHT, Walk, run_hardware};
+use crate::scenario::{ControllerMode, Scenario};
 use clap::Args;
 use hexapod_core::gait::GaitKind;
 use hexapod_core::terrain::{Flat, TerrainDesc, TerrainModel};
 use hexapod_core::terrain_fit::FitMode;
 use hexapod_core::{Command, ControllerConfig, Twist};
-use hexapod_dxl::RobotConfig;
+use hexapod_dxl::{Pacing, RobotConfig};
 use serde_json::json;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
@@ -27,32 +29,52 @@ pub struct RunArgs {
     /// PhantomX (uncalibrated) at 1 Mbps on --port.
     #[arg(long, value_name = "FILE")]
     pub config: Option<PathBuf>,
+    /// Run a scenario file, or a shipped one by name (e.g. `flat_walk`), as `hexapod sim`
+    /// does: its command, controller (mode, touchdown, believed terrain, terrain fit,
+    /// control rate), robot and odometry drift; its real terrain only goes into the log.
+    /// Replaces --gait, --vx, --vy, --yaw-rate, --control-rate, --terrain-fit, --terrain.
+    #[arg(long, value_name = "NAME|FILE")]
+    pub scenario: Option<String>,
+    /// The controller, `stock` or `closed_loop` (with its default settings, or the
+    /// scenario's `[controller.touchdown]`); overrides the scenario's `controller.mode`.
+    #[arg(long, value_name = "MODE")]
+    pub controller: Option<ControllerMode>,
+    /// Robot description (URDF); default the built-in PhantomX Mark II (or the scenario's
+    /// `urdf`, which this replaces).
+    #[arg(long, value_name = "FILE")]
+    pub urdf: Option<PathBuf>,
     /// Gait: ripple, ripple-smooth, amble, amble-smooth, tripod or wave.
-    #[arg(long, default_value = "tripod")]
+    #[arg(long, default_value = "tripod", conflicts_with = "scenario")]
     pub gait: String,
     /// Forward speed (m/s).
-    #[arg(long, default_value_t = 0.04, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = 0.04, allow_hyphen_values = true, conflicts_with = "scenario")]
     pub vx: f64,
     /// Leftward speed (m/s).
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true, conflicts_with = "scenario")]
     pub vy: f64,
     /// Yaw rate, counter-clockwise (rad/s).
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true, conflicts_with = "scenario")]
     pub yaw_rate: f64,
-    /// Walking time (s); 0 = until Ctrl-C.
-    #[arg(long, default_value_t = 0.0)]
-    pub duration: f64,
+    /// Walking time (s); 0 (the default) = until Ctrl-C. With --scenario: the run length
+    /// (> 0 s, standing start included), replacing the scenario's `duration`.
+    #[arg(long)]
+    pub duration: Option<f64>,
     /// Control rate (Hz).
-    #[arg(long, default_value_t = 50.0)]
+    #[arg(long, default_value_t = 50.0, conflicts_with = "scenario")]
     pub control_rate: f64,
     /// Terrain compensation Q_ter: full, height_only or off.
-    #[arg(long, default_value = "off")]
+    #[arg(long, default_value = "off", conflicts_with = "scenario")]
     pub terrain_fit: String,
     /// The terrain the controller believes it walks on: a TOML terrain description
     /// (`type = "ramp"`, `angle = 0.2`, ...; hexapod_core::terrain::TerrainDesc); default flat
     /// ground at height 0.
-    #[arg(long, value_name = "FILE")]
+    #[arg(long, value_name = "FILE", conflicts_with = "scenario")]
     pub terrain: Option<PathBuf>,
+    /// Do not pace the ticks by the wall clock: each tick starts when the last one ends.
+    /// Only for lock-step emulators (simulated time advances one control period per goal
+    /// SYNC_WRITE); never on a robot.
+    #[arg(long)]
+    pub no_pacing: bool,
     /// Time to stand up from the present pose (s).
     #[arg(long, default_value_t = 2.0)]
     pub stand_time: f64,
@@ -93,6 +115,8 @@ fn hardware_error(e: HardwareError) -> CliError {
                 .with_details(json!({ "field": "sit_height", "value": height }))
         }
         HardwareError::Controller(e) => CliError::new("controller", e.to_string()),
+        HardwareError::Scenario(e) => scenario_error(e),
+        e @ HardwareError::Urdf { .. } => CliError::invalid(e.to_string()),
         HardwareError::MissingServos {
             source,
             reset_servo,
@@ -131,7 +155,8 @@ pub fn load_terrain(path: &Path) -> Result<TerrainModel, CliError> {
 /// The [`HardwareRun`] of the command line.
 ///
 /// # Errors
-/// A missing port, an unreadable config, an unknown gait or fit mode, a non-finite speed.
+/// A missing port, an unreadable config or scenario, an unknown gait or fit mode, a
+/// non-finite speed.
 pub fn hardware_run(args: &RunArgs) -> Result<HardwareRun, CliError> {
     let mut config = match &args.config {
         Some(path) => RobotConfig::from_file(path).map_err(|e| config_error(&e))?,
@@ -146,6 +171,47 @@ pub fn hardware_run(args: &RunArgs) -> Result<HardwareRun, CliError> {
     if let Some(port) = &args.port {
         config.port.clone_from(port);
     }
+    let plan = match &args.scenario {
+        Some(name) => RunPlan::Scenario(Box::new(scenario_plan(args, name)?)),
+        None => RunPlan::Walk(walk_plan(args)?),
+    };
+    Ok(HardwareRun {
+        config,
+        plan,
+        urdf: args.urdf.clone(),
+        stand_time: args.stand_time,
+        sit_time: args.sit_time,
+        sit_height: args.sit_height,
+        pacing: if args.no_pacing {
+            Pacing::Unpaced
+        } else {
+            Pacing::RealTime
+        },
+        log: args.out.join("run.mcap"),
+    })
+}
+
+/// The scenario of `--scenario`, with `--controller` and `--duration` applied.
+fn scenario_plan(args: &RunArgs, name: &str) -> Result<Scenario, CliError> {
+    let mut scenario = Scenario::open(name).map_err(scenario_error)?;
+    if let Some(mode) = args.controller {
+        scenario.controller.mode = mode;
+    }
+    if let Some(d) = args.duration {
+        if !(d.is_finite() && d > 0.0 && d <= crate::scenario::MAX_DURATION) {
+            let expected = format!(
+                "with --scenario, a finite run length > 0 s and at most {} s",
+                crate::scenario::MAX_DURATION
+            );
+            return Err(invalid("duration", d, &expected));
+        }
+        scenario.duration = d;
+    }
+    Ok(scenario)
+}
+
+/// The walk of the command-line settings.
+fn walk_plan(args: &RunArgs) -> Result<Walk, CliError> {
     let gait: GaitKind = args
         .gait
         .parse()
@@ -159,36 +225,34 @@ pub fn hardware_run(args: &RunArgs) -> Result<HardwareRun, CliError> {
             return Err(invalid(name, v, "a finite number"));
         }
     }
+    let twist = Twist::new(args.vx, args.vy, args.yaw_rate);
     super::common::check_command(
         &Command {
-            twist: Twist::new(args.vx, args.vy, args.yaw_rate),
+            twist,
             gait: gait.gait(),
             ..Command::default()
         },
         &ControllerConfig::default().limits,
     )?;
-    if !(args.duration.is_finite() && args.duration >= 0.0) {
+    let duration = args.duration.unwrap_or(0.0);
+    if !(duration.is_finite() && duration >= 0.0) {
         return Err(invalid(
             "duration",
-            args.duration,
+            duration,
             "a finite time ≥ 0 s (0 = until Ctrl-C)",
         ));
     }
-    Ok(HardwareRun {
-        config,
+    Ok(Walk {
         gait,
-        twist: Twist::new(args.vx, args.vy, args.yaw_rate),
-        duration: (args.duration > 0.0).then_some(args.duration),
+        twist,
+        duration: (duration > 0.0).then_some(duration),
         control_rate: args.control_rate,
         fit: fit_mode(&args.terrain_fit)?,
+        mode: args.controller.unwrap_or_default(),
         terrain: match &args.terrain {
             Some(path) => load_terrain(path)?,
             None => TerrainModel::Flat(Flat { height: 0.0 }),
         },
-        stand_time: args.stand_time,
-        sit_time: args.sit_time,
-        sit_height: args.sit_height,
-        log: args.out.join("run.mcap"),
     })
 }
 

@@ -3,6 +3,7 @@
 use super::ResetServoReport;
 use crate::recorder::RecorderError;
 use crate::runtime::RunError;
+use crate::scenario::ScenarioError;
 use hexapod_core::{ControllerError, ModelError};
 use hexapod_dxl::PlatformError;
 use std::path::PathBuf;
@@ -29,6 +30,17 @@ pub enum HardwareError {
         /// Why the model refused it.
         #[source]
         source: ModelError,
+    },
+    /// The scenario could not be built (its URDF, terrains or controller settings).
+    #[error(transparent)]
+    Scenario(#[from] ScenarioError),
+    /// The robot description could not be read or is not a valid hexapod.
+    #[error("--urdf {}: {message}", path.display())]
+    Urdf {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
     },
     /// The controller (or its terrain fit) could not be built.
     #[error(transparent)]

@@ -1,4 +1,5 @@
-//! [`Metered`]: the robot's platform with per-tick accounting of clamps and bus traffic.
+//! [`Metered`]: the robot's platform with per-tick accounting of clamps and bus traffic, the
+//! clamps it logs, and the faults the session has acknowledged.
 
 use super::{JointClamps, TickTraffic};
 use crate::runtime::{Observe, Truth};
@@ -19,6 +20,14 @@ pub(super) struct Metered {
     traffic: TickTraffic,
     bytes: u64,
     packets: u64,
+    /// Joints clamped by the last write.
+    clamped: [bool; 18],
+    /// Joints newly clamped by the last write, with |requested − applied| (rad).
+    newly_clamped: Vec<(usize, f64)>,
+    /// Joints whose servo faults no longer end the run ([`Metered::acknowledge_faults`]).
+    acknowledged: Vec<usize>,
+    /// The start of the first and of the last read.
+    first_read: Option<Instant>,
 }
 
 impl Metered {
@@ -35,7 +44,17 @@ impl Metered {
             },
             bytes: 0,
             packets: 0,
+            clamped: [false; 18],
+            newly_clamped: Vec::new(),
+            acknowledged: Vec::new(),
+            first_read: None,
         }
+    }
+
+    /// Stops the present servo faults from ending the run (the session sets the feet down
+    /// after one); a fault of another servo still does.
+    pub(super) fn acknowledge_faults(&mut self) {
+        self.acknowledged = self.inner.servo_faults().iter().map(|f| f.joint).collect();
     }
 
     /// The joints whose targets were clamped, with how often and by how much at worst.
@@ -64,6 +83,12 @@ impl Metered {
         }
         let per_byte = wire_time(1, self.inner.config().baud).as_secs_f64();
         t.wire_time = t.mean_bytes * per_byte;
+        let span = self
+            .first_read
+            .map_or(0.0, |f| (self.read_start - f).as_secs_f64());
+        if t.ticks > 1 && span > 0.0 {
+            t.achieved_rate = (t.ticks - 1) as f64 / span;
+        }
         t
     }
 }
@@ -74,16 +99,25 @@ impl Platform for Metered {
     fn read(&mut self) -> Result<Feedback, PlatformError> {
         self.mark = self.inner.bus().stats();
         self.read_start = Instant::now();
+        self.first_read.get_or_insert(self.read_start);
         self.inner.read()
     }
 
     fn write(&mut self, targets: &JointTargets) -> Result<(), PlatformError> {
         self.inner.write(targets)?;
+        let mut clamped = [false; 18];
+        self.newly_clamped.clear();
         for c in self.inner.clamps() {
+            let by = (c.requested - c.applied).abs();
             let (count, worst) = &mut self.clamps[c.joint];
             *count += 1;
-            *worst = worst.max((c.requested - c.applied).abs());
+            *worst = worst.max(by);
+            clamped[c.joint] = true;
+            if !self.clamped[c.joint] {
+                self.newly_clamped.push((c.joint, by));
+            }
         }
+        self.clamped = clamped;
         let tick = self.inner.bus().stats().since(&self.mark);
         let io = self.read_start.elapsed().as_secs_f64();
         self.io_time += io;
@@ -108,7 +142,26 @@ impl Observe for Metered {
         self.inner.truth()
     }
 
+    /// The platform's faults, unless every faulty servo has been acknowledged.
     fn fault(&self) -> Option<String> {
-        self.inner.fault()
+        let faults = self.inner.servo_faults();
+        faults
+            .iter()
+            .any(|f| !self.acknowledged.contains(&f.joint))
+            .then(|| self.inner.fault())
+            .flatten()
+    }
+
+    /// The joints whose targets started being clamped into their limits with this write
+    /// (one event per episode, not per tick).
+    fn warning(&self) -> Option<String> {
+        (!self.newly_clamped.is_empty()).then(|| {
+            let joints: Vec<String> = self
+                .newly_clamped
+                .iter()
+                .map(|&(k, by)| format!("{} by {by:.4} rad", joint_name(k)))
+                .collect();
+            format!("targets clamped into the joint limits: {}", joints.join(", "))
+        })
     }
 }

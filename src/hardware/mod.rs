@@ -4,24 +4,33 @@
 //! and prints its [`HardwareReport`].
 //!
 //! Sequence (the start and stop of NUKE and hexapod_ros: move from the read pose to the
-//! stance, sit down and torque off at the end):
-//! 1. open the bus and ping every servo ([`DxlPlatform::check_servos`]) before the log
+//! stance, set the feet down, sit down and torque off at the end):
+//! 1. the plan ([`RunPlan`]: a walk from the command line, or a scenario's command,
+//!    controller and robot) becomes the run's parts, and the controller its initial stance
+//!    on the believed terrain, before the bus is touched;
+//! 2. open the bus and ping every servo ([`DxlPlatform::check_servos`]) before the log
 //!    directory is created or anything moves (a port that is not this robot's bus, e.g.
 //!    `/dev/null`, fails here; missing servos run the reset-to-ID-1 check and the error
 //!    names the lost joints);
-//! 2. safe start ([`DxlPlatform::safe_start`]): read the present pose, then move to the
-//!    model's neutral stance along a smoothstep;
-//! 3. the run loop with the walking command; with a duration the robot is told to stop at
-//!    that time and the loop runs one more gait cycle so every foot is set down;
-//! 4. the loop ends at the duration, on the stop flag (Ctrl-C), or when the fault policy
+//! 3. safe start ([`DxlPlatform::safe_start`]): read the present pose, then move to the
+//!    controller's initial joint targets along a smoothstep (on flat ground the neutral
+//!    stance; on a believed ramp the feet already stand on it);
+//! 4. the run loop ([`crate::runtime::Run`]) with the walking command, paced by the wall
+//!    clock or unpaced for lock-step emulators ([`Pacing`](hexapod_dxl::Pacing));
+//! 5. the loop ends at the duration, on the stop flag (Ctrl-C), or when the fault policy
 //!    ([`hexapod_dxl::fault`]) names a servo: an alarm (overload, overheating, input
 //!    voltage) at once, a servo that stops answering after
 //!    [`FaultPolicy::missed_reads`](hexapod_dxl::FaultPolicy) consecutive missed reads; the
 //!    fault is logged (MCAP `/log`) and reported naming the servo's ID and joint;
-//! 5. the stop of the fault policy ([`DxlPlatform::stop_run`]): sit down, torque off on all
+//! 6. the feet are set down ([`settle`]): the controller, told to stand, finishes its
+//!    swings until every leg is in stance (at most one gait cycle and
+//!    [`SETTLE_MARGIN`]); after a fault only if no faulty servo is on a swinging leg and
+//!    every servo still answers;
+//! 7. the stop of the fault policy ([`DxlPlatform::stop_run`]): sit down, torque off on all
 //!    18, read back; after a fault at a bounded joint speed.
 //!
-//! Targets clamped into the joint limits are counted per joint and reported (never silent).
+//! Targets clamped into the joint limits are counted per joint, reported, and logged as MCAP
+//! `/log` warnings when a joint starts being clamped (never silent).
 //! The MCAP log is the simulator's, with the controller's body estimate as the body pose
 //! (hardware has no ground truth).
 //!
@@ -31,11 +40,18 @@
 
 mod error;
 mod metered;
+mod plan;
 mod report;
 mod session;
+pub mod settle;
 
 pub use error::HardwareError;
-pub use report::{FaultyServo, HardwareReport, JointClamps, ResetServoReport, TickTraffic};
+pub use plan::{RunPlan, Walk};
+pub use report::{
+    FaultyServo, HardwareReport, JointClamps, ResetServoReport, SettleReport, TickTraffic,
+};
 pub use session::{
     HardwareRun, MAX_CONTROL_RATE, MAX_POSE_TIME, SIT_HEIGHT, run_hardware, sitting_pose,
+    stand_up_target,
 };
+pub use settle::SETTLE_MARGIN;

@@ -37,6 +37,20 @@ pub struct TickTraffic {
     pub mean_io_time: f64,
     /// Longest such time (s).
     pub max_io_time: f64,
+    /// Control rate achieved: ticks per second between the first and last read (Hz; 0
+    /// with fewer than two ticks). Unpaced, as fast as the bus and the host allow.
+    pub achieved_rate: f64,
+}
+
+/// The first half of the stop: the feet set down before the sit ([`super::settle`]).
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct SettleReport {
+    /// Control ticks run with the standing command after the walk ended.
+    pub ticks: u64,
+    /// True if every leg was in stance before the sit-down began.
+    pub standing: bool,
+    /// Why the feet were not set down (after a fault), if they were not.
+    pub skipped: Option<String>,
 }
 
 /// The outcome of a hardware run.
@@ -48,17 +62,27 @@ pub struct HardwareReport {
     pub duration: f64,
     /// Why the loop ended: `duration`, `interrupt` or `fault`.
     pub stopped_by: &'static str,
+    /// The scenario run (`hexapod run --scenario`), if any.
+    pub scenario: Option<String>,
+    /// The controller: `stock` or `closed_loop`.
+    pub controller: &'static str,
+    /// The pacing: `real_time` or `unpaced` (lock-step emulators).
+    pub pacing: &'static str,
+    /// The feet set down before the sit.
+    pub settle: SettleReport,
     /// The platform's fault, if one ended the run.
     pub fault: Option<String>,
     /// The servos whose fault ended the run ([`hexapod_dxl::fault`]); the others then sat
     /// down at a bounded speed ([`hexapod_dxl::DxlPlatform::fault_stop`]).
     pub faulty_servos: Vec<FaultyServo>,
-    /// Largest |measured − neutral| joint angle after the safe start (rad).
+    /// Largest |measured − stand-up target| joint angle after the safe start (rad). The
+    /// target is the controller's initial stance on the believed terrain.
     pub stand_error: f64,
-    /// Largest |first loop target − neutral| joint angle (rad), from a standing tick: the
-    /// step from the safe-start pose into the controller's initial stance (zero on flat
-    /// ground; on a `--terrain` the controller stands its feet on the terrain, which the
-    /// safe start does not).
+    /// Largest |stand-up target − neutral stance| joint angle (rad): how far the believed
+    /// terrain moves the initial stance from the flat one.
+    pub stand_offset: f64,
+    /// Largest |first loop target − stand-up target| joint angle (rad), from a standing
+    /// tick: the step the controller's first tick asks of the stood-up robot.
     pub first_step: f64,
     /// Joints whose targets were clamped (only those clamped at least once).
     pub clamps: Vec<JointClamps>,

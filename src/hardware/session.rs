@@ -1,19 +1,15 @@
-//! [`run_hardware`]: stand up, walk, sit down, report.
+//! [`run_hardware`]: stand up, walk, set the feet down, sit down, report.
 
 use super::metered::Metered;
+use super::plan::RunPlan;
+use super::settle::{SETTLE_MARGIN, set_feet_down};
 use super::{FaultyServo, HardwareError, HardwareReport, ResetServoReport};
-use crate::recorder::Recorder;
-use crate::runtime::{self, OdometryDrift, RunParts, TickView};
-use crate::scenario::PHANTOMX_URDF;
-use hexapod_core::gait::GaitKind;
-use hexapod_core::terrain::TerrainModel;
-use hexapod_core::terrain_fit::{FitConfig, FitMode};
-use hexapod_core::{Command, Controller, ControllerConfig, HexapodModel, Stance, Twist};
+use crate::runtime::{Run, RunParts, TickView};
+use hexapod_core::{ControllerError, HexapodModel, Stance};
 use hexapod_dxl::config::joint_name;
-use hexapod_dxl::{DxlPlatform, PlatformError, RobotConfig};
+use hexapod_dxl::{DxlPlatform, Pacing, PlatformError, RobotConfig};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
-use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 
 /// Body height SP_z of the sitting pose (m) [assumption: the coxa plane 35 mm over the
@@ -26,36 +22,24 @@ pub const MAX_CONTROL_RATE: f64 = 1000.0;
 /// The longest safe start or safe stop (s): the sit-down after Ctrl-C takes this long.
 pub const MAX_POSE_TIME: f64 = 60.0;
 
-/// Control ticks the loop stands before walking, so that its first targets show the step
-/// from the safe-start pose into the controller's stance ([`HardwareReport::first_step`]).
-const STAND_TICKS: f64 = 2.0;
-
-/// "Until the stop flag": a run length no one reaches (s).
-const FOREVER: f64 = 1e9;
-
 /// Everything a hardware run needs.
 #[derive(Clone, Debug)]
 pub struct HardwareRun {
     /// The robot on its bus.
     pub config: RobotConfig,
-    /// The gait.
-    pub gait: GaitKind,
-    /// The walking velocity.
-    pub twist: Twist,
-    /// Walking time (s); `None` = until the stop flag.
-    pub duration: Option<f64>,
-    /// Control rate (Hz).
-    pub control_rate: f64,
-    /// Terrain compensation mode.
-    pub fit: FitMode,
-    /// The terrain the controller believes in (the robot starts at the origin on it).
-    pub terrain: TerrainModel,
+    /// What the robot does: a walk or a scenario.
+    pub plan: RunPlan,
+    /// The robot description (URDF file), replacing the plan's (default: the built-in
+    /// PhantomX Mark II, or the scenario's `urdf`).
+    pub urdf: Option<PathBuf>,
     /// Safe-start interpolation time (s).
     pub stand_time: f64,
     /// Safe-stop interpolation time (s).
     pub sit_time: f64,
     /// Body height of the sitting pose (m).
     pub sit_height: f64,
+    /// How ticks keep time: the wall clock, or unpaced for lock-step emulators.
+    pub pacing: Pacing,
     /// MCAP log path.
     pub log: PathBuf,
 }
@@ -68,9 +52,9 @@ fn setting(field: &'static str, value: f64, expected: impl Into<String>) -> Hard
     }
 }
 
-/// Checks the settings that need no bus.
+/// Checks the settings that need no bus (a scenario's own are checked when it is loaded).
 fn check(run: &HardwareRun) -> Result<(), HardwareError> {
-    let rate = run.control_rate;
+    let rate = run.plan.control_rate();
     if !(rate.is_finite() && rate > 0.0) {
         return Err(setting("control_rate", rate, "a finite rate > 0 Hz"));
     }
@@ -91,7 +75,8 @@ fn check(run: &HardwareRun) -> Result<(), HardwareError> {
             ));
         }
     }
-    if let Some(d) = run.duration
+    if let RunPlan::Walk(w) = &run.plan
+        && let Some(d) = w.duration
         && !(d.is_finite() && d > 0.0)
     {
         return Err(setting(
@@ -118,6 +103,16 @@ pub fn sitting_pose(model: &HexapodModel, height: f64) -> Result<[f64; 18], Hard
     Ok(sit.neutral_joints().to_array())
 }
 
+/// The pose the safe start stands the robot up to (rad, leg-major): the controller's initial
+/// joint targets for `parts`, standing on the believed terrain, so that the run's first tick
+/// starts where the robot stands.
+///
+/// # Errors
+/// [`ControllerError`] if the controller cannot start.
+pub fn stand_up_target<P>(parts: &RunParts<P>) -> Result<[f64; 18], ControllerError> {
+    Ok(parts.initial_data()?.targets().position)
+}
+
 /// A platform error before the loop; missing servos come with the result of the
 /// reset-to-ID-1 check.
 fn start_error(dxl: &mut DxlPlatform, e: PlatformError) -> HardwareError {
@@ -142,33 +137,30 @@ fn max_difference(a: &[f64; 18], b: &[f64; 18]) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// Runs the robot: safe start, the run loop, the stop of the fault policy. `stop` ends the
-/// run (Ctrl-C); `observe` sees each loop tick.
+fn open(run: &HardwareRun) -> Result<DxlPlatform, PlatformError> {
+    Ok(DxlPlatform::open(run.config.clone())?.with_pacing(run.pacing))
+}
+
+/// Runs the robot: safe start, the run loop, the feet set down, the stop of the fault
+/// policy. `stop` ends the walk (Ctrl-C); `observe` sees each loop tick.
 ///
 /// # Errors
-/// An invalid setting (before the bus is touched), a port, bus, controller or log failure.
-/// After a failure inside the loop the safe stop is still attempted.
+/// An invalid setting, scenario or robot description (before the bus is touched), a port,
+/// bus, controller or log failure. After a failure inside the loop the safe stop is still
+/// attempted.
 pub fn run_hardware(
     run: &HardwareRun,
     stop: &AtomicBool,
     mut observe: impl FnMut(&TickView<'_>),
 ) -> Result<HardwareReport, HardwareError> {
     check(run)?;
-    let model = HexapodModel::phantomx();
-    let standing = model.neutral_joints().to_array();
-    let sit = sitting_pose(&model, run.sit_height)?;
-    let controller = Controller::new(
-        &model,
-        ControllerConfig {
-            terrain_fit: FitConfig {
-                mode: run.fit,
-                ..FitConfig::default()
-            },
-            ..ControllerConfig::default()
-        },
-    )?;
+    let prepared = run.plan.prepare(run.urdf.as_deref())?;
+    let rate = prepared.parts.control_rate;
+    let standing = stand_up_target(&prepared.parts)?;
+    let neutral = prepared.model.neutral_joints().to_array();
+    let sit = sitting_pose(&prepared.model, run.sit_height)?;
     // The port is checked (opened, every servo pinged) before anything is created or moves.
-    let mut dxl = DxlPlatform::open(run.config.clone())?;
+    let mut dxl = open(run)?;
     if let Err(e) = dxl.check_servos() {
         return Err(start_error(&mut dxl, e));
     }
@@ -178,66 +170,66 @@ pub fn run_hardware(
             source,
         })?;
     }
-    let stood = match dxl.safe_start(&standing, run.stand_time, run.control_rate) {
+    let stood = match dxl.safe_start(&standing, run.stand_time, rate) {
         Ok(f) => f,
         Err(e) => return Err(start_error(&mut dxl, e)),
     };
     let stand_error = max_difference(&stood.position, &standing);
+    let pacing = match run.pacing {
+        Pacing::RealTime => "real_time",
+        Pacing::Unpaced => "unpaced",
+    };
     let metadata = BTreeMap::from([
         ("platform".to_owned(), "dynamixel".to_owned()),
         ("port".to_owned(), run.config.port.clone()),
         ("robot_config".to_owned(), run.config.to_toml()),
-        ("gait".to_owned(), run.gait.name().to_owned()),
+        ("gait".to_owned(), run.plan.gait().name().to_owned()),
+        ("pacing".to_owned(), pacing.to_owned()),
         (
             "hexapod_version".to_owned(),
             env!("CARGO_PKG_VERSION").to_owned(),
         ),
     ]);
-    let mut recorder = Recorder::create(&run.log, &model, PHANTOMX_URDF, metadata)?;
-    recorder.record_terrain(&run.terrain, [-1.0, -1.0], [1.0, 1.0], 0.02);
-    let walk = Command {
-        twist: run.twist,
-        gait: run.gait.gait(),
-        ..Command::default()
-    };
-    let settle = walk.gait.cycle_time();
-    let stand = STAND_TICKS / run.control_rate;
+    let recorder = prepared.recorder(&run.log, metadata)?;
+    let p = prepared.parts;
+    let cycle = p.walk.gait.cycle_time();
+    let mut loop_run = Run::new(RunParts {
+        controller: p.controller,
+        believed: p.believed,
+        walk: p.walk,
+        start: p.start,
+        stop: p.stop,
+        duration: p.duration,
+        control_rate: p.control_rate,
+        drift: p.drift,
+        platform: Metered::new(dxl),
+        recorder: Some(recorder),
+    })?;
     let mut first_step = None;
-    let outcome = runtime::run(
-        RunParts {
-            controller,
-            believed: Arc::new(run.terrain.clone()),
-            walk,
-            start: stand,
-            stop: run.duration.map(|d| d + stand),
-            duration: run.duration.map_or(FOREVER, |d| stand + d + settle),
-            control_rate: run.control_rate,
-            drift: OdometryDrift::default(),
-            platform: Metered::new(dxl),
-            recorder: Some(recorder),
-        },
-        stop,
-        |v| {
-            if first_step.is_none() {
-                first_step = Some(max_difference(&v.data.targets().position, &standing));
-            }
-            observe(v);
-        },
-    );
-    let outcome = match outcome {
-        Ok(o) => o,
+    let mut observe = |v: &TickView<'_>| {
+        if first_step.is_none() {
+            first_step = Some(max_difference(&v.data.targets().position, &standing));
+        }
+        observe(v);
+    };
+    let settle_ticks = ((cycle + SETTLE_MARGIN) * rate).ceil() as u64;
+    let ran = loop_run
+        .drive(stop, &mut observe)
+        .and_then(|()| set_feet_down(&mut loop_run, settle_ticks, &mut observe));
+    let settle = match ran {
+        Ok(s) => s,
         Err(e) => {
-            // The platform moved into the loop is gone; sit down on a fresh connection.
-            if let Ok(mut p) = DxlPlatform::open(run.config.clone()) {
-                let _ = p.safe_stop(&sit, run.sit_time, run.control_rate);
+            // Sit down on a fresh connection (the loop's bus may be mid-packet).
+            drop(loop_run);
+            if let Ok(mut p) = open(run) {
+                let _ = p.safe_stop(&sit, run.sit_time, rate);
             }
             return Err(e.into());
         }
     };
+    let outcome = loop_run.finish()?;
     let mut platform = outcome.platform;
-    let end = platform
-        .inner
-        .stop_run(&sit, run.sit_time, run.control_rate)?;
+    let end = platform.inner.stop_run(&sit, run.sit_time, rate)?;
     let stopped_by = if outcome.fault.is_some() {
         "fault"
     } else if outcome.interrupted {
@@ -247,8 +239,15 @@ pub fn run_hardware(
     };
     Ok(HardwareReport {
         ticks: outcome.ticks,
-        duration: outcome.ticks as f64 / run.control_rate,
+        duration: outcome.ticks as f64 / rate,
         stopped_by,
+        scenario: match &run.plan {
+            RunPlan::Scenario(s) => Some(s.name.clone()),
+            RunPlan::Walk(_) => None,
+        },
+        controller: prepared.mode.name(),
+        pacing,
+        settle,
         fault: outcome.fault,
         faulty_servos: end
             .faulty
@@ -259,6 +258,7 @@ pub fn run_hardware(
             })
             .collect(),
         stand_error,
+        stand_offset: max_difference(&standing, &neutral),
         first_step: first_step.unwrap_or(0.0),
         clamps: platform.clamps(),
         traffic: platform.traffic(),
@@ -274,17 +274,34 @@ pub fn run_hardware(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use hexapod_core::terrain::Flat;
+    use crate::hardware::Walk;
+    use crate::scenario::ControllerMode;
+    use hexapod_core::Twist;
+    use hexapod_core::gait::GaitKind;
+    use hexapod_core::terrain::{Flat, TerrainModel};
+    use hexapod_core::terrain_fit::FitMode;
+
+    fn walk(run: &mut HardwareRun) -> &mut Walk {
+        match &mut run.plan {
+            RunPlan::Walk(w) => w,
+            RunPlan::Scenario(_) => unreachable!("settings() is a walk"),
+        }
+    }
 
     fn settings() -> HardwareRun {
         HardwareRun {
             config: RobotConfig::phantomx("/nonexistent/port"),
-            gait: GaitKind::Tripod,
-            twist: Twist::default(),
-            duration: Some(1.0),
-            control_rate: 50.0,
-            fit: FitMode::Off,
-            terrain: TerrainModel::Flat(Flat { height: 0.0 }),
+            plan: RunPlan::Walk(Walk {
+                gait: GaitKind::Tripod,
+                twist: Twist::default(),
+                duration: Some(1.0),
+                control_rate: 50.0,
+                fit: FitMode::Off,
+                mode: ControllerMode::Stock,
+                terrain: TerrainModel::Flat(Flat { height: 0.0 }),
+            }),
+            urdf: None,
+            pacing: Pacing::RealTime,
             stand_time: 2.0,
             sit_time: 2.0,
             sit_height: SIT_HEIGHT,
@@ -298,13 +315,13 @@ mod tests {
         type Change = fn(&mut HardwareRun);
         let cases: [(Change, &str, &str); 4] = [
             (
-                |r| r.control_rate = 2000.0,
+                |r| walk(r).control_rate = 2000.0,
                 "control_rate",
                 "at most 1000 Hz",
             ),
             (|r| r.stand_time = f64::NAN, "stand_time", "at most 60 s"),
             (|r| r.sit_time = 61.0, "sit_time", "at most 60 s"),
-            (|r| r.duration = Some(-1.0), "duration", "> 0 s"),
+            (|r| walk(r).duration = Some(-1.0), "duration", "> 0 s"),
         ];
         for (change, name, needle) in cases {
             let mut run = settings();

@@ -87,6 +87,27 @@ pub struct RunParts<P> {
     pub recorder: Option<Recorder>,
 }
 
+/// `walk` standing still: its gait, pose and lift height, zero twist.
+fn standing(walk: &Command) -> Command {
+    Command {
+        twist: Twist::default(),
+        ..*walk
+    }
+}
+
+impl<P> RunParts<P> {
+    /// The controller's data a run of these parts starts from ([`Run::new`]): standing on
+    /// the believed terrain at time 0. Its targets are the pose a robot must be in before
+    /// the run's first tick.
+    ///
+    /// # Errors
+    /// [`ControllerError`] if the controller cannot start.
+    pub fn initial_data(&self) -> Result<ControllerData, ControllerError> {
+        let now = &DriftedTerrain::at(self.believed.as_ref(), &self.drift, 0.0);
+        self.controller.init(&standing(&self.walk), now)
+    }
+}
+
 /// The result of a run.
 pub struct RunOutcome<P> {
     /// The metrics (all zero but time and counts where the platform knows no truth).
@@ -174,6 +195,9 @@ where
     /// [`RunError::Controller`] if the controller cannot start (the log is finished by the
     /// recorder's `Drop`).
     pub fn new(parts: RunParts<P>) -> Result<Self, RunError> {
+        let data = parts
+            .initial_data()
+            .map_err(|source| RunError::Controller { time: 0.0, source })?;
         let RunParts {
             controller,
             believed,
@@ -187,14 +211,7 @@ where
             recorder,
         } = parts;
         let dt = 1.0 / control_rate;
-        let stand = Command {
-            twist: Twist::default(),
-            ..walk
-        };
-        let now = &DriftedTerrain::at(believed.as_ref(), &drift, 0.0);
-        let data = controller
-            .init(&stand, now)
-            .map_err(|source| RunError::Controller { time: 0.0, source })?;
+        let stand = standing(&walk);
         Ok(Run {
             controller,
             believed,
@@ -250,6 +267,55 @@ where
             self.interrupted = true;
             self.over = true;
         }
+    }
+
+    /// Ends the walk now: from the next tick on the controller is commanded to stand (zero
+    /// twist), for at most `max_ticks` more ticks. Resumes a run that the stop flag or a
+    /// platform fault ended ([`RunOutcome::interrupted`] and [`RunOutcome::fault`] still say
+    /// why); a platform that still reports its fault ends it again at the next read.
+    pub fn stop_walking(&mut self, max_ticks: u64) {
+        let now = self.done as f64 * self.dt;
+        self.stop_time = Some(self.stop_time.map_or(now, |s| s.min(now)));
+        self.ticks = self.done + max_ticks;
+        self.over = false;
+    }
+
+    /// Logs `message` (MCAP `/log`) at the present run time, if the run keeps a log.
+    pub fn event(&mut self, level: foxglove::messages::log::Level, message: &str) {
+        let time = self.done as f64 * self.dt;
+        if let Some(rec) = self.recorder.as_mut() {
+            rec.event(time, level, message);
+        }
+    }
+
+    /// Steps the run until it is over or `stop` is raised (then [`Run::interrupt`]),
+    /// showing each tick to `observe`: the loop of [`run`].
+    ///
+    /// # Errors
+    /// [`RunError`] naming the failing part and the time; the run is then over.
+    pub fn drive(
+        &mut self,
+        stop: &AtomicBool,
+        mut observe: impl FnMut(&TickView<'_>),
+    ) -> Result<(), RunError> {
+        loop {
+            if self.is_over() {
+                return Ok(());
+            }
+            if stop.load(Ordering::Relaxed) {
+                self.interrupt();
+                return Ok(());
+            }
+            match self.step()? {
+                Some(view) => observe(&view),
+                None => return Ok(()),
+            }
+        }
+    }
+
+    /// The platform, e.g. to inspect or reconfigure it between ticks.
+    pub fn platform_mut(&mut self) -> &mut P {
+        &mut self.platform
     }
 
     /// Control ticks run so far.
@@ -339,6 +405,9 @@ where
         platform
             .write(&targets)
             .map_err(|e| platform_err(time, e))?;
+        if let (Some(warning), Some(rec)) = (platform.warning(), recorder.as_mut()) {
+            rec.event(time, foxglove::messages::log::Level::Warning, &warning);
+        }
         platform.advance(dt).map_err(|e| platform_err(time, e))?;
         let truth = platform.truth();
         if let Some(t) = &truth {
@@ -408,27 +477,14 @@ where
 pub fn run<P>(
     parts: RunParts<P>,
     stop: &AtomicBool,
-    mut observe: impl FnMut(&TickView<'_>),
+    observe: impl FnMut(&TickView<'_>),
 ) -> Result<RunOutcome<P>, RunError>
 where
     P: Platform + Observe,
     P::Error: Display,
 {
     let mut run = Run::new(parts)?;
-    let result = loop {
-        if run.is_over() {
-            break Ok(());
-        }
-        if stop.load(Ordering::Relaxed) {
-            run.interrupt();
-            break Ok(());
-        }
-        match run.step() {
-            Ok(Some(view)) => observe(&view),
-            Ok(None) => break Ok(()),
-            Err(e) => break Err(e),
-        }
-    };
+    let result = run.drive(stop, observe);
     let outcome = run.finish()?;
     result.map(|()| outcome)
 }

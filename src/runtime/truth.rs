@@ -31,6 +31,13 @@ pub trait Observe {
     fn fault(&self) -> Option<String> {
         None
     }
+
+    /// Something the last [`Platform::write`](hexapod_core::Platform::write) did that the
+    /// log should record (targets clamped into the joint limits), if any. The run loop logs
+    /// it as a warning (MCAP `/log`) after every write.
+    fn warning(&self) -> Option<String> {
+        None
+    }
 }
 
 impl Observe for SimPlatform {

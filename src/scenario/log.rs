@@ -16,8 +16,22 @@ impl BuiltScenario {
     /// # Errors
     /// [`RecorderError`] if the file cannot be created.
     pub fn recorder(&self, path: &Path, scenario_toml: &str) -> Result<Recorder, RecorderError> {
+        self.recorder_with(path, scenario_toml, BTreeMap::new())
+    }
+
+    /// [`BuiltScenario::recorder`] with `extra` metadata entries (e.g. the platform of a
+    /// hardware run) added to the `run` metadata.
+    ///
+    /// # Errors
+    /// [`RecorderError`] if the file cannot be created.
+    pub fn recorder_with(
+        &self,
+        path: &Path,
+        scenario_toml: &str,
+        extra: BTreeMap<String, String>,
+    ) -> Result<Recorder, RecorderError> {
         let s = &self.scenario;
-        let metadata = BTreeMap::from([
+        let mut metadata = BTreeMap::from([
             ("scenario".to_owned(), s.name.clone()),
             ("scenario_file".to_owned(), s.source.display().to_string()),
             ("scenario_toml".to_owned(), scenario_toml.to_owned()),
@@ -28,6 +42,7 @@ impl BuiltScenario {
                 env!("CARGO_PKG_VERSION").to_owned(),
             ),
         ]);
+        metadata.extend(extra);
         let mut recorder = Recorder::create(path, &self.model, &self.urdf, metadata)?;
         let g = &s.ground;
         recorder.record_terrain(&self.terrain as &dyn Terrain, g.min, g.max, 0.02);
