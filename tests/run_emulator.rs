@@ -834,3 +834,26 @@ fn cli_checks_the_port_before_creating_the_output_directory() {
         assert!(!base.join(kind).exists(), "its parent was created");
     }
 }
+
+#[test]
+fn cli_reads_the_urdf_before_the_port_and_names_it() {
+    let dir = out_dir("urdf");
+    let path = dir.join("broken.urdf");
+    std::fs::write(&path, "<robot name=\"x\"></robot>\n").unwrap();
+    for scenario in [None, Some("flat_walk")] {
+        let mut args = vec![
+            "run",
+            "--port",
+            "/nonexistent",
+            "--urdf",
+            path.to_str().unwrap(),
+        ];
+        args.extend(scenario.map(|s| ["--scenario", s]).into_iter().flatten());
+        let o = hexapod(&args);
+        assert!(!o.status.success());
+        let v: Value = serde_json::from_slice(&o.stdout).expect("JSON error on stdout");
+        let msg = v["error"]["message"].as_str().unwrap();
+        assert!(msg.contains("broken.urdf"), "{scenario:?}: {msg}");
+        assert!(!msg.contains("/nonexistent"), "{scenario:?}: {msg}");
+    }
+}
