@@ -105,3 +105,75 @@ pub(super) fn set_feet_down(
         skipped: None,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use hexapod_core::gait::GaitKind;
+    use hexapod_core::terrain::Flat;
+    use hexapod_core::{
+        Command, Controller, ControllerConfig, Feedback, HexapodModel, TickInput, Twist,
+    };
+    use hexapod_dxl::fault::FaultKind;
+    use hexapod_dxl::protocol1::ErrorBits;
+
+    /// A tripod walk ticked until some legs swing.
+    fn mid_stride() -> ControllerData {
+        let model = HexapodModel::phantomx();
+        let controller = Controller::new(&model, ControllerConfig::default()).unwrap();
+        let ground = Flat::default();
+        let command = Command {
+            twist: Twist::new(0.04, 0.0, 0.0),
+            gait: GaitKind::Tripod.gait(),
+            ..Command::default()
+        };
+        let mut data = controller.init(&command, &ground).unwrap();
+        for _ in 0..5 {
+            let feedback = Feedback {
+                position: data.joints().to_array(),
+                ..Feedback::default()
+            };
+            let input = TickInput {
+                command: &command,
+                feedback: &feedback,
+                terrain: &ground,
+                dt: 0.02,
+            };
+            controller.tick(&mut data, &input).unwrap();
+        }
+        data
+    }
+
+    fn alarm_on(joint: usize) -> ServoFault {
+        ServoFault {
+            joint,
+            id: 1,
+            kind: FaultKind::Alarm(ErrorBits(ErrorBits::OVERHEATING)),
+        }
+    }
+
+    #[test]
+    fn feet_are_set_down_only_if_no_faulty_servo_must_move_and_all_answer() {
+        let data = mid_stride();
+        let (swinging, standing): (Vec<LegId>, Vec<LegId>) = LegId::ALL
+            .into_iter()
+            .partition(|&l| data.leg_phase(l).is_swing());
+        assert_eq!((swinging.len(), standing.len()), (3, 3), "a tripod mid-stride");
+        let ok = [None; 18];
+        // A faulty femur on a leg in stance: the swinging legs still land.
+        let femur = |l: LegId| 3 * l.index() + 1;
+        assert_eq!(
+            settle_refusal(&[alarm_on(femur(standing[0]))], &ok, &data),
+            None
+        );
+        // On a swinging leg: that foot cannot be set down.
+        let why = settle_refusal(&[alarm_on(femur(swinging[0]))], &ok, &data).unwrap();
+        assert!(why.contains("is on a swinging leg"), "{why}");
+        assert!(why.contains(&joint_name(femur(swinging[0]))), "{why}");
+        // A servo that missed its read, wherever it is.
+        let mut missed = ok;
+        missed[femur(standing[1])] = Some(JointFault::Timeout);
+        let why = settle_refusal(&[alarm_on(femur(standing[0]))], &missed, &data).unwrap();
+        assert_eq!(why, format!("{} does not answer", joint_name(femur(standing[1]))));
+    }
+}
