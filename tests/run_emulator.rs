@@ -14,9 +14,9 @@
 //! several consecutive misses, every read and readback is retried).
 
 use hexapod::core::gait::GaitKind;
+use hexapod::core::terrain::TerrainDesc;
 use hexapod::core::terrain::{Flat, TerrainModel};
 use hexapod::core::terrain_fit::FitMode;
-use hexapod::core::terrain::TerrainDesc;
 use hexapod::core::{HexapodModel, LegId, Twist};
 use hexapod::hardware::{
     HardwareRun, RunPlan, SETTLE_MARGIN, SIT_HEIGHT, Walk, run_hardware, sitting_pose,
@@ -285,7 +285,11 @@ fn an_overheating_servo_stops_the_gait_and_sits() {
     // The fault is seen by the next read: one tick after the injection. The RM leg was in
     // stance then, so the other legs still set their feet down before the sit.
     assert_eq!(report.settle.skipped, None);
-    assert!(report.settle.standing && report.settle.ticks > 0, "{:?}", report.settle);
+    assert!(
+        report.settle.standing && report.settle.ticks > 0,
+        "{:?}",
+        report.settle
+    );
     assert_eq!(
         report.ticks,
         (injected_at.unwrap() * RATE).round() as u64 + report.settle.ticks
@@ -395,7 +399,9 @@ fn the_safe_start_stands_on_the_believed_terrain() {
     let _g = serial();
     let emu = EmulatorHandle::spawn(Emulator::phantomx(EmulatorOptions::default())).unwrap();
     let mut run = hardware_run(config(&emu), Some(0.2), out_dir("ramp").join("run.mcap"));
-    let ramp: TerrainDesc = toml::from_str("type = \"ramp\"\nangle = 0.2\nstart = [0.0, 0.0]\ndirection = 0.0\n").unwrap();
+    let ramp: TerrainDesc =
+        toml::from_str("type = \"ramp\"\nangle = 0.2\nstart = [0.0, 0.0]\ndirection = 0.0\n")
+            .unwrap();
     let RunPlan::Walk(w) = &mut run.plan else {
         unreachable!()
     };

@@ -43,7 +43,9 @@ fn return_delay_raw(us: u32) -> Result<u8, CliError> {
 /// A zero baud, a Return Delay Time the register cannot hold, a non-positive rate.
 pub fn run(a: &TimingArgs, out: &mut dyn Write) -> Result<(), CliError> {
     if a.baud == 0 {
-        return Err(CliError::invalid("--baud 0 is invalid: expected a rate > 0 bps"));
+        return Err(CliError::invalid(
+            "--baud 0 is invalid: expected a rate > 0 bps",
+        ));
     }
     if !(a.control_rate.is_finite() && a.control_rate > 0.0) {
         return Err(CliError::invalid(format!(
@@ -93,7 +95,10 @@ mod tests {
         assert_eq!(t[1]["fits"], true);
         for bad in [1, 510] {
             let e = return_delay_raw(bad).unwrap_err();
-            assert!(e.to_string().contains(&format!("--return-delay {bad}")), "{e}");
+            assert!(
+                e.to_string().contains(&format!("--return-delay {bad}")),
+                "{e}"
+            );
         }
         assert_eq!(return_delay_raw(500).unwrap(), 250);
     }

@@ -47,13 +47,28 @@ pub struct RunArgs {
     #[arg(long, default_value = "tripod", conflicts_with = "scenario")]
     pub gait: String,
     /// Forward speed (m/s).
-    #[arg(long, default_value_t = 0.04, allow_hyphen_values = true, conflicts_with = "scenario")]
+    #[arg(
+        long,
+        default_value_t = 0.04,
+        allow_hyphen_values = true,
+        conflicts_with = "scenario"
+    )]
     pub vx: f64,
     /// Leftward speed (m/s).
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true, conflicts_with = "scenario")]
+    #[arg(
+        long,
+        default_value_t = 0.0,
+        allow_hyphen_values = true,
+        conflicts_with = "scenario"
+    )]
     pub vy: f64,
     /// Yaw rate, counter-clockwise (rad/s).
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true, conflicts_with = "scenario")]
+    #[arg(
+        long,
+        default_value_t = 0.0,
+        allow_hyphen_values = true,
+        conflicts_with = "scenario"
+    )]
     pub yaw_rate: f64,
     /// Walking time (s); 0 (the default) = until Ctrl-C. With --scenario: the run length
     /// (> 0 s, standing start included), replacing the scenario's `duration`.

@@ -161,7 +161,10 @@ impl Observe for Metered {
                 .iter()
                 .map(|&(k, by)| format!("{} by {by:.4} rad", joint_name(k)))
                 .collect();
-            format!("targets clamped into the joint limits: {}", joints.join(", "))
+            format!(
+                "targets clamped into the joint limits: {}",
+                joints.join(", ")
+            )
         })
     }
 }

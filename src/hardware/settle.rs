@@ -158,7 +158,11 @@ mod tests {
         let (swinging, standing): (Vec<LegId>, Vec<LegId>) = LegId::ALL
             .into_iter()
             .partition(|&l| data.leg_phase(l).is_swing());
-        assert_eq!((swinging.len(), standing.len()), (3, 3), "a tripod mid-stride");
+        assert_eq!(
+            (swinging.len(), standing.len()),
+            (3, 3),
+            "a tripod mid-stride"
+        );
         let ok = [None; 18];
         // A faulty femur on a leg in stance: the swinging legs still land.
         let femur = |l: LegId| 3 * l.index() + 1;
@@ -174,6 +178,9 @@ mod tests {
         let mut missed = ok;
         missed[femur(standing[1])] = Some(JointFault::Timeout);
         let why = settle_refusal(&[alarm_on(femur(standing[0]))], &missed, &data).unwrap();
-        assert_eq!(why, format!("{} does not answer", joint_name(femur(standing[1]))));
+        assert_eq!(
+            why,
+            format!("{} does not answer", joint_name(femur(standing[1])))
+        );
     }
 }

@@ -50,10 +50,11 @@ impl TickTiming {
     pub fn phantomx(baud: u32, return_delay: u8) -> TickTiming {
         let goals = PHANTOMX_IDS.map(|id| (id, [0u8; 4]));
         // The encoder accepts these by construction (distinct valid IDs, 90 parameter bytes).
-        let write_bytes = protocol1::sync_write(ax12::GOAL_POSITION.address, &goals)
-            .map_or(0, |p| p.len());
-        let read_bytes = protocol1::read(PHANTOMX_IDS[0], ax12::FEEDBACK_ADDRESS, ax12::FEEDBACK_LEN)
-            .map_or(0, |p| p.len());
+        let write_bytes =
+            protocol1::sync_write(ax12::GOAL_POSITION.address, &goals).map_or(0, |p| p.len());
+        let read_bytes =
+            protocol1::read(PHANTOMX_IDS[0], ax12::FEEDBACK_ADDRESS, ax12::FEEDBACK_LEN)
+                .map_or(0, |p| p.len());
         let reply_bytes = PACKET_OVERHEAD + usize::from(ax12::FEEDBACK_LEN);
         let servos = PHANTOMX_IDS.len();
         let bytes = write_bytes + servos * (read_bytes + reply_bytes);
