@@ -29,7 +29,7 @@ pub struct TimingArgs {
 fn return_delay_raw(us: u32) -> Result<u8, CliError> {
     u8::try_from(us / 2)
         .ok()
-        .filter(|&raw| us % 2 == 0 && raw <= 254)
+        .filter(|&raw| us.is_multiple_of(2) && raw <= 254)
         .ok_or_else(|| {
             CliError::invalid(format!(
                 "--return-delay {us} is invalid: expected an even number of µs from 0 to 508"
