@@ -477,29 +477,15 @@ fn clamped_targets_are_counted_per_joint_and_never_exceed_the_limit() {
 #[test]
 fn cli_runs_a_scenario_with_the_closed_loop_and_sets_the_feet_down() {
     let _g = serial();
-    let emu = EmulatorHandle::spawn(Emulator::phantomx(EmulatorOptions::default())).unwrap();
-    let out = out_dir("scenario");
-    let cfg = config_file(&emu, &out, LOST_MARGIN);
-    let o = hexapod(&[
-        "run",
-        "--config",
-        cfg.to_str().unwrap(),
+    let args = [
         "--scenario",
         "flat_walk",
         "--controller",
         "closed_loop",
         "--duration",
         "1.7",
-        "--stand-time",
-        "0.5",
-        "--sit-time",
-        "0.5",
-        "--json",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let v: Value = serde_json::from_slice(&o.stdout).expect("JSON report");
+    ];
+    let (_emu, out, v) = cli_run("scenario", &args);
     assert_eq!(v["scenario"], "flat_walk");
     assert_eq!(v["controller"], "closed_loop");
     assert_eq!(v["pacing"], "real_time");
@@ -576,28 +562,27 @@ fn hexapod(args: &[&str]) -> std::process::Output {
         .expect("hexapod runs")
 }
 
+/// `hexapod run --json` with `extra` arguments on a fresh emulator (0.5 s stand and sit,
+/// artifacts in `out_dir(name)`), which must succeed: the emulator, the output directory and
+/// the JSON report.
+fn cli_run(name: &str, extra: &[&str]) -> (EmulatorHandle, PathBuf, Value) {
+    let emu = EmulatorHandle::spawn(Emulator::phantomx(EmulatorOptions::default())).unwrap();
+    let out = out_dir(name);
+    let cfg = config_file(&emu, &out, LOST_MARGIN);
+    let (cfg, dir) = (cfg.to_str().unwrap(), out.to_str().unwrap());
+    let mut args = vec!["run", "--config", cfg, "--stand-time", "0.5"];
+    args.extend(["--sit-time", "0.5", "--json", "--out", dir]);
+    args.extend(extra);
+    let o = hexapod(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: Value = serde_json::from_slice(&o.stdout).expect("JSON report");
+    (emu, out, v)
+}
+
 #[test]
 fn cli_runs_on_the_emulator_port_and_reports_json() {
     let _g = serial();
-    let emu = EmulatorHandle::spawn(Emulator::phantomx(EmulatorOptions::default())).unwrap();
-    let out = out_dir("cli");
-    let cfg = config_file(&emu, &out, LOST_MARGIN);
-    let o = hexapod(&[
-        "run",
-        "--config",
-        cfg.to_str().unwrap(),
-        "--duration",
-        "1",
-        "--stand-time",
-        "0.5",
-        "--sit-time",
-        "0.5",
-        "--json",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let v: Value = serde_json::from_slice(&o.stdout).expect("JSON report");
+    let (emu, out, v) = cli_run("cli", &["--duration", "1"]);
     assert_eq!(v["stopped_by"], "duration");
     assert_eq!(v["torque_off"], 18);
     assert_eq!(v["traffic"]["min_bytes"], 458);
