@@ -199,3 +199,60 @@ fn cli_emulate_a_scenario_in_lock_step() {
     assert!(std::fs::metadata(dir.join("flat_walk.mcap")).unwrap().len() > 1000);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The controller's feedback over the bus is the pure simulation's, bit for bit: positions,
+/// speeds and loads (with the seeded load noise, drawn once per reading on both paths) and
+/// hence the joint targets, tick by tick (closed loop, 2 s of the obstacle course).
+#[test]
+fn over_the_bus_the_controller_sees_exactly_what_the_pure_simulation_shows() {
+    use hexapod::experiment::OverBus;
+    use hexapod::runtime::{self, TickView};
+    use hexapod::scenario::ControllerMode;
+    use hexapod_sim::SimPlatform;
+    use std::sync::atomic::AtomicBool;
+
+    let _g = serial();
+    let mut s = Scenario::open("paper_obstacle").unwrap();
+    s.seed = 6;
+    s.controller.mode = ControllerMode::ClosedLoop;
+    s.duration = 2.0;
+    let built = s.build().unwrap();
+    type Tick = ([f64; 18], [f64; 18], [f64; 18], [f64; 18]);
+    fn tick(v: &TickView<'_>) -> Tick {
+        let f = v.feedback;
+        (f.position, f.velocity, f.load, v.data.targets().position)
+    }
+    let stop = AtomicBool::new(false);
+    let (mut sim, mut bus): (Vec<Tick>, Vec<Tick>) = (Vec::new(), Vec::new());
+    let platform = SimPlatform::new(&built.model, &built.sim, &built.scene).unwrap();
+    runtime::run(built.run_parts(platform, None).unwrap(), &stop, |v| {
+        sim.push(tick(v))
+    })
+    .unwrap();
+    let platform = OverBus::open(&built).unwrap();
+    runtime::run(built.run_parts(platform, None).unwrap(), &stop, |v| {
+        bus.push(tick(v))
+    })
+    .unwrap();
+    assert_eq!((sim.len(), bus.len()), (100, 100));
+    for (k, (a, b)) in sim.iter().zip(&bus).enumerate() {
+        for (what, x, y) in [
+            ("position", a.0, b.0),
+            ("velocity", a.1, b.1),
+            ("load", a.2, b.2),
+            ("target", a.3, b.3),
+        ] {
+            for j in 0..18 {
+                assert_eq!(
+                    x[j].to_bits(),
+                    y[j].to_bits(),
+                    "tick {k}: {what}[{j}] {} in the simulation, {} over the bus",
+                    x[j],
+                    y[j]
+                );
+            }
+        }
+    }
+    // Loads are not all zero: the comparison covers the noise and the stance torques.
+    assert!(sim[50].2.iter().any(|l| l.abs() > 0.05));
+}

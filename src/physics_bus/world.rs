@@ -6,7 +6,7 @@
 use super::clock::Clock;
 use crate::recorder::{Recorder, Snapshot};
 use crate::runtime::{Metrics, Truth};
-use hexapod_core::{JointTargets, Platform};
+use hexapod_core::{Feedback, JointTargets, Platform};
 use hexapod_dxl::ax12;
 use hexapod_dxl::config::{JointConfig, joint_name};
 use hexapod_dxl::emulator::{EmulatedServo, Plant};
@@ -130,6 +130,13 @@ impl World {
     /// servo's own direction and offset, and the simulated alarms.
     fn write_back(&mut self, servos: &mut [EmulatedServo]) -> Result<(), String> {
         let fb = self.sim.read().map_err(|e| format!("feedback: {e}"))?;
+        self.write_feedback(&fb, servos);
+        Ok(())
+    }
+
+    /// [`Self::write_back`] of a reading already taken (each reading draws the simulator's
+    /// load noise once, as one read of the pure simulation does).
+    fn write_feedback(&mut self, fb: &Feedback, servos: &mut [EmulatedServo]) {
         for k in 0..18 {
             let jc = self.joints[k];
             let alarm = self.sim.servo(k).map_or(0, |s| s.alarm());
@@ -147,7 +154,6 @@ impl World {
             }
             self.torque_limit[k] = s.get(&ax12::TORQUE_LIMIT);
         }
-        Ok(())
     }
 
     /// Runs `n` physics steps with the servos' targets, observing every control period, and
@@ -260,6 +266,6 @@ pub(super) fn initial_servos(world: &mut World) -> Result<Vec<EmulatedServo>, St
         .zip(fb.position)
         .map(|(j, q)| EmulatedServo::new(j.id, ax12::sense_ticks(j.servo_angle(q))))
         .collect();
-    world.write_back(&mut servos)?;
+    world.write_feedback(&fb, &mut servos);
     Ok(servos)
 }
