@@ -501,11 +501,12 @@ fn over_bus_table(out: &mut String, results: &PaperResults, e: usize) {
          talks through a pty to the AX-12A bus emulator whose servos the scenario's world moves \
          (lock step: each goal SYNC_WRITE is one control period; everything the controller \
          knows crossed the wire in register units), against the pure simulation of the same \
-         seed. Bytes are both directions per tick; the achieved rate is control ticks per \
-         wall-clock second, unpaced, on the machine that generated this file.\n\n\
+         seed. Bytes are both directions per tick. The control rate the driver and the bus \
+         sustained depends on the machine, so it is not in this file: `--json` gives it per \
+         run (`over_bus[].wire.achieved_rate`, ticks per wall-clock second, unpaced).\n\n\
          | seed | tilt max (deg) sim / bus | falls sim / bus | hanging legs sim / bus | \
-         oversteps sim / bus | touchdowns sim / bus | goal at (s) sim / bus | bytes per tick | \
-         achieved rate (Hz) |\n|---|---|---|---|---|---|---|---|---|"
+         oversteps sim / bus | touchdowns sim / bus | goal at (s) sim / bus | bytes per tick |\n\
+         |---|---|---|---|---|---|---|---|"
     );
     let goal = |t: Option<f64>| t.map_or("not reached".to_owned(), |t| format!("{t:.1}"));
     for bus in runs {
@@ -520,7 +521,7 @@ fn over_bus_table(out: &mut String, results: &PaperResults, e: usize) {
         let wire = bus.wire.unwrap_or_default();
         let _ = writeln!(
             out,
-            "| {} | {:.2} / {:.2} | {} / {} | {} / {} | {} / {} | {} / {} | {} / {} | {:.1} | {:.0} |",
+            "| {} | {:.2} / {:.2} | {} / {} | {} / {} | {} / {} | {} / {} | {} / {} | {:.1} |",
             bus.seed,
             deg(s.tilt_max),
             deg(b.tilt_max),
@@ -535,7 +536,6 @@ fn over_bus_table(out: &mut String, results: &PaperResults, e: usize) {
             goal(sim.time_to_goal),
             goal(bus.time_to_goal),
             wire.bytes_per_tick,
-            wire.achieved_rate,
         );
     }
     out.push('\n');
