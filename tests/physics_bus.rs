@@ -256,3 +256,86 @@ fn over_the_bus_the_controller_sees_exactly_what_the_pure_simulation_shows() {
     // Loads are not all zero: the comparison covers the noise and the stance torques.
     assert!(sim[50].2.iter().any(|l| l.abs() > 0.05));
 }
+
+/// A child process killed if the test fails before it exits.
+struct Reaped(std::process::Child);
+
+impl Drop for Reaped {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+/// `hexapod run` against `hexapod dxl emulate --scenario` in lock step, as on the robot: the
+/// closed loop walks a second of flat_walk over the wire, stands, sits, switches off, and both
+/// programs exit 0 (the emulator waits for the driver's last reads after the release).
+#[test]
+fn hexapod_run_walks_the_physics_backed_bus_and_both_exit_cleanly() {
+    let _g = serial();
+    let dir = std::env::temp_dir().join(format!("hexapod-physbus-run-{}", std::process::id()));
+    let mut emulator = Reaped(
+        Command::new(env!("CARGO_BIN_EXE_hexapod"))
+            .args([
+                "dxl",
+                "emulate",
+                "--scenario",
+                "flat_walk",
+                "--lock-step",
+                "--out",
+            ])
+            .arg(dir.join("bus"))
+            .stdout(Stdio::piped())
+            .spawn()
+            .unwrap(),
+    );
+    let mut lines = BufReader::new(emulator.0.stdout.take().unwrap()).lines();
+    let first: Value = serde_json::from_str(&lines.next().unwrap().unwrap()).unwrap();
+    let port = first["port"].as_str().unwrap().to_owned();
+    // Wide reply margins (a reply that comes is taken at once; lock step replies after the
+    // period's physics).
+    std::fs::create_dir_all(&dir).unwrap();
+    let config = dir.join("robot.toml");
+    std::fs::write(
+        &config,
+        format!("port = \"{port}\"\n[bus]\ntimeout_margin_ms = 1000\n"),
+    )
+    .unwrap();
+    let run = Command::new(env!("CARGO_BIN_EXE_hexapod"))
+        .args([
+            "run",
+            "--scenario",
+            "flat_walk",
+            "--controller",
+            "closed_loop",
+        ])
+        .args(["--duration", "1", "--no-pacing", "--config"])
+        .arg(&config)
+        .arg("--out")
+        .arg(dir.join("run"))
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert!(
+        run.status.success(),
+        "{stdout}\n{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let report: Value = serde_json::from_str(stdout.trim()).unwrap();
+    assert_eq!(report["controller"], "closed_loop");
+    assert_eq!(report["stopped_by"], "duration");
+    assert_eq!(report["traffic"]["max_bytes"], 458);
+    let world: Value = serde_json::from_str(&lines.next().unwrap().unwrap()).unwrap();
+    assert!(emulator.0.wait().unwrap().success());
+    // Every control tick of the run was one goal write, so one period of the world; the
+    // stand-up and the sit-down wrote goals too.
+    let ticks = report["ticks"].as_u64().unwrap();
+    let writes = world["goal_writes"].as_u64().unwrap();
+    assert!(writes > ticks, "{writes} goal writes for {ticks} ticks");
+    let duration = world["metrics"]["duration"].as_f64().unwrap();
+    assert!(
+        (duration - writes as f64 * PERIOD).abs() < 1e-9,
+        "{duration} s for {writes} writes"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -16,6 +16,9 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
+/// How long a released bus must hear nothing before the run ends.
+const QUIET: Duration = Duration::from_secs(1);
+
 /// How often the command looks at the bus and the signal flag.
 const POLL: Duration = Duration::from_millis(20);
 
@@ -78,10 +81,19 @@ pub fn emulate(a: EmulateArgs, out: &mut dyn Write) -> Result<(), CliError> {
     out.flush()?;
     let start = Instant::now();
     let interrupt = interrupt::install();
-    while !bus.released()
-        && interrupt.raised().is_none()
+    // Released (every servo switched off) ends the run once the client has gone quiet: a
+    // driver still reads after its sit-down (the last pose, the reset check).
+    let mut heard = (bus.emulator().stats().instructions, Instant::now());
+    while interrupt.raised().is_none()
         && a.seconds.is_none_or(|s| start.elapsed().as_secs_f64() < s)
     {
+        let instructions = bus.emulator().stats().instructions;
+        if instructions != heard.0 {
+            heard = (instructions, Instant::now());
+        }
+        if bus.released() && heard.1.elapsed() >= QUIET {
+            break;
+        }
         std::thread::sleep(POLL);
     }
     let state = bus.state();
