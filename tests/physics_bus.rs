@@ -152,10 +152,25 @@ fn lock_step_reaches_the_goal_reports_the_motor_torque_and_counts_periods() {
 /// `hexapod dxl emulate --scenario flat_walk --lock-step` end to end: it prints its port,
 /// serves a client's goal writes, and when the client switches every servo off it writes
 /// metrics.json (the simulated time of the writes) and the MCAP log, and exits 0.
-#[test]
-fn cli_emulate_a_scenario_in_lock_step() {
-    let _g = serial();
-    let dir = std::env::temp_dir().join(format!("hexapod-physbus-cli-{}", std::process::id()));
+/// A child process killed if the test fails before it exits.
+struct Reaped(std::process::Child);
+
+impl Drop for Reaped {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+/// `hexapod dxl emulate --scenario flat_walk --lock-step --out DIR`: the process, its stdout
+/// lines after the first, and the first (the port line).
+fn emulate(
+    out: &std::path::Path,
+) -> (
+    Reaped,
+    std::io::Lines<BufReader<std::process::ChildStdout>>,
+    Value,
+) {
     let mut child = Command::new(env!("CARGO_BIN_EXE_hexapod"))
         .args([
             "dxl",
@@ -165,12 +180,20 @@ fn cli_emulate_a_scenario_in_lock_step() {
             "--lock-step",
             "--out",
         ])
-        .arg(&dir)
+        .arg(out)
         .stdout(Stdio::piped())
         .spawn()
         .unwrap();
     let mut lines = BufReader::new(child.stdout.take().unwrap()).lines();
     let first: Value = serde_json::from_str(&lines.next().unwrap().unwrap()).unwrap();
+    (Reaped(child), lines, first)
+}
+
+#[test]
+fn cli_emulate_a_scenario_in_lock_step() {
+    let _g = serial();
+    let dir = std::env::temp_dir().join(format!("hexapod-physbus-cli-{}", std::process::id()));
+    let (mut child, mut lines, first) = emulate(&dir);
     let port = first["port"].as_str().unwrap().to_owned();
     assert_eq!(first["lock_step"], Value::Bool(true));
     let mut config = RobotConfig::phantomx(&port);
@@ -189,7 +212,7 @@ fn cli_emulate_a_scenario_in_lock_step() {
     targets.enabled = [false; 18];
     platform.write(&targets).unwrap();
     let report: Value = serde_json::from_str(&lines.next().unwrap().unwrap()).unwrap();
-    assert!(child.wait().unwrap().success());
+    assert!(child.0.wait().unwrap().success());
     let file: Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("metrics.json")).unwrap()).unwrap();
     assert_eq!(file, report);
@@ -257,16 +280,6 @@ fn over_the_bus_the_controller_sees_exactly_what_the_pure_simulation_shows() {
     assert!(sim[50].2.iter().any(|l| l.abs() > 0.05));
 }
 
-/// A child process killed if the test fails before it exits.
-struct Reaped(std::process::Child);
-
-impl Drop for Reaped {
-    fn drop(&mut self) {
-        let _ = self.0.kill();
-        let _ = self.0.wait();
-    }
-}
-
 /// `hexapod run` against `hexapod dxl emulate --scenario` in lock step, as on the robot: the
 /// closed loop walks a second of flat_walk over the wire, stands, sits, switches off, and both
 /// programs exit 0 (the emulator waits for the driver's last reads after the release).
@@ -274,23 +287,7 @@ impl Drop for Reaped {
 fn hexapod_run_walks_the_physics_backed_bus_and_both_exit_cleanly() {
     let _g = serial();
     let dir = std::env::temp_dir().join(format!("hexapod-physbus-run-{}", std::process::id()));
-    let mut emulator = Reaped(
-        Command::new(env!("CARGO_BIN_EXE_hexapod"))
-            .args([
-                "dxl",
-                "emulate",
-                "--scenario",
-                "flat_walk",
-                "--lock-step",
-                "--out",
-            ])
-            .arg(dir.join("bus"))
-            .stdout(Stdio::piped())
-            .spawn()
-            .unwrap(),
-    );
-    let mut lines = BufReader::new(emulator.0.stdout.take().unwrap()).lines();
-    let first: Value = serde_json::from_str(&lines.next().unwrap().unwrap()).unwrap();
+    let (mut emulator, mut lines, first) = emulate(&dir.join("bus"));
     let port = first["port"].as_str().unwrap().to_owned();
     // Wide reply margins (a reply that comes is taken at once; lock step replies after the
     // period's physics).
