@@ -25,13 +25,20 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--port", help="a serial port (default: an emulator)")
     parser.add_argument("--ids", type=int, nargs="+", default=[1, 2, 3])
     parser.add_argument("--goal", type=float, default=0.2, help="goal of the first servo (rad)")
+    parser.add_argument(
+        "--timeout",
+        type=float,
+        help="reply margin (s); default 0.02 on a port, 1.0 on the emulator, whose thread a busy machine may delay",
+    )
     args = parser.parse_args(argv)
 
     with contextlib.ExitStack() as stack:
         port = args.port
         if port is None:
             port = stack.enter_context(dxl.Emulator(ids=args.ids)).port
-        bus = stack.enter_context(dxl.Bus(port, timeout=0.02, retries=1))
+        # A reply that comes is taken at once: a wide margin costs only the absent IDs' probes.
+        timeout = args.timeout if args.timeout is not None else (0.02 if args.port else 1.0)
+        bus = stack.enter_context(dxl.Bus(port, timeout=timeout, retries=1))
         found = bus.scan(args.ids)
         print(f"found: {sorted(found)} (model numbers {sorted(set(found.values()))})")
         for sid in sorted(found):
@@ -48,7 +55,7 @@ def main(argv: list[str] | None = None) -> None:
         bus.set_torque_enable(first, True)
         start = time.monotonic()
         while abs(bus.present_position(first) - args.goal) > 2 * RAD_PER_TICK:
-            if time.monotonic() - start > 5.0:
+            if time.monotonic() - start > 30.0:
                 raise SystemExit(f"servo {first} did not reach {args.goal} rad")
             time.sleep(0.01)
         position, speed, load = bus.feedback(first)
