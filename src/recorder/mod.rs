@@ -35,7 +35,7 @@ pub use scene::ObstacleMarker;
 use disk_sync::DiskSync;
 use foxglove::messages::{FrameTransforms, Grid, JointState, JointStates, Log, SceneUpdate};
 use foxglove::{Channel, ChannelBuilder, Context, McapAttachment, McapWriter, McapWriterHandle};
-use hexapod_core::{HexapodModel, Isometry3, Joint, JointAngles, LegId, PerLeg, Terrain, Vector3};
+use hexapod_core::{HexapodModel, Isometry3, Joint, JointAngles, LegId, PerLeg, Terrain};
 use log_file::LogFile;
 use std::borrow::Cow;
 use std::collections::BTreeMap;
@@ -362,10 +362,7 @@ impl Recorder {
             },
             t,
         );
-        let feet: [Vector3<f64>; 6] = core::array::from_fn(|i| {
-            let leg = LegId::ALL[i];
-            s.body * self.model.leg_fk(leg, &q[leg])
-        });
+        let feet = scene::world_feet(&self.model, &s.body, &q);
         self.markers
             .log_with_time(&scene::update(&feet, &s.contact, &self.obstacles, stamp), t);
         let legs = LegStates {

@@ -4,7 +4,21 @@ use foxglove::messages::{
     Color, CubePrimitive, LinePrimitive, Point3, Pose, Quaternion, SceneEntity, SceneUpdate,
     SpherePrimitive, Timestamp, Vector3 as FgVector3, line_primitive,
 };
-use hexapod_core::{Isometry3, Vector3};
+use hexapod_core::{HexapodModel, Isometry3, JointAngles, LegId, PerLeg, Vector3};
+
+/// The feet in the world (m): the body pose applied to each leg's FK (38)-(40) as a point,
+/// so that the body's translation counts, not only its rotation.
+pub fn world_feet(
+    model: &HexapodModel,
+    body: &Isometry3<f64>,
+    q: &PerLeg<JointAngles>,
+) -> [Vector3<f64>; 6] {
+    core::array::from_fn(|i| {
+        let leg = LegId::ALL[i];
+        body.transform_point(&model.leg_fk(leg, &q[leg]).into())
+            .coords
+    })
+}
 
 /// A box drawn in the scene: its world pose (centre), edge lengths (m), and whether the
 /// controller's terrain model knows it (hidden obstacles are drawn red).
@@ -133,5 +147,28 @@ pub fn update(
     SceneUpdate {
         deletions: Vec::new(),
         entities: vec![feet_entity, polygon, boxes],
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Away from the origin the body's translation must reach the markers (it once did not:
+    /// `Isometry3 * Vector3` only rotates).
+    #[test]
+    fn feet_are_placed_by_the_whole_body_pose() {
+        let model = HexapodModel::phantomx();
+        let q = model.neutral_joints();
+        let body = Isometry3::new(Vector3::new(0.45, -0.2, 0.1), Vector3::new(0.0, 0.0, 0.3));
+        let feet = world_feet(&model, &body, &q);
+        for leg in LegId::ALL {
+            let local = model.leg_fk(leg, &q[leg]);
+            let expected = body.rotation * local + body.translation.vector;
+            assert!((feet[leg.index()] - expected).norm() < 1e-12, "{leg:?}");
+        }
+        // Standing at the origin, level: the feet are the body-frame FK points.
+        let home = world_feet(&model, &Isometry3::identity(), &q);
+        assert!((home[0] - model.leg_fk(LegId::LF, &q[LegId::LF])).norm() < 1e-15);
     }
 }
