@@ -6,7 +6,7 @@
 //! MCAP records are `opcode: u8, length: u64 LE, body` (mcap.dev/spec); an open chunk still
 //! has the writer's placeholder length (`u64::MAX`), so it never reads as complete.
 
-use mcap::records::{Metadata, Record};
+use mcap::records::{ChunkHeader, Metadata, Record};
 use serde::Serialize;
 use std::fs::File;
 use std::io::{BufReader, BufWriter, Read};
@@ -148,10 +148,14 @@ pub fn recover(input: &Path, output: &Path) -> Result<Recovery, RecoverError> {
                 break;
             }
             Record::Chunk { header, data } => {
-                let decoded = mcap::read::ChunkReader::new(header, &data[..]).and_then(|chunk| {
-                    chunk
-                        .map(|r| r.map(Record::into_owned))
-                        .collect::<Result<Vec<_>, _>>()
+                let decoded = verified_chunk(&header, &data).and_then(|(plain, header)| {
+                    mcap::read::ChunkReader::new(header, &plain[..])
+                        .and_then(|chunk| {
+                            chunk
+                                .map(|r| r.map(Record::into_owned))
+                                .collect::<Result<Vec<_>, _>>()
+                        })
+                        .map_err(|e| e.to_string())
                 });
                 match decoded {
                     Ok(inner) => {
@@ -287,4 +291,40 @@ impl Records {
         }
         Next::Record(op, body)
     }
+}
+/// The largest chunk a recovery decompresses (bytes): the recorder writes chunks of about a
+/// second (tens of kB); a header that claims more is damage, and is not allocated.
+const MAX_CHUNK_BYTES: u64 = 64 << 20;
+
+/// A chunk's data decompressed, with its size and CRC checked, and the header that describes
+/// it uncompressed: a damaged chunk is an error here, before mcap's record reader, which
+/// trusts the record lengths it finds (a flipped byte could ask it for petabytes).
+fn verified_chunk(header: &ChunkHeader, data: &[u8]) -> Result<(Vec<u8>, ChunkHeader), String> {
+    let size = header.uncompressed_size;
+    if size > MAX_CHUNK_BYTES {
+        return Err(format!(
+            "claims {size} bytes uncompressed, over the {MAX_CHUNK_BYTES}-byte limit"
+        ));
+    }
+    let plain = match header.compression.as_str() {
+        "" => data.to_vec(),
+        "zstd" => zstd::bulk::decompress(data, size as usize).map_err(|e| format!("zstd: {e}"))?,
+        other => return Err(format!("compression `{other}` is not supported")),
+    };
+    if plain.len() as u64 != size {
+        return Err(format!(
+            "{} bytes uncompressed, the header says {size}",
+            plain.len()
+        ));
+    }
+    // A CRC of 0 means "not computed" (MCAP specification, Chunk record).
+    if header.uncompressed_crc != 0 && crc32fast::hash(&plain) != header.uncompressed_crc {
+        return Err("uncompressed data does not match its CRC".to_owned());
+    }
+    let plain_header = ChunkHeader {
+        compression: String::new(),
+        compressed_size: size,
+        ..header.clone()
+    };
+    Ok((plain, plain_header))
 }
