@@ -50,12 +50,14 @@ static ALLOCATOR: Counting = Counting;
 #[test]
 fn a_steady_tick_allocates_nothing() {
     let h = EmulatorHandle::spawn(Emulator::phantomx(EmulatorOptions::default())).unwrap();
+    // Wide margins: a reply that comes is taken at once, and a late one (a busy machine) must
+    // not become a retry, whose error path allocates.
     let port = serialport::new(h.port_name(), 1_000_000)
-        .timeout(Duration::from_millis(25))
+        .timeout(Duration::from_secs(10))
         .open()
         .unwrap();
     let options = BusOptions {
-        margin: Duration::from_millis(25),
+        margin: Duration::from_secs(10),
         ..BusOptions::default()
     };
     let mut p = DxlPlatform::new(
