@@ -27,6 +27,16 @@ fn json_lines(out: &Output) -> Vec<Value> {
         .collect()
 }
 
+/// The first JSON line of a run that must have succeeded (its stderr otherwise).
+fn first_success(out: &Output) -> Value {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    json_lines(out).swap_remove(0)
+}
+
 fn vec3(v: &Value) -> [f64; 3] {
     let a: Vec<f64> = v
         .as_array()
@@ -50,12 +60,7 @@ fn fk_prints_the_library_result() {
         ],
         b"",
     );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v = &json_lines(&out)[0];
+    let v = &first_success(&out);
     let foot = HexapodModel::phantomx().leg_fk(LegId::RR, &JointAngles::new(0.1, -0.4, 1.8));
     let got = vec3(&v["foot"]);
     for k in 0..3 {
@@ -70,8 +75,7 @@ fn ik_round_trips_through_fk() {
         &["kinematics", "ik", "--leg", "lf", "--foot", "0.2,0.16,-0.1"],
         b"",
     );
-    assert!(out.status.success());
-    let q = vec3(&json_lines(&out)[0]["joints"]);
+    let q = vec3(&first_success(&out)["joints"]);
     let p = HexapodModel::phantomx().leg_fk(LegId::LF, &JointAngles::from_array(q));
     assert!((p - nalgebra::Vector3::new(0.2, 0.16, -0.1)).norm() < 1e-12);
 }
@@ -185,12 +189,7 @@ fn fk_with_huge_finite_angles_prints_finite_feet() {
             &["kinematics", "fk", "--leg", "lm", "--joints", joints],
             b"",
         );
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        let v = &json_lines(&out)[0];
+        let v = &first_success(&out);
         let q: Vec<f64> = joints.split(',').map(|s| s.parse().unwrap()).collect();
         let foot = model.leg_fk(LegId::LM, &JointAngles::new(q[0], q[1], q[2]));
         assert!(foot.iter().all(|c| c.is_finite()), "{foot:?}");
