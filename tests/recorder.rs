@@ -16,6 +16,7 @@ fn snapshot(model: &HexapodModel, k: u32) -> Snapshot {
         body: Isometry3::translation(0.05 * t, 0.0, 0.1),
         commanded: q,
         measured: q,
+        posed: None,
         velocity: [0.0; 18],
         sensed_torque: [0.1; 18],
         model_torque: Some([0.11; 18]),

@@ -201,6 +201,7 @@ impl World {
             body: t.body,
             commanded: self.targets.position,
             measured,
+            posed: None,
             velocity,
             sensed_torque: t.motor_torque,
             model_torque: None,

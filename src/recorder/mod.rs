@@ -115,6 +115,10 @@ pub struct Snapshot {
     pub commanded: [f64; 18],
     /// Measured joint positions (rad).
     pub measured: [f64; 18],
+    /// The joint positions (rad) that go with `body` in `/tf` and `/markers`, if not
+    /// `measured`: the simulator's, taken with its true body (the measurement a tick
+    /// consumed was read a tick before), so the drawn feet are the true ones.
+    pub posed: Option<[f64; 18]>,
     /// Measured joint velocities (rad/s).
     pub velocity: [f64; 18],
     /// Sensed joint torques (N·m), e.g. the AX-12A Present Load converted.
@@ -127,7 +131,8 @@ pub struct Snapshot {
     pub swing: [bool; 6],
     /// Whether each leg is in the lowering part of its swing.
     pub lowering: [bool; 6],
-    /// Whether each foot touches the ground.
+    /// Whether each foot touches the ground: the simulator's truth, or on hardware (no
+    /// truth) the controller's stance set.
     pub contact: [bool; 6],
 }
 
@@ -333,7 +338,7 @@ impl Recorder {
         let t = nanos(s.time).max(self.last_time);
         self.last_time = t;
         let stamp = frames::stamp(t);
-        let q = PerLeg::<JointAngles>::from_array(&s.measured);
+        let q = PerLeg::<JointAngles>::from_array(s.posed.as_ref().unwrap_or(&s.measured));
         self.tf
             .log_with_time(&frames::transforms(&self.model, &s.body, &q, stamp), t);
         let mut joints = Vec::with_capacity(36);

@@ -427,13 +427,15 @@ where
                 body: truth.map_or(*data.locomotion().t_gb(), |t| t.body),
                 commanded: targets.position,
                 measured: feedback.position,
+                posed: truth.map(|t| t.joints),
                 velocity: feedback.velocity,
                 sensed_torque: feedback.load,
                 model_torque,
                 phase,
                 swing,
                 lowering,
-                contact: truth.map_or([false; 6], |t| t.contact),
+                // Without a truth (hardware), the feet the controller stands on.
+                contact: truth.map_or(swing.map(|s| !s), |t| t.contact),
             });
         }
         *done = k + 1;

@@ -18,6 +18,8 @@ pub struct Truth {
     pub body_contact: bool,
     /// Torque each servo applies (N·m), leg-major.
     pub motor_torque: [f64; 18],
+    /// Joint angles (rad, leg-major) now: the feedback a tick consumed is a tick older.
+    pub joints: [f64; 18],
 }
 
 /// A platform that may know the truth, and may ask the run to stop.
@@ -51,6 +53,7 @@ impl Truth {
             contact: feet.0.map(|f| f.in_contact),
             body_contact: w.body_in_contact(),
             motor_torque: sim.motor_torques(),
+            joints: w.joint_positions(),
         }
     }
 }
