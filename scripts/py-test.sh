@@ -12,7 +12,7 @@ root=$(pwd)
 crate=crates/hexapod-py
 
 # Pinned test and build tools (versions published on PyPI for CPython 3.9+ / 3.11).
-PY_DEPS=(pytest==9.2.0 numpy==2.4.6 mypy==2.4.1 matplotlib==3.11.2 maturin==1.16.0 mcap==1.6.0 mcap-protobuf-support==0.6.0)
+PY_DEPS=(pytest==9.2.0 numpy==2.4.6 mypy==2.4.1 matplotlib==3.11.2 maturin==1.16.0 mcap==1.6.0 mcap-protobuf-support==0.6.0 rerun-sdk==0.41.0)
 
 step() { printf '\n== %s ==\n' "$*"; }
 if ! command -v cargo >/dev/null 2>&1; then

@@ -1,0 +1,305 @@
+"""Rerun recordings of hexapod runs: ``convert`` turns a run's MCAP log into a ``.rrd`` file.
+
+Rerun's own MCAP import reads only ``/tf`` of our log; this converter draws everything, on the
+timeline ``sim_time`` (s since the start of the run):
+
+| entity | what | from |
+|---|---|---|
+| ``/world/<robot>`` | the robot's links (URDF boxes and spheres; ``<robot>`` is its name, ``phantomx_mk2``), posed by the ``/tf`` frames | the ``robot.urdf`` attachment, ``/tf`` |
+| ``/tf/<frame>`` | ``world → base_link → <leg>_coxa_link → … → <leg>_foot`` (named frames) | ``/tf`` |
+| ``/world/terrain`` | the terrain as a triangle mesh | ``/terrain`` |
+| ``/world/obstacles`` | boxes, red where hidden from the controller | ``/markers`` |
+| ``/world/feet`` | foot points, green in contact, grey in swing | ``/markers`` |
+| ``/world/support_polygon`` | the stance feet's polygon | ``/markers`` |
+| ``/body/{tilt,roll,pitch}`` (rad), ``/body/height`` (m) | body attitude and height | ``/tf`` |
+| ``/joints/<leg>/<joint>/{measured,commanded}`` | joint angles (rad) | ``/joint_states`` |
+| ``/torque/<leg>/<joint>/{sensed,model}`` | sensed and dynamic-model torques (N·m) | ``/joint_states`` |
+| ``/legs/<leg>/{contact,swing}`` | 1 or 0 | ``/legs`` |
+| ``/log`` | controller and run-loop events | ``/log`` |
+
+The recording carries a default layout: the 3D scene beside the body, right-front joint and
+torque plots. It needs the ``rerun`` extra (``pip install 'hexapod[rerun]'``: ``rerun-sdk``,
+whose ``rerun`` command is also the viewer, and the ``mcap`` readers). From the shell::
+
+    python -m hexapod.rerun out/flat_walk/flat_walk.mcap        # writes out/flat_walk/flat_walk.rrd
+    rerun out/flat_walk/flat_walk.rrd
+"""
+
+from __future__ import annotations
+
+import re
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+try:
+    import rerun as rr
+    import rerun.blueprint as rrb
+    from rerun.urdf import UrdfTree
+except ImportError as e:  # pragma: no cover - depends on the environment
+    raise ImportError(
+        "hexapod.rerun needs the Rerun SDK: pip install 'hexapod[rerun]' (rerun-sdk 0.41)"
+    ) from e
+
+import numpy as np
+
+from ._log import Log, read_log
+from ._scene import body_angles, rgba, terrain_mesh
+
+__all__ = ["ConvertSummary", "blueprint", "convert", "read_log", "TIMELINE"]
+
+#: The recording's timeline: run time in seconds.
+TIMELINE = "sim_time"
+LEGS = ("lf", "lm", "lr", "rf", "rm", "rr")
+JOINTS = ("coxa", "femur", "tibia")
+FOOT_RADIUS = 0.008
+
+
+@dataclass(frozen=True)
+class ConvertSummary:
+    """What ``convert`` wrote: the file, the number of ticks (``/tf`` messages), the run's
+    length (s) and every entity path logged."""
+
+    rrd: Path
+    ticks: int
+    duration: float
+    entities: tuple[str, ...]
+
+
+def blueprint(robot: str = "phantomx_mk2", time_panel: rrb.TimePanel | None = None) -> rrb.Blueprint:
+    """The recordings' default layout: the 3D scene (the camera following the body of the
+    URDF robot named ``robot``; collision shapes hidden) beside the body and right-front leg
+    plots, playing from the start unless ``time_panel`` says otherwise."""
+    return rrb.Blueprint(
+        rrb.Horizontal(
+            rrb.Spatial3DView(
+                origin="/world",
+                contents=["$origin/**", f"- /world/{robot}/collision_geometries/**"],
+                name="robot and terrain",
+                spatial_information=rrb.SpatialInformation(target_frame="world"),
+                eye_controls=rrb.EyeControls3D(
+                    position=[-0.45, -0.55, 0.4],
+                    look_target=[0.05, 0.0, 0.05],
+                    eye_up=[0.0, 0.0, 1.0],
+                    tracking_entity=f"/world/{robot}/visual_geometries/base_link/visual_0",
+                ),
+            ),
+            rrb.Vertical(
+                rrb.TimeSeriesView(origin="/body", name="body tilt, roll, pitch (rad), height (m)"),
+                rrb.TimeSeriesView(origin="/joints/rf", name="right-front joints (rad)"),
+                rrb.TimeSeriesView(origin="/torque/rf", name="right-front torques: sensed vs model (N·m)"),
+            ),
+            column_shares=[3, 2],
+        ),
+        time_panel if time_panel is not None else rrb.TimePanel(timeline=TIMELINE, state="collapsed"),
+        rrb.BlueprintPanel(state="collapsed"),
+        rrb.SelectionPanel(state="collapsed"),
+    )
+
+
+class _Writer:
+    """One recording: logs and remembers each entity path."""
+
+    def __init__(self, rec: rr.RecordingStream) -> None:
+        self.rec = rec
+        self.entities: set[str] = set()
+
+    def log(self, path: str, *what: Any, static: bool = False) -> None:
+        self.entities.add(path)
+        self.rec.log(path, *what, static=static)
+
+    def series(self, path: str, times: list[float], values: list[float]) -> None:
+        if not times:
+            return
+        self.entities.add(path)
+        self.rec.send_columns(
+            path,
+            indexes=[rr.TimeColumn(TIMELINE, duration=np.asarray(times))],
+            columns=rr.Scalars.columns(scalars=np.asarray(values)),
+        )
+
+
+def _robot_name(log: Log) -> str:
+    """The `<robot name=...>` of the attached URDF (the URDF loader's entity name)."""
+    if log.urdf is not None:
+        m = re.search(rb'<robot[^>]*\sname="([^"]+)"', log.urdf)
+        if m:
+            return m.group(1).decode()
+    return "robot"
+
+
+def _robot(w: _Writer, log: Log) -> None:
+    """The URDF's links: static geometry in the link frames, which `/tf` poses."""
+    if log.urdf is None:
+        return
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "robot.urdf"
+        path.write_bytes(log.urdf)
+        tree = UrdfTree.from_file_path(path, entity_path_prefix="world")
+        tree.log_urdf_to_recording(w.rec)
+    w.entities.add(f"/world/{tree.name}")
+
+
+def _frames(w: _Writer, log: Log) -> None:
+    """`/tf` as named-frame transforms, one entity per child frame, and the body series."""
+    columns: dict[str, tuple[str, list[float], list[list[float]], list[list[float]]]] = {}
+    body: dict[str, tuple[list[float], list[float]]] = {k: ([], []) for k in ("tilt", "roll", "pitch", "height")}
+    for t, msg in log.messages("/tf"):
+        for tf in msg.transforms:
+            entry = columns.setdefault(tf.child_frame_id, (tf.parent_frame_id, [], [], []))
+            entry[1].append(t)
+            entry[2].append([tf.translation.x, tf.translation.y, tf.translation.z])
+            q = tf.rotation
+            entry[3].append([q.x, q.y, q.z, q.w])
+            if tf.child_frame_id == "base_link":
+                for name, value in zip(("tilt", "roll", "pitch"), body_angles(q)):
+                    body[name][0].append(t)
+                    body[name][1].append(value)
+                body["height"][0].append(t)
+                body["height"][1].append(tf.translation.z)
+    for child, (parent, times, translation, quaternion) in columns.items():
+        path = f"/tf/{child}"
+        w.entities.add(path)
+        n = len(times)
+        w.rec.send_columns(
+            path,
+            indexes=[rr.TimeColumn(TIMELINE, duration=np.asarray(times))],
+            columns=rr.Transform3D.columns(
+                translation=np.asarray(translation),
+                quaternion=np.asarray(quaternion),
+                parent_frame=[parent] * n,
+                child_frame=[child] * n,
+            ),
+        )
+    for name, (times, values) in body.items():
+        w.series(f"/body/{name}", times, values)
+
+
+def _terrain(w: _Writer, log: Log) -> None:
+    for _t, grid in log.messages("/terrain")[:1]:
+        vertices, triangles, normals, colors = terrain_mesh(grid)
+        w.log(
+            "/world/terrain",
+            rr.Mesh3D(
+                vertex_positions=vertices,
+                triangle_indices=triangles,
+                vertex_normals=normals,
+                vertex_colors=colors,
+            ),
+            static=True,
+        )
+
+
+def _markers(w: _Writer, log: Log) -> None:
+    """Feet and support polygon per tick; the obstacles once (they do not move)."""
+    obstacles_logged = False
+    for t, update in log.messages("/markers"):
+        w.rec.set_time(TIMELINE, duration=t)
+        for entity in update.entities:
+            if entity.id == "feet":
+                w.log(
+                    "/world/feet",
+                    rr.Points3D(
+                        [[s.pose.position.x, s.pose.position.y, s.pose.position.z] for s in entity.spheres],
+                        radii=[s.size.x / 2 for s in entity.spheres],
+                        colors=[rgba(s.color) for s in entity.spheres],
+                        labels=list(LEGS[: len(entity.spheres)]),
+                        show_labels=False,
+                    ),
+                )
+            elif entity.id == "support_polygon":
+                strips = [[[p.x, p.y, p.z] for p in line.points] for line in entity.lines]
+                w.log(
+                    "/world/support_polygon",
+                    rr.LineStrips3D(
+                        [s + s[:1] for s in strips],
+                        radii=[line.thickness / 2 for line in entity.lines],
+                        colors=[rgba(line.color) for line in entity.lines],
+                    ),
+                )
+            elif entity.id == "obstacles" and not obstacles_logged and entity.cubes:
+                obstacles_logged = True
+                cubes = entity.cubes
+                w.log(
+                    "/world/obstacles",
+                    rr.Boxes3D(
+                        centers=[[c.pose.position.x, c.pose.position.y, c.pose.position.z] for c in cubes],
+                        half_sizes=[[c.size.x / 2, c.size.y / 2, c.size.z / 2] for c in cubes],
+                        quaternions=[
+                            rr.Quaternion(xyzw=[c.pose.orientation.x, c.pose.orientation.y, c.pose.orientation.z, c.pose.orientation.w])
+                            for c in cubes
+                        ],
+                        colors=[rgba(c.color) for c in cubes],
+                        fill_mode="solid",
+                    ),
+                    static=True,
+                )
+
+
+def _joints(w: _Writer, log: Log) -> None:
+    series: dict[str, tuple[list[float], list[float]]] = {}
+
+    def add(path: str, t: float, value: float) -> None:
+        times, values = series.setdefault(path, ([], []))
+        times.append(t)
+        values.append(value)
+
+    for t, msg in log.messages("/joint_states"):
+        for j in msg.joints:
+            name, _, command = j.name.partition("/")
+            leg, _, rest = name.partition("_")
+            joint = rest.removesuffix("_joint")
+            if command:
+                add(f"/joints/{leg}/{joint}/commanded", t, j.position)
+                if j.HasField("effort"):
+                    add(f"/torque/{leg}/{joint}/model", t, j.effort)
+            else:
+                add(f"/joints/{leg}/{joint}/measured", t, j.position)
+                if j.HasField("effort"):
+                    add(f"/torque/{leg}/{joint}/sensed", t, j.effort)
+    for t, msg in log.messages("/legs"):
+        for leg in msg.legs:
+            add(f"/legs/{leg.name}/contact", t, float(leg.contact))
+            add(f"/legs/{leg.name}/swing", t, float(leg.swing))
+    for path, (times, values) in sorted(series.items()):
+        w.series(path, times, values)
+
+
+def _events(w: _Writer, log: Log) -> None:
+    levels = {1: "DEBUG", 2: "INFO", 3: "WARN", 4: "ERROR", 5: "CRITICAL"}
+    for t, msg in log.messages("/log"):
+        w.rec.set_time(TIMELINE, duration=t)
+        w.log("/log", rr.TextLog(msg.message, level=levels.get(msg.level, "INFO")))
+
+
+def convert(mcap: str | Path, rrd: str | Path | None = None) -> ConvertSummary:
+    """Converts the hexapod MCAP log ``mcap`` into the Rerun recording ``rrd`` (default: the
+    log's path with ``.rrd``), with the robot, terrain, feet, support polygon, obstacles and
+    time series described in the module documentation.
+
+    Raises ``FileNotFoundError`` for a missing log, ``ValueError`` naming the file for one
+    that is not a finished hexapod log.
+    """
+    mcap = Path(mcap)
+    rrd = Path(rrd) if rrd is not None else mcap.with_suffix(".rrd")
+    log = read_log(mcap)
+    scenario = log.metadata.get("run", {}).get("scenario", mcap.stem)
+    rec = rr.RecordingStream("hexapod", recording_id=f"{scenario}-{mcap.stem}")
+    rec.save(rrd, default_blueprint=blueprint(_robot_name(log)))
+    w = _Writer(rec)
+    try:
+        w.log("/world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, rr.CoordinateFrame("world"), static=True)
+        for path in ("/world/terrain", "/world/obstacles", "/world/feet", "/world/support_polygon"):
+            w.log(path, rr.CoordinateFrame("world"), static=True)
+        _robot(w, log)
+        _terrain(w, log)
+        _frames(w, log)
+        _markers(w, log)
+        _joints(w, log)
+        _events(w, log)
+    finally:
+        rec.flush()
+        rec.disconnect()
+    tf = log.messages("/tf")
+    return ConvertSummary(rrd=rrd, ticks=len(tf), duration=tf[-1][0], entities=tuple(sorted(w.entities)))
