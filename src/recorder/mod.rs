@@ -6,10 +6,10 @@
 //!
 //! | topic | schema | content |
 //! |---|---|---|
-//! | `/tf` | `foxglove.FrameTransforms` | `world → base_link`, and every leg's `base_link → coxa → femur → tibia → foot` from FK (38)-(40) of the measured joints |
+//! | `/tf` | `foxglove.FrameTransforms` | `world → base_link`, and every leg's `base_link → coxa → femur → tibia → foot` from FK (38)-(40) of the joints at that time (the simulator's with its true body; on hardware the measured ones with the controller's body estimate) |
 //! | `/joint_states` | `foxglove.JointStates` | per joint: measured position, velocity and sensed torque (`<leg>_<joint>_joint`); commanded position and model torque (`<leg>_<joint>_joint/command`) |
 //! | `/terrain` | `foxglove.Grid` | FLOAT32 `elevation` sampled from h(x, y), once |
-//! | `/markers` | `foxglove.SceneUpdate` | feet (green in contact, grey in swing), the support polygon of the stance feet, obstacles |
+//! | `/markers` | `foxglove.SceneUpdate` | feet at the `/tf` foot frames (green in contact, grey in swing; on hardware the controller's stance legs), the support polygon of the stance feet, obstacles |
 //! | `/legs` | `hexapod.LegStates` | per leg: gait phase, swing/stance, lowering, contact |
 //! | `/log` | `foxglove.Log` | controller and run-loop events |
 //!
