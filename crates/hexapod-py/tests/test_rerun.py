@@ -152,10 +152,16 @@ def test_cli_writes_beside_the_log_and_names_a_bad_file(
     assert report["rrd"] == str(log.with_suffix(".rrd")) and report["ticks"] == TICKS
     assert log.with_suffix(".rrd").stat().st_size > 10_000
 
-    bad = tmp_path / "not_a_log.mcap"
-    bad.write_text("hello")
-    done = subprocess.run([sys.executable, "-m", "hexapod.rerun", str(bad)], capture_output=True, text=True)
-    assert done.returncode == 1
-    assert str(bad) in json.loads(done.stdout)["error"]["message"]
+    # Not an MCAP, only its magic, a truncated log: an error naming the file, no traceback.
+    truncated = log.read_bytes()[:5000]
+    for name, content in [("text.mcap", b"hello"), ("magic.mcap", b"\x89MCAP0\r\n"), ("cut.mcap", truncated)]:
+        bad = tmp_path / name
+        bad.write_bytes(content)
+        done = subprocess.run([sys.executable, "-m", "hexapod.rerun", str(bad)], capture_output=True, text=True)
+        assert done.returncode == 1, (name, done.stderr)
+        assert str(bad) in json.loads(done.stdout)["error"]["message"], name
+        assert "Traceback" not in done.stderr, done.stderr
+        with pytest.raises(ValueError, match="not a readable MCAP log"):
+            hrr.convert(bad)
     with pytest.raises(FileNotFoundError):
         hrr.convert(tmp_path / "missing.mcap")

@@ -6,7 +6,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from mcap.exceptions import McapError
 from mcap.reader import make_reader
 from mcap_protobuf.decoder import DecoderFactory
 
@@ -46,9 +45,10 @@ def read_log(path: str | Path) -> Log:
             log.metadata = {m.name: dict(m.metadata) for m in reader.iter_metadata()}
             for _schema, channel, message, decoded in reader.iter_decoded_messages(log_time_order=True):
                 log.topics.setdefault(channel.topic, []).append((message.log_time * 1e-9, decoded))
-        except (McapError, EOFError, ValueError) as e:
+        except Exception as e:  # the readers raise many kinds (struct, protobuf, OS) on a bad file
             raise ValueError(
-                f"{path}: not a readable MCAP log ({e}); an unfinished log can be rewritten with "
+                f"{path}: not a readable MCAP log ({type(e).__name__}: {e}); an unfinished log can be "
+                "rewritten with "
                 "`hexapod log recover`"
             ) from e
     if not log.messages("/tf"):
