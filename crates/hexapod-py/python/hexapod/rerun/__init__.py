@@ -33,16 +33,26 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-try:
-    import rerun as rr
-    import rerun.blueprint as rrb
-    from rerun.urdf import UrdfTree
-except ImportError as e:  # pragma: no cover - depends on the environment
-    raise ImportError(
-        "hexapod.rerun needs the Rerun SDK: pip install 'hexapod[rerun]' (rerun-sdk 0.41)"
-    ) from e
 
-import numpy as np
+def _require_extra() -> None:
+    """Fails with the install command if the extra's packages (the Rerun SDK 0.41 with
+    `rerun.urdf`, the MCAP readers) are missing."""
+    try:
+        import mcap_protobuf.decoder  # noqa: F401
+        import rerun.urdf  # noqa: F401
+    except ImportError as e:
+        raise ImportError(
+            f"hexapod.rerun needs the `rerun` extra ({e}): pip install 'hexapod[rerun]' "
+            "(rerun-sdk 0.41, mcap, mcap-protobuf-support)"
+        ) from e
+
+
+_require_extra()
+
+import numpy as np  # noqa: E402
+import rerun as rr  # noqa: E402
+import rerun.blueprint as rrb  # noqa: E402
+from rerun.urdf import UrdfTree  # noqa: E402
 
 from ._log import Log, read_log
 from ._scene import body_angles, rgba, terrain_mesh
