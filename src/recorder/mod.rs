@@ -92,7 +92,8 @@ pub struct LegState {
     pub swing: bool,
     /// True during the lowering part of the swing (where Algorithm 1 acts).
     pub lowering: bool,
-    /// True while the foot touches the ground (sensed or simulated).
+    /// True while the foot touches the ground: simulated, or on hardware the controller's
+    /// stance (the leg does not swing).
     pub contact: bool,
 }
 
