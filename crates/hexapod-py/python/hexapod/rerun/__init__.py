@@ -54,10 +54,10 @@ import rerun as rr  # noqa: E402
 import rerun.blueprint as rrb  # noqa: E402
 from rerun.urdf import UrdfTree  # noqa: E402
 
-from ._log import Log, read_log
+from ._log import LogReader
 from ._scene import body_angles, rgba, terrain_mesh
 
-__all__ = ["ConvertSummary", "blueprint", "convert", "read_log", "TIMELINE"]
+__all__ = ["ConvertSummary", "LogReader", "blueprint", "convert", "TIMELINE"]
 
 #: The recording's timeline: run time in seconds.
 TIMELINE = "sim_time"
@@ -109,207 +109,214 @@ def blueprint(robot: str = "phantomx_mk2", time_panel: rrb.TimePanel | None = No
 
 
 class _Writer:
-    """One recording: logs and remembers each entity path."""
+    """One recording being written: logs, buffers the time series and sends them as columns
+    every ``FLUSH_TICKS`` ticks (so a long log is converted in bounded memory), and remembers
+    each entity path."""
 
     def __init__(self, rec: rr.RecordingStream) -> None:
         self.rec = rec
         self.entities: set[str] = set()
+        self.scalars: dict[str, tuple[list[float], list[float]]] = {}
+        self.transforms: dict[str, tuple[str, list[float], list[list[float]], list[list[float]]]] = {}
 
     def log(self, path: str, *what: Any, static: bool = False) -> None:
         self.entities.add(path)
         self.rec.log(path, *what, static=static)
 
-    def series(self, path: str, times: list[float], values: list[float]) -> None:
-        if not times:
-            return
-        self.entities.add(path)
-        self.rec.send_columns(
-            path,
-            indexes=[rr.TimeColumn(TIMELINE, duration=np.asarray(times))],
-            columns=rr.Scalars.columns(scalars=np.asarray(values)),
-        )
+    def scalar(self, path: str, t: float, value: float) -> None:
+        times, values = self.scalars.setdefault(path, ([], []))
+        times.append(t)
+        values.append(value)
+
+    def transform(self, t: float, tf: Any) -> None:
+        entry = self.transforms.setdefault(tf.child_frame_id, (tf.parent_frame_id, [], [], []))
+        entry[1].append(t)
+        entry[2].append([tf.translation.x, tf.translation.y, tf.translation.z])
+        entry[3].append([tf.rotation.x, tf.rotation.y, tf.rotation.z, tf.rotation.w])
+
+    def flush(self) -> None:
+        """Sends the buffered columns."""
+        for path, (times, values) in self.scalars.items():
+            if times:
+                self.entities.add(path)
+                self.rec.send_columns(
+                    path,
+                    indexes=[rr.TimeColumn(TIMELINE, duration=np.asarray(times))],
+                    columns=rr.Scalars.columns(scalars=np.asarray(values)),
+                )
+        for child, (parent, times, translation, quaternion) in self.transforms.items():
+            if times:
+                path = f"/tf/{child}"
+                self.entities.add(path)
+                self.rec.send_columns(
+                    path,
+                    indexes=[rr.TimeColumn(TIMELINE, duration=np.asarray(times))],
+                    columns=rr.Transform3D.columns(
+                        translation=np.asarray(translation),
+                        quaternion=np.asarray(quaternion),
+                        parent_frame=[parent] * len(times),
+                        child_frame=[child] * len(times),
+                    ),
+                )
+        self.scalars.clear()
+        self.transforms.clear()
 
 
-def _robot_name(log: Log) -> str:
+#: Ticks of time series buffered before they are sent.
+FLUSH_TICKS = 1000
+
+
+def _robot_name(urdf: bytes | None) -> str:
     """The `<robot name=...>` of the attached URDF (the URDF loader's entity name)."""
-    if log.urdf is not None:
-        m = re.search(rb'<robot[^>]*\sname="([^"]+)"', log.urdf)
+    if urdf is not None:
+        m = re.search(rb'<robot[^>]*\sname="([^"]+)"', urdf)
         if m:
             return m.group(1).decode()
     return "robot"
 
 
-def _robot(w: _Writer, log: Log) -> None:
+def _robot(w: _Writer, urdf: bytes | None) -> None:
     """The URDF's links: static geometry in the link frames, which `/tf` poses."""
-    if log.urdf is None:
+    if urdf is None:
         return
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "robot.urdf"
-        path.write_bytes(log.urdf)
+        path.write_bytes(urdf)
         tree = UrdfTree.from_file_path(path, entity_path_prefix="world")
         tree.log_urdf_to_recording(w.rec)
     w.entities.add(f"/world/{tree.name}")
 
 
-def _frames(w: _Writer, log: Log) -> None:
+def _frames(w: _Writer, t: float, msg: Any) -> None:
     """`/tf` as named-frame transforms, one entity per child frame, and the body series."""
-    columns: dict[str, tuple[str, list[float], list[list[float]], list[list[float]]]] = {}
-    body: dict[str, tuple[list[float], list[float]]] = {k: ([], []) for k in ("tilt", "roll", "pitch", "height")}
-    for t, msg in log.messages("/tf"):
-        for tf in msg.transforms:
-            entry = columns.setdefault(tf.child_frame_id, (tf.parent_frame_id, [], [], []))
-            entry[1].append(t)
-            entry[2].append([tf.translation.x, tf.translation.y, tf.translation.z])
-            q = tf.rotation
-            entry[3].append([q.x, q.y, q.z, q.w])
-            if tf.child_frame_id == "base_link":
-                for name, value in zip(("tilt", "roll", "pitch"), body_angles(q)):
-                    body[name][0].append(t)
-                    body[name][1].append(value)
-                body["height"][0].append(t)
-                body["height"][1].append(tf.translation.z)
-    for child, (parent, times, translation, quaternion) in columns.items():
-        path = f"/tf/{child}"
-        w.entities.add(path)
-        n = len(times)
-        w.rec.send_columns(
-            path,
-            indexes=[rr.TimeColumn(TIMELINE, duration=np.asarray(times))],
-            columns=rr.Transform3D.columns(
-                translation=np.asarray(translation),
-                quaternion=np.asarray(quaternion),
-                parent_frame=[parent] * n,
-                child_frame=[child] * n,
-            ),
-        )
-    for name, (times, values) in body.items():
-        w.series(f"/body/{name}", times, values)
+    for tf in msg.transforms:
+        w.transform(t, tf)
+        if tf.child_frame_id == "base_link":
+            for name, value in zip(("tilt", "roll", "pitch"), body_angles(tf.rotation)):
+                w.scalar(f"/body/{name}", t, value)
+            w.scalar("/body/height", t, tf.translation.z)
 
 
-def _terrain(w: _Writer, log: Log) -> None:
-    for _t, grid in log.messages("/terrain")[:1]:
-        vertices, triangles, normals, colors = terrain_mesh(grid)
-        w.log(
-            "/world/terrain",
-            rr.Mesh3D(
-                vertex_positions=vertices,
-                triangle_indices=triangles,
-                vertex_normals=normals,
-                vertex_colors=colors,
-            ),
-            static=True,
-        )
+def _terrain(w: _Writer, _t: float, grid: Any) -> None:
+    vertices, triangles, normals, colors = terrain_mesh(grid)
+    mesh = rr.Mesh3D(vertex_positions=vertices, triangle_indices=triangles, vertex_normals=normals, vertex_colors=colors)
+    w.log("/world/terrain", mesh, static=True)
 
 
-def _markers(w: _Writer, log: Log) -> None:
-    """Feet and support polygon per tick; the obstacles once (they do not move)."""
-    obstacles_logged = False
-    for t, update in log.messages("/markers"):
-        w.rec.set_time(TIMELINE, duration=t)
-        for entity in update.entities:
-            if entity.id == "feet":
-                w.log(
-                    "/world/feet",
-                    rr.Points3D(
-                        [[s.pose.position.x, s.pose.position.y, s.pose.position.z] for s in entity.spheres],
-                        radii=[s.size.x / 2 for s in entity.spheres],
-                        colors=[rgba(s.color) for s in entity.spheres],
-                        labels=list(LEGS[: len(entity.spheres)]),
-                        show_labels=False,
-                    ),
-                )
-            elif entity.id == "support_polygon":
-                strips = [[[p.x, p.y, p.z] for p in line.points] for line in entity.lines]
-                w.log(
-                    "/world/support_polygon",
-                    rr.LineStrips3D(
-                        [s + s[:1] for s in strips],
-                        radii=[line.thickness / 2 for line in entity.lines],
-                        colors=[rgba(line.color) for line in entity.lines],
-                    ),
-                )
-            elif entity.id == "obstacles" and not obstacles_logged and entity.cubes:
-                obstacles_logged = True
-                cubes = entity.cubes
-                w.log(
-                    "/world/obstacles",
-                    rr.Boxes3D(
-                        centers=[[c.pose.position.x, c.pose.position.y, c.pose.position.z] for c in cubes],
-                        half_sizes=[[c.size.x / 2, c.size.y / 2, c.size.z / 2] for c in cubes],
-                        quaternions=[
-                            rr.Quaternion(xyzw=[c.pose.orientation.x, c.pose.orientation.y, c.pose.orientation.z, c.pose.orientation.w])
-                            for c in cubes
-                        ],
-                        colors=[rgba(c.color) for c in cubes],
-                        fill_mode="solid",
-                    ),
-                    static=True,
-                )
+def _markers(w: _Writer, t: float, update: Any) -> None:
+    """Feet and support polygon; the obstacles once, static (they do not move)."""
+    w.rec.set_time(TIMELINE, duration=t)
+    for entity in update.entities:
+        if entity.id == "feet":
+            spheres = entity.spheres
+            w.log(
+                "/world/feet",
+                rr.Points3D(
+                    [[s.pose.position.x, s.pose.position.y, s.pose.position.z] for s in spheres],
+                    radii=[s.size.x / 2 for s in spheres],
+                    colors=[rgba(s.color) for s in spheres],
+                    labels=list(LEGS[: len(spheres)]),
+                    show_labels=False,
+                ),
+            )
+        elif entity.id == "support_polygon":
+            lines = entity.lines
+            strips = [[[p.x, p.y, p.z] for p in line.points] for line in lines]
+            w.log(
+                "/world/support_polygon",
+                rr.LineStrips3D(
+                    [s + s[:1] for s in strips],
+                    radii=[line.thickness / 2 for line in lines],
+                    colors=[rgba(line.color) for line in lines],
+                ),
+            )
+        elif entity.id == "obstacles" and entity.cubes and "/world/obstacles" not in w.entities:
+            cubes = entity.cubes
+            w.log(
+                "/world/obstacles",
+                rr.Boxes3D(
+                    centers=[[c.pose.position.x, c.pose.position.y, c.pose.position.z] for c in cubes],
+                    half_sizes=[[c.size.x / 2, c.size.y / 2, c.size.z / 2] for c in cubes],
+                    quaternions=[
+                        rr.Quaternion(xyzw=[c.pose.orientation.x, c.pose.orientation.y, c.pose.orientation.z, c.pose.orientation.w])
+                        for c in cubes
+                    ],
+                    colors=[rgba(c.color) for c in cubes],
+                    fill_mode="solid",
+                ),
+                static=True,
+            )
 
 
-def _joints(w: _Writer, log: Log) -> None:
-    series: dict[str, tuple[list[float], list[float]]] = {}
-
-    def add(path: str, t: float, value: float) -> None:
-        times, values = series.setdefault(path, ([], []))
-        times.append(t)
-        values.append(value)
-
-    for t, msg in log.messages("/joint_states"):
-        for j in msg.joints:
-            name, _, command = j.name.partition("/")
-            leg, _, rest = name.partition("_")
-            joint = rest.removesuffix("_joint")
-            if command:
-                add(f"/joints/{leg}/{joint}/commanded", t, j.position)
-                if j.HasField("effort"):
-                    add(f"/torque/{leg}/{joint}/model", t, j.effort)
-            else:
-                add(f"/joints/{leg}/{joint}/measured", t, j.position)
-                if j.HasField("effort"):
-                    add(f"/torque/{leg}/{joint}/sensed", t, j.effort)
-    for t, msg in log.messages("/legs"):
-        for leg in msg.legs:
-            add(f"/legs/{leg.name}/contact", t, float(leg.contact))
-            add(f"/legs/{leg.name}/swing", t, float(leg.swing))
-    for path, (times, values) in sorted(series.items()):
-        w.series(path, times, values)
+def _joints(w: _Writer, t: float, msg: Any) -> None:
+    """`/joint_states`: `<leg>_<joint>_joint` measured, `.../command` commanded; their efforts
+    are the sensed and the model torques."""
+    for j in msg.joints:
+        name, _, command = j.name.partition("/")
+        leg, _, rest = name.partition("_")
+        joint = rest.removesuffix("_joint")
+        angle, torque = ("commanded", "model") if command else ("measured", "sensed")
+        w.scalar(f"/joints/{leg}/{joint}/{angle}", t, j.position)
+        if j.HasField("effort"):
+            w.scalar(f"/torque/{leg}/{joint}/{torque}", t, j.effort)
 
 
-def _events(w: _Writer, log: Log) -> None:
-    levels = {1: "DEBUG", 2: "INFO", 3: "WARN", 4: "ERROR", 5: "CRITICAL"}
-    for t, msg in log.messages("/log"):
-        w.rec.set_time(TIMELINE, duration=t)
-        w.log("/log", rr.TextLog(msg.message, level=levels.get(msg.level, "INFO")))
+def _legs(w: _Writer, t: float, msg: Any) -> None:
+    for leg in msg.legs:
+        w.scalar(f"/legs/{leg.name}/contact", t, float(leg.contact))
+        w.scalar(f"/legs/{leg.name}/swing", t, float(leg.swing))
+
+
+_LEVELS = {1: "DEBUG", 2: "INFO", 3: "WARN", 4: "ERROR", 5: "CRITICAL"}
+
+
+def _event(w: _Writer, t: float, msg: Any) -> None:
+    w.rec.set_time(TIMELINE, duration=t)
+    w.log("/log", rr.TextLog(msg.message, level=_LEVELS.get(msg.level, "INFO")))
+
+
+_HANDLERS = {
+    "/tf": _frames,
+    "/terrain": _terrain,
+    "/markers": _markers,
+    "/joint_states": _joints,
+    "/legs": _legs,
+    "/log": _event,
+}
 
 
 def convert(mcap: str | Path, rrd: str | Path | None = None) -> ConvertSummary:
     """Converts the hexapod MCAP log ``mcap`` into the Rerun recording ``rrd`` (default: the
     log's path with ``.rrd``), with the robot, terrain, feet, support polygon, obstacles and
-    time series described in the module documentation.
+    time series described in the module documentation. One pass over the log: memory does not
+    grow with its length.
 
     Raises ``FileNotFoundError`` for a missing log, ``ValueError`` naming the file for one
     that is not a finished hexapod log.
     """
     mcap = Path(mcap)
     rrd = Path(rrd) if rrd is not None else mcap.with_suffix(".rrd")
-    log = read_log(mcap)
-    scenario = log.metadata.get("run", {}).get("scenario", mcap.stem)
-    rec = rr.RecordingStream("hexapod", recording_id=f"{scenario}-{mcap.stem}")
-    rec.save(rrd, default_blueprint=blueprint(_robot_name(log)))
-    w = _Writer(rec)
-    try:
-        w.log("/world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, rr.CoordinateFrame("world"), static=True)
-        for path in ("/world/terrain", "/world/obstacles", "/world/feet", "/world/support_polygon"):
-            w.log(path, rr.CoordinateFrame("world"), static=True)
-        _robot(w, log)
-        _terrain(w, log)
-        _frames(w, log)
-        _markers(w, log)
-        _joints(w, log)
-        _events(w, log)
-    finally:
-        rec.flush()
-        rec.disconnect()
-    tf = log.messages("/tf")
-    return ConvertSummary(rrd=rrd, ticks=len(tf), duration=tf[-1][0], entities=tuple(sorted(w.entities)))
+    with LogReader(mcap) as log:
+        scenario = log.metadata.get("run", {}).get("scenario", mcap.stem)
+        rec = rr.RecordingStream("hexapod", recording_id=f"{scenario}-{mcap.stem}")
+        rec.save(rrd, default_blueprint=blueprint(_robot_name(log.urdf)))
+        w = _Writer(rec)
+        ticks, duration = 0, 0.0
+        try:
+            w.log("/world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, rr.CoordinateFrame("world"), static=True)
+            for path in ("/world/terrain", "/world/obstacles", "/world/feet", "/world/support_polygon"):
+                w.rec.log(path, rr.CoordinateFrame("world"), static=True)
+            _robot(w, log.urdf)
+            for topic, t, msg in log.messages():
+                handler = _HANDLERS.get(topic)
+                if handler is not None:
+                    handler(w, t, msg)
+                if topic == "/tf":
+                    ticks, duration = ticks + 1, t
+                    if ticks % FLUSH_TICKS == 0:
+                        w.flush()
+            w.flush()
+        finally:
+            rec.flush()
+            rec.disconnect()
+    return ConvertSummary(rrd=rrd, ticks=ticks, duration=duration, entities=tuple(sorted(w.entities)))

@@ -1,56 +1,74 @@
-"""Reading a hexapod MCAP log: the decoded messages of each topic, in log-time order."""
+"""Reading a hexapod MCAP log: its URDF and metadata, then its decoded messages in one pass."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from types import TracebackType
+from typing import Any, BinaryIO, Iterator
 
-from mcap.reader import make_reader
+from mcap.reader import McapReader, make_reader
 from mcap_protobuf.decoder import DecoderFactory
 
 
-@dataclass
-class Log:
-    """A run's MCAP log, decoded (protobuf Foxglove messages; times in s since the start).
+class LogReader:
+    """An open hexapod MCAP log (protobuf Foxglove messages), a context manager.
 
-    Each topic's messages are ``(time, message)`` pairs in log-time order; a message is the
-    decoded protobuf object (``foxglove.FrameTransforms`` for ``/tf``, ...).
+    ``urdf`` is the attached robot description (``None`` if the log has none), ``metadata``
+    the metadata records by name; ``messages()`` yields ``(topic, time s, message)`` in log
+    time order, each message decoded (``foxglove.FrameTransforms`` for ``/tf``, ...), without
+    holding the log in memory.
+
+    Raises ``FileNotFoundError`` for a missing file, and ``ValueError`` naming the file for one
+    that is not a finished hexapod log (an unfinished one: ``hexapod log recover`` first).
     """
 
-    path: Path
-    urdf: bytes | None = None
-    metadata: dict[str, dict[str, str]] = field(default_factory=dict)
-    topics: dict[str, list[tuple[float, Any]]] = field(default_factory=dict)
-
-    def messages(self, topic: str) -> list[tuple[float, Any]]:
-        """The ``(time s, message)`` pairs of ``topic`` (empty if the log has none)."""
-        return self.topics.get(topic, [])
-
-
-def read_log(path: str | Path) -> Log:
-    """Reads and decodes the hexapod MCAP log at ``path``.
-
-    Raises ``FileNotFoundError`` for a missing file and ``ValueError`` naming the file for
-    one that is not a readable MCAP log (no summary: recover it with ``hexapod log recover``).
-    """
-    path = Path(path)
-    log = Log(path=path)
-    with path.open("rb") as f:
+    def __init__(self, path: str | Path) -> None:
+        self.path = Path(path)
+        self._file: BinaryIO = self.path.open("rb")
         try:
-            reader = make_reader(f, decoder_factories=[DecoderFactory()])
-            for attachment in reader.iter_attachments():
-                if attachment.name == "robot.urdf":
-                    log.urdf = attachment.data
-            log.metadata = {m.name: dict(m.metadata) for m in reader.iter_metadata()}
-            for _schema, channel, message, decoded in reader.iter_decoded_messages(log_time_order=True):
-                log.topics.setdefault(channel.topic, []).append((message.log_time * 1e-9, decoded))
+            self._reader: McapReader = make_reader(self._file, decoder_factories=[DecoderFactory()])
+            summary = self._reader.get_summary()
+            if summary is None:
+                raise ValueError("no summary")
+            topics = {c.topic for c in summary.channels.values()}
+            self.urdf: bytes | None = next(
+                (a.data for a in self._reader.iter_attachments() if a.name == "robot.urdf"), None
+            )
+            self.metadata: dict[str, dict[str, str]] = {
+                m.name: dict(m.metadata) for m in self._reader.iter_metadata()
+            }
         except Exception as e:  # the readers raise many kinds (struct, protobuf, OS) on a bad file
-            raise ValueError(
-                f"{path}: not a readable MCAP log ({type(e).__name__}: {e}); an unfinished log can be "
-                "rewritten with "
-                "`hexapod log recover`"
-            ) from e
-    if not log.messages("/tf"):
-        raise ValueError(f"{path}: no /tf messages: not a hexapod run log")
-    return log
+            self._file.close()
+            raise self._unreadable(e) from e
+        if "/tf" not in topics:
+            self._file.close()
+            raise ValueError(f"{self.path}: no /tf channel: not a hexapod run log")
+
+    def _unreadable(self, e: Exception) -> ValueError:
+        return ValueError(
+            f"{self.path}: not a readable MCAP log ({type(e).__name__}: {e}); an unfinished log "
+            "can be rewritten with `hexapod log recover`"
+        )
+
+    def messages(self) -> Iterator[tuple[str, float, Any]]:
+        """``(topic, time s since the start, decoded message)`` in log-time order."""
+        try:
+            for _schema, channel, message, decoded in self._reader.iter_decoded_messages(log_time_order=True):
+                yield channel.topic, message.log_time * 1e-9, decoded
+        except Exception as e:
+            raise self._unreadable(e) from e
+
+    def close(self) -> None:
+        """Closes the file."""
+        self._file.close()
+
+    def __enter__(self) -> LogReader:
+        return self
+
+    def __exit__(
+        self,
+        kind: type[BaseException] | None,
+        value: BaseException | None,
+        traceback: TracebackType | None,
+    ) -> None:
+        self.close()
