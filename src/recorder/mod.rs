@@ -6,10 +6,10 @@
 //!
 //! | topic | schema | content |
 //! |---|---|---|
-//! | `/tf` | `foxglove.FrameTransforms` | `world → base_link`, and every leg's `base_link → coxa → femur → tibia → foot` from FK (38)-(40) of the measured joints |
+//! | `/tf` | `foxglove.FrameTransforms` | `world → base_link`, and every leg's `base_link → coxa → femur → tibia → foot` from FK (38)-(40) of the joints at that time (the simulator's with its true body; on hardware the measured ones with the controller's body estimate) |
 //! | `/joint_states` | `foxglove.JointStates` | per joint: measured position, velocity and sensed torque (`<leg>_<joint>_joint`); commanded position and model torque (`<leg>_<joint>_joint/command`) |
 //! | `/terrain` | `foxglove.Grid` | FLOAT32 `elevation` sampled from h(x, y), once |
-//! | `/markers` | `foxglove.SceneUpdate` | feet (green in contact, grey in swing), the support polygon of the stance feet, obstacles |
+//! | `/markers` | `foxglove.SceneUpdate` | feet at the `/tf` foot frames (green in contact, grey in swing; on hardware the controller's stance legs), the support polygon of the stance feet, obstacles |
 //! | `/legs` | `hexapod.LegStates` | per leg: gait phase, swing/stance, lowering, contact |
 //! | `/log` | `foxglove.Log` | controller and run-loop events |
 //!
@@ -92,7 +92,8 @@ pub struct LegState {
     pub swing: bool,
     /// True during the lowering part of the swing (where Algorithm 1 acts).
     pub lowering: bool,
-    /// True while the foot touches the ground (sensed or simulated).
+    /// True while the foot touches the ground: simulated, or on hardware the controller's
+    /// stance (the leg does not swing).
     pub contact: bool,
 }
 
@@ -115,6 +116,10 @@ pub struct Snapshot {
     pub commanded: [f64; 18],
     /// Measured joint positions (rad).
     pub measured: [f64; 18],
+    /// The joint positions (rad) that go with `body` in `/tf` and `/markers`, if not
+    /// `measured`: the simulator's, taken with its true body (the measurement a tick
+    /// consumed was read a tick before), so the drawn feet are the true ones.
+    pub posed: Option<[f64; 18]>,
     /// Measured joint velocities (rad/s).
     pub velocity: [f64; 18],
     /// Sensed joint torques (N·m), e.g. the AX-12A Present Load converted.
@@ -127,7 +132,8 @@ pub struct Snapshot {
     pub swing: [bool; 6],
     /// Whether each leg is in the lowering part of its swing.
     pub lowering: [bool; 6],
-    /// Whether each foot touches the ground.
+    /// Whether each foot touches the ground: the simulator's truth, or on hardware (no
+    /// truth) the controller's stance set.
     pub contact: [bool; 6],
 }
 
@@ -333,7 +339,7 @@ impl Recorder {
         let t = nanos(s.time).max(self.last_time);
         self.last_time = t;
         let stamp = frames::stamp(t);
-        let q = PerLeg::<JointAngles>::from_array(&s.measured);
+        let q = PerLeg::<JointAngles>::from_array(s.posed.as_ref().unwrap_or(&s.measured));
         self.tf
             .log_with_time(&frames::transforms(&self.model, &s.body, &q, stamp), t);
         let mut joints = Vec::with_capacity(36);
