@@ -13,8 +13,13 @@ mod error;
 pub mod experiment;
 pub mod files;
 pub mod gait;
+#[cfg(feature = "gamepad")]
+pub mod gamepad;
 pub mod interrupt;
+#[cfg(feature = "live")]
+pub mod keyboard;
 pub mod kinematics;
+pub mod live;
 pub mod log;
 pub mod output;
 pub mod physics_bus;

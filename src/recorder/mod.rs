@@ -25,6 +25,7 @@
 
 mod disk_sync;
 mod frames;
+pub mod live;
 mod log_file;
 pub mod recover;
 mod scene;
@@ -41,8 +42,8 @@ use std::borrow::Cow;
 use std::collections::BTreeMap;
 use std::fs::File;
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Arc, OnceLock};
 use std::time::{Duration, Instant};
 
 /// The longest span of log time (and of wall time) one chunk of the log covers before it is
@@ -78,6 +79,14 @@ pub enum RecorderError {
         limit: u64,
         /// Log time of the last record (s).
         time: f64,
+    },
+    /// The live server could not start (address in use, not an address of this machine).
+    #[error("live view on {addr}: {message}")]
+    Live {
+        /// The address asked for.
+        addr: std::net::SocketAddr,
+        /// What the server reported.
+        message: String,
     },
 }
 
@@ -154,7 +163,13 @@ pub struct Recorder {
     _context: Arc<Context>,
     tf: Channel<FrameTransforms>,
     joint_states: Channel<JointStates>,
-    terrain: Channel<Grid>,
+    terrain: Arc<Channel<Grid>>,
+    /// The terrain grid once logged (sent again to live clients that subscribe later).
+    grid: Arc<OnceLock<Grid>>,
+    /// The robot description text (the live view's `/robot_description`).
+    urdf: String,
+    #[cfg(feature = "live")]
+    live: Option<live::LiveServer>,
     markers: Channel<SceneUpdate>,
     legs: Channel<LegStates>,
     log: Channel<Log>,
@@ -191,7 +206,13 @@ impl Recorder {
         let file = LogFile::new(file);
         let size = file.size();
         let ctx = Context::new();
-        let writer = McapWriter::new().context(&ctx).create(file).map_err(err)?;
+        // Live-only channels (the robot description for Foxglove's 3D panel) stay out of the
+        // file, which has the URDF as an attachment.
+        let writer = McapWriter::new()
+            .context(&ctx)
+            .channel_filter_fn(|c| c.topic() != live::ROBOT_DESCRIPTION_TOPIC)
+            .create(file)
+            .map_err(err)?;
         writer
             .attach(&McapAttachment {
                 log_time: 0,
@@ -209,7 +230,11 @@ impl Recorder {
         Ok(Recorder {
             tf: channel(&ctx, "/tf"),
             joint_states: channel(&ctx, "/joint_states"),
-            terrain: channel(&ctx, "/terrain"),
+            terrain: Arc::new(channel(&ctx, "/terrain")),
+            grid: Arc::new(OnceLock::new()),
+            urdf: urdf.to_owned(),
+            #[cfg(feature = "live")]
+            live: None,
             markers: channel(&ctx, "/markers"),
             legs: channel(&ctx, "/legs"),
             log: channel(&ctx, "/log"),
@@ -304,7 +329,40 @@ impl Recorder {
     ) {
         let grid = terrain_grid::elevation_grid(terrain, min, max, cell, nanos(0.0));
         self.terrain.log_with_time(&grid, nanos(0.0));
+        // Kept for live clients that subscribe later (the first grid of a run).
+        let _ = self.grid.set(grid);
         self.messages += 1;
+    }
+
+    /// Serves the log's channels live on `addr` (Foxglove WebSocket protocol,
+    /// [`live`]); clients publishing `geometry_msgs/Twist` on [`live::TELEOP_TOPIC`] feed
+    /// `teleop` if given. The server stops when the recorder is finished or dropped.
+    ///
+    /// # Errors
+    /// [`RecorderError::Live`] if the server cannot listen there.
+    #[cfg(feature = "live")]
+    pub fn serve(
+        &mut self,
+        addr: std::net::SocketAddr,
+        teleop: Option<crate::runtime::teleop::TeleopSender>,
+    ) -> Result<std::net::SocketAddr, RecorderError> {
+        let server = live::LiveServer::start(
+            &self._context,
+            addr,
+            &self.urdf,
+            Arc::clone(&self.terrain),
+            Arc::clone(&self.grid),
+            teleop,
+        )?;
+        let addr = server.addr();
+        self.live = Some(server);
+        Ok(addr)
+    }
+
+    /// The address of the live server, if [`Recorder::serve`] started one.
+    #[cfg(feature = "live")]
+    pub fn live_addr(&self) -> Option<std::net::SocketAddr> {
+        self.live.as_ref().map(live::LiveServer::addr)
     }
 
     /// Sets the obstacles drawn in every `/markers` update (world frame).
@@ -379,6 +437,10 @@ impl Recorder {
         };
         self.legs.log_with_time(&legs, t);
         self.messages += 4;
+        #[cfg(feature = "live")]
+        if let Some(live) = &self.live {
+            live.time(t);
+        }
         self.flush_if_due(t);
     }
 
@@ -392,6 +454,8 @@ impl Recorder {
     }
 
     fn close(&mut self) -> Result<(), RecorderError> {
+        #[cfg(feature = "live")]
+        drop(self.live.take());
         match self.writer.take() {
             Some(w) => w.close().map(|_| ()).map_err(|e| RecorderError::Mcap {
                 path: self.path.clone(),

@@ -10,11 +10,14 @@
 mod drift;
 mod kinematic;
 mod metrics;
+mod pacer;
 mod run_loop;
+pub mod teleop;
 mod truth;
 
 pub use drift::{DriftOffset, DriftedTerrain, OdometryDrift};
 pub use kinematic::KinematicPlatform;
 pub use metrics::{Metrics, MetricsReport};
+pub use pacer::{MAX_SPEED, Pacer};
 pub use run_loop::{Run, RunError, RunOutcome, RunParts, SharedTerrain, TickView, run};
 pub use truth::{Observe, Truth};

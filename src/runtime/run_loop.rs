@@ -1,5 +1,6 @@
 //! The one run loop.
 
+use super::teleop::Teleop;
 use super::{DriftedTerrain, Metrics, MetricsReport, Observe, OdometryDrift};
 use crate::recorder::{Recorder, RecorderError, Snapshot};
 use hexapod_core::gait::{LegPhase, SwingPart};
@@ -182,6 +183,8 @@ pub struct Run<P> {
     feedback: Feedback,
     truth: Option<super::Truth>,
     model_torque: Option<[f64; 18]>,
+    /// The live command replacing the schedule, if any.
+    teleop: Option<Teleop>,
 }
 
 impl<P> Run<P>
@@ -234,6 +237,7 @@ where
             feedback: Feedback::default(),
             truth: None,
             model_torque: None,
+            teleop: None,
         })
     }
 
@@ -278,6 +282,13 @@ where
         self.stop_time = Some(self.stop_time.map_or(now, |s| s.min(now)));
         self.ticks = self.done + max_ticks;
         self.over = false;
+    }
+
+    /// Replaces the command schedule by `teleop`: from the next tick on the robot walks
+    /// with the teleop twist (the scenario's gait, pose and lift height kept) from the start,
+    /// until [`Run::stop_walking`]; zero while no fresh message is there (the deadman).
+    pub fn set_teleop(&mut self, teleop: Teleop) {
+        self.teleop = Some(teleop);
     }
 
     /// Logs `message` (MCAP `/log`) at the present run time, if the run keeps a log.
@@ -367,6 +378,7 @@ where
             fault,
             over,
             done,
+            teleop,
             ..
         } = self;
         let (believed, dt, k) = (believed.as_ref(), *dt, *done);
@@ -386,8 +398,24 @@ where
             *over = true;
             return Ok(false);
         }
-        let walking = time >= *start && stop_time.is_none_or(|s| time < s);
-        let command = if walking { &*walk } else { &*stand };
+        let live;
+        let command = match teleop {
+            Some(teleop) if stop_time.is_none_or(|s| time < s) => {
+                let poll = teleop.poll(time);
+                if let Some(rec) = recorder.as_mut() {
+                    for e in &poll.events {
+                        rec.event(time, foxglove::messages::log::Level::Warning, e);
+                    }
+                }
+                live = Command {
+                    twist: poll.twist,
+                    ..*walk
+                };
+                &live
+            }
+            _ if time >= *start && stop_time.is_none_or(|s| time < s) => &*walk,
+            _ => &*stand,
+        };
         let targets = controller
             .tick(
                 data,

@@ -1,0 +1,301 @@
+//! The live view and teleop end to end: a simulated run served over the Foxglove WebSocket
+//! protocol, read and driven by a plain WebSocket client speaking the protocol
+//! (<https://github.com/foxglove/foxglove-sdk/blob/main/docs/spec.md>: JSON `advertise` and
+//! `subscribe`, binary `messageData` frames of opcode 1, client publishing of opcode 1).
+//! Every wait ends on message contents (run time in the stamps), with a generous wall-clock
+//! bound only so that a broken server fails instead of hanging.
+
+use foxglove::Decode;
+use foxglove::messages::{FrameTransforms, Log};
+use hexapod::cli::live::{LiveArgs, TeleopSource};
+use hexapod::cli::sim::{LiveRun, simulate_with};
+use hexapod::recorder::DEFAULT_MAX_BYTES;
+use hexapod::scenario::Scenario;
+use serde_json::{Value, json};
+use std::collections::HashMap;
+use std::net::{SocketAddr, TcpStream};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, mpsc};
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
+use tungstenite::client::IntoClientRequest;
+use tungstenite::{Message, WebSocket};
+
+/// Wall-clock bound of any wait (a failure guard, never a pass condition).
+const PATIENCE: Duration = Duration::from_secs(240);
+
+struct LiveSim {
+    addr: SocketAddr,
+    stop: Arc<AtomicBool>,
+    run: JoinHandle<bool>,
+}
+
+impl LiveSim {
+    /// Starts `flat_walk` served on a free loopback port in a thread.
+    fn start(name: &str, teleop: Option<TeleopSource>, speed: f64) -> LiveSim {
+        let built = Scenario::open("flat_walk").unwrap().build().unwrap();
+        let dir = std::env::temp_dir().join(format!("hexapod-live-{name}-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let live = LiveRun {
+            args: LiveArgs {
+                live: true,
+                live_addr: "127.0.0.1:0".to_owned(),
+                teleop,
+            },
+            speed,
+        };
+        let stop = Arc::new(AtomicBool::new(false));
+        let (tx, rx) = mpsc::channel();
+        let flag = Arc::clone(&stop);
+        let run = std::thread::spawn(move || {
+            let log = dir.join("live.mcap");
+            let r = simulate_with(
+                &built,
+                &log,
+                DEFAULT_MAX_BYTES,
+                Some(&live),
+                &flag,
+                |addr| tx.send(addr).unwrap(),
+                |_| {},
+            );
+            r.map(|o| o.interrupted).unwrap()
+        });
+        let addr = rx.recv_timeout(PATIENCE).expect("the server starts");
+        LiveSim { addr, stop, run }
+    }
+
+    fn end(self) -> bool {
+        self.stop.store(true, Ordering::Relaxed);
+        self.run.join().expect("the run ends without panicking")
+    }
+}
+
+/// A Foxglove WebSocket client: channels by topic, subscriptions by id.
+struct Client {
+    ws: WebSocket<TcpStream>,
+    channels: HashMap<String, u64>,
+    subscriptions: HashMap<u32, String>,
+}
+
+impl Client {
+    fn connect(addr: SocketAddr) -> Client {
+        let stream = TcpStream::connect(addr).unwrap();
+        stream.set_read_timeout(Some(PATIENCE)).unwrap();
+        let mut req = format!("ws://{addr}").into_client_request().unwrap();
+        req.headers_mut()
+            .insert("Sec-WebSocket-Protocol", "foxglove.sdk.v1".parse().unwrap());
+        let (ws, _) = tungstenite::client(req, stream).expect("handshake");
+        Client {
+            ws,
+            channels: HashMap::new(),
+            subscriptions: HashMap::new(),
+        }
+    }
+
+    fn send_json(&mut self, v: Value) {
+        self.ws.send(Message::text(v.to_string())).unwrap();
+    }
+
+    /// Waits until `topic` is advertised, then subscribes to it.
+    fn subscribe(&mut self, topic: &str) {
+        let start = Instant::now();
+        while !self.channels.contains_key(topic) {
+            assert!(start.elapsed() < PATIENCE, "{topic} never advertised");
+            self.next();
+        }
+        let id = self.subscriptions.len() as u32 + 1;
+        self.subscriptions.insert(id, topic.to_owned());
+        let channel = self.channels[topic];
+        self.send_json(
+            json!({"op": "subscribe", "subscriptions": [{"id": id, "channelId": channel}]}),
+        );
+    }
+
+    /// The next frame: advertisements are recorded; a message is returned as (topic, payload).
+    fn next(&mut self) -> Option<(String, Vec<u8>)> {
+        match self.ws.read() {
+            Ok(Message::Text(t)) => {
+                let v: Value = serde_json::from_str(t.as_str()).unwrap();
+                if v["op"] == "advertise" {
+                    for c in v["channels"].as_array().unwrap() {
+                        let topic = c["topic"].as_str().unwrap().to_owned();
+                        self.channels.insert(topic, c["id"].as_u64().unwrap());
+                    }
+                }
+                None
+            }
+            // Opcode 2 is the server's time (the Time capability).
+            Ok(Message::Binary(b)) if b[0] == 2 => None,
+            Ok(Message::Binary(b)) => {
+                assert_eq!(b[0], 1, "messageData opcode");
+                let sub = u32::from_le_bytes(b[1..5].try_into().unwrap());
+                let topic = self.subscriptions[&sub].clone();
+                Some((topic, b[13..].to_vec()))
+            }
+            Ok(_) => None,
+            Err(tungstenite::Error::Io(e))
+                if matches!(
+                    e.kind(),
+                    std::io::ErrorKind::WouldBlock | std::io::ErrorKind::TimedOut
+                ) =>
+            {
+                None
+            }
+            Err(e) => panic!("websocket: {e}"),
+        }
+    }
+}
+
+/// Run time (s) and body yaw (rad) of a `/tf` message's `world → base_link`.
+fn body_yaw(payload: &[u8]) -> (f64, f64) {
+    let tf = FrameTransforms::decode(payload).expect("/tf decodes as foxglove.FrameTransforms");
+    let body = tf
+        .transforms
+        .iter()
+        .find(|t| t.parent_frame_id == "world" && t.child_frame_id == "base_link")
+        .expect("world -> base_link");
+    let stamp = body.timestamp.unwrap();
+    let q = body.rotation.unwrap();
+    let yaw = (2.0 * (q.w * q.z + q.x * q.y)).atan2(1.0 - 2.0 * (q.y * q.y + q.z * q.z));
+    (f64::from(stamp.sec()) + f64::from(stamp.nsec()) * 1e-9, yaw)
+}
+
+#[test]
+fn a_client_subscribes_decodes_tf_and_sees_run_time_advance() {
+    let sim = LiveSim::start("view", None, 4.0);
+    assert!(sim.addr.ip().is_loopback(), "{}", sim.addr);
+    assert_ne!(sim.addr.port(), 0);
+    let mut c = Client::connect(sim.addr);
+    c.subscribe("/tf");
+    c.subscribe("/robot_description");
+    for topic in ["/joint_states", "/terrain", "/markers", "/legs", "/log"] {
+        let start = Instant::now();
+        while !c.channels.contains_key(topic) {
+            assert!(start.elapsed() < PATIENCE, "{topic} not served");
+            c.next();
+        }
+    }
+    let mut times = Vec::new();
+    let mut urdf = None;
+    let start = Instant::now();
+    while times.len() < 20 || urdf.is_none() {
+        assert!(start.elapsed() < PATIENCE, "{} /tf messages", times.len());
+        match c.next() {
+            Some((t, p)) if t == "/tf" => times.push(body_yaw(&p).0),
+            Some((t, p)) if t == "/robot_description" => {
+                let v: Value = serde_json::from_slice(&p).unwrap();
+                urdf = Some(v["data"].as_str().unwrap().to_owned());
+            }
+            _ => {}
+        }
+    }
+    assert!(times.windows(2).all(|w| w[1] > w[0]), "{times:?}");
+    assert!(times[19] - times[0] >= 19.0 * 0.02 - 1e-9, "{times:?}");
+    assert!(urdf.unwrap().contains("lf_coxa_joint"));
+    assert!(sim.end(), "stopped by the flag");
+}
+
+#[test]
+fn a_published_turn_turns_the_body_and_the_deadman_stops_it() {
+    let sim = LiveSim::start("teleop", Some(TeleopSource::Foxglove), 1.0);
+    let mut c = Client::connect(sim.addr);
+    c.subscribe("/tf");
+    c.subscribe("/log");
+    c.send_json(json!({"op": "advertise", "channels": [{
+        "id": 7, "topic": "/cmd_vel", "encoding": "json", "schemaName": "geometry_msgs/Twist"
+    }]}));
+    let turn = json!({"linear": {"x": 0.0, "y": 0.0, "z": 0.0}, "angular": {"x": 0.0, "y": 0.0, "z": 0.5}});
+    let mut frame = vec![1u8];
+    frame.extend_from_slice(&7u32.to_le_bytes());
+    frame.extend_from_slice(turn.to_string().as_bytes());
+    // Publish at about 20 Hz (reads time out after 50 ms) until the body has turned.
+    c.ws.get_mut()
+        .set_read_timeout(Some(Duration::from_millis(50)))
+        .unwrap();
+    let mut first = None;
+    let mut last_sent = Instant::now() - Duration::from_secs(1);
+    let start = Instant::now();
+    loop {
+        assert!(start.elapsed() < PATIENCE, "the body did not turn");
+        if last_sent.elapsed() >= Duration::from_millis(50) {
+            c.ws.send(Message::binary(frame.clone())).unwrap();
+            last_sent = Instant::now();
+        }
+        if let Some((t, p)) = c.next()
+            && t == "/tf"
+        {
+            let (_, yaw) = body_yaw(&p);
+            let yaw0 = *first.get_or_insert(yaw);
+            assert!(yaw - yaw0 > -0.02, "turned the wrong way: {yaw0} -> {yaw}");
+            if yaw - yaw0 > 0.2 {
+                break;
+            }
+        }
+    }
+    // Silence: the deadman stops the turn (its /log event), and the yaw stays.
+    let mut deadman = None;
+    let mut yaws = Vec::new();
+    loop {
+        assert!(start.elapsed() < PATIENCE, "no deadman stop");
+        match c.next() {
+            Some((t, p)) if t == "/log" => {
+                let log = Log::decode(p.as_slice()).unwrap();
+                if log.message.contains("deadman") {
+                    let s = log.timestamp.unwrap();
+                    deadman = Some(f64::from(s.sec()) + f64::from(s.nsec()) * 1e-9);
+                }
+            }
+            Some((t, p)) if t == "/tf" => {
+                let (time, yaw) = body_yaw(&p);
+                if let Some(d) = deadman {
+                    if time > d + 0.5 {
+                        yaws.push(yaw);
+                    }
+                    if time > d + 1.5 {
+                        break;
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    let (a, b) = (yaws[0], yaws[yaws.len() - 1]);
+    assert!(
+        (b - a).abs() < 0.02,
+        "still turning after the deadman: {a} -> {b} over 1 s"
+    );
+    assert!(sim.end());
+}
+
+#[test]
+fn a_bad_live_address_is_a_clear_error() {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_hexapod"))
+        .args([
+            "sim",
+            "flat_walk",
+            "--live",
+            "--live-addr",
+            "localhost:80",
+            "--quiet",
+        ])
+        .args([
+            "--out",
+            std::env::temp_dir()
+                .join("hexapod-live-bad")
+                .to_str()
+                .unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("--live-addr `localhost:80` is invalid") && stderr.contains("IP:PORT"),
+        "{stderr}"
+    );
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_hexapod"))
+        .args(["sim", "flat_walk", "--live-addr", "127.0.0.1:0"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2), "--live-addr needs --live");
+}
