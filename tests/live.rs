@@ -299,3 +299,37 @@ fn a_bad_live_address_is_a_clear_error() {
         .unwrap();
     assert_eq!(out.status.code(), Some(2), "--live-addr needs --live");
 }
+
+/// The shipped layout drives the server's teleop topic within the gait's limits and shows
+/// the topics the server offers.
+#[test]
+fn the_shipped_layout_matches_the_server() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/docs/foxglove/hexapod_layout.json"
+    );
+    let layout: Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let teleop = &layout["configById"]["Teleop!hexapod"];
+    assert_eq!(teleop["topic"], hexapod::recorder::live::TELEOP_TOPIC);
+    let limits = hexapod::core::CommandLimits::default();
+    for (button, limit) in [
+        ("upButton", limits.max_speed),
+        ("downButton", limits.max_speed),
+        ("leftButton", limits.max_yaw_rate),
+        ("rightButton", limits.max_yaw_rate),
+    ] {
+        let v = teleop[button]["value"].as_f64().unwrap();
+        assert!(v != 0.0 && v.abs() <= limit, "{button} = {v}");
+    }
+    let topics = layout["configById"]["3D!hexapod"]["topics"]
+        .as_object()
+        .unwrap();
+    for t in [
+        hexapod::recorder::live::ROBOT_DESCRIPTION_TOPIC,
+        "/tf",
+        "/markers",
+        "/terrain",
+    ] {
+        assert_eq!(topics[t]["visible"], true, "{t}");
+    }
+}

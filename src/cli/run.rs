@@ -6,7 +6,8 @@
 use super::CliError;
 use super::common::scenario_error;
 use super::dxl::{config_error, platform_error};
-use crate::hardware::{HardwareError, HardwareRun, RunPlan, SIT_HEIGHT, Walk, run_hardware};
+use super::live::{LiveArgs, LiveSession};
+use crate::hardware::{HardwareError, HardwareRun, RunPlan, SIT_HEIGHT, Walk, run_hardware_with};
 use crate::scenario::{ControllerMode, Scenario};
 use clap::Args;
 use hexapod_core::gait::GaitKind;
@@ -108,6 +109,10 @@ pub struct RunArgs {
     /// No progress spinner.
     #[arg(long)]
     pub quiet: bool,
+    /// The live view and teleop (on the robot, teleop runs within --duration; default
+    /// until Ctrl-C).
+    #[command(flatten)]
+    pub live: LiveArgs,
 }
 
 fn invalid(name: &str, value: f64, expected: &str) -> CliError {
@@ -145,6 +150,7 @@ fn hardware_error(e: HardwareError) -> CliError {
         HardwareError::LogDir { path, source } => super::files::io_error(&path, &source),
         HardwareError::Log(e) => CliError::new("log", e.to_string()),
         HardwareError::Run(e) => CliError::new(e.kind(), e.to_string()),
+        HardwareError::Live(e) => CliError::new("live", e),
     }
 }
 
@@ -278,6 +284,9 @@ fn walk_plan(args: &RunArgs) -> Result<Walk, CliError> {
 /// As [`hardware_run`] and [`run_hardware`].
 pub fn run(args: RunArgs) -> Result<(), CliError> {
     let hw = hardware_run(&args)?;
+    if args.live.live {
+        args.live.addr()?;
+    }
     let interrupt = super::interrupt::install();
     let stop = interrupt.flag();
     let bar = if args.quiet || args.json {
@@ -287,7 +296,20 @@ pub fn run(args: RunArgs) -> Result<(), CliError> {
         b.enable_steady_tick(Duration::from_millis(200));
         b
     };
-    let report = run_hardware(&hw, stop, |v| {
+    let mut session: Option<LiveSession> = None;
+    let attach = |rec: &mut crate::recorder::Recorder,
+                  limits: &hexapod_core::CommandLimits,
+                  walk: &Command| {
+        if !args.live.live {
+            return Ok(None);
+        }
+        let (s, teleop) =
+            super::live::start(&args.live, rec, *limits, walk).map_err(|e| e.message)?;
+        super::live::announce(s.addr);
+        session = Some(s);
+        Ok(teleop)
+    };
+    let report = run_hardware_with(&hw, stop, attach, |v| {
         if v.data.any_ik_error() {
             bar.set_message(format!("t = {:.2} s  IK failure (targets held)", v.time));
         } else {
@@ -295,6 +317,7 @@ pub fn run(args: RunArgs) -> Result<(), CliError> {
         }
     })
     .map_err(hardware_error)?;
+    drop(session);
     bar.finish_and_clear();
     let value = json!(report);
     let path = args.out.join("report.json");

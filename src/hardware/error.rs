@@ -73,4 +73,7 @@ pub enum HardwareError {
     /// The run loop failed; the robot was sat down on a fresh connection where one opened.
     #[error(transparent)]
     Run(#[from] RunError),
+    /// The live view or its teleop source could not start (the robot was sat down).
+    #[error("live view: {0}")]
+    Live(String),
 }

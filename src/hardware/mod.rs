@@ -51,7 +51,7 @@ pub use report::{
     FaultyServo, HardwareReport, JointClamps, ResetServoReport, SettleReport, TickTraffic,
 };
 pub use session::{
-    HardwareRun, MAX_CONTROL_RATE, MAX_POSE_TIME, SIT_HEIGHT, run_hardware, sitting_pose,
-    stand_up_target,
+    HardwareRun, MAX_CONTROL_RATE, MAX_POSE_TIME, SIT_HEIGHT, run_hardware, run_hardware_with,
+    sitting_pose, stand_up_target,
 };
 pub use settle::SETTLE_MARGIN;

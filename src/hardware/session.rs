@@ -4,8 +4,10 @@ use super::metered::Metered;
 use super::plan::RunPlan;
 use super::settle::{SETTLE_MARGIN, set_feet_down};
 use super::{FaultyServo, HardwareError, HardwareReport, ResetServoReport};
+use crate::recorder::Recorder;
+use crate::runtime::teleop::Teleop;
 use crate::runtime::{Run, RunParts, TickView};
-use hexapod_core::{ControllerError, HexapodModel, Stance};
+use hexapod_core::{Command, CommandLimits, ControllerError, HexapodModel, Stance};
 use hexapod_dxl::config::joint_name;
 use hexapod_dxl::{DxlPlatform, Pacing, PlatformError, RobotConfig};
 use std::collections::BTreeMap;
@@ -151,6 +153,23 @@ fn open(run: &HardwareRun) -> Result<DxlPlatform, PlatformError> {
 pub fn run_hardware(
     run: &HardwareRun,
     stop: &AtomicBool,
+    observe: impl FnMut(&TickView<'_>),
+) -> Result<HardwareReport, HardwareError> {
+    run_hardware_with(run, stop, |_, _, _| Ok(None), observe)
+}
+
+/// [`run_hardware`] with a hook on the log before the loop starts: `attach` gets the
+/// recorder (to serve it live, [`Recorder::serve`]), the controller's command limits and
+/// the walking command, and may return a [`Teleop`] that replaces the command schedule
+/// (within the plan's duration). An `attach` error sits the robot down and is returned as
+/// [`HardwareError::Live`].
+///
+/// # Errors
+/// As [`run_hardware`]; [`HardwareError::Live`].
+pub fn run_hardware_with(
+    run: &HardwareRun,
+    stop: &AtomicBool,
+    attach: impl FnOnce(&mut Recorder, &CommandLimits, &Command) -> Result<Option<Teleop>, String>,
     mut observe: impl FnMut(&TickView<'_>),
 ) -> Result<HardwareReport, HardwareError> {
     check(run)?;
@@ -190,8 +209,15 @@ pub fn run_hardware(
             env!("CARGO_PKG_VERSION").to_owned(),
         ),
     ]);
-    let recorder = prepared.recorder(&run.log, metadata)?;
+    let mut recorder = prepared.recorder(&run.log, metadata)?;
     let p = prepared.parts;
+    let teleop = match attach(&mut recorder, &p.controller.config().limits, &p.walk) {
+        Ok(t) => t,
+        Err(e) => {
+            let _ = dxl.safe_stop(&sit, run.sit_time, rate);
+            return Err(HardwareError::Live(e));
+        }
+    };
     let cycle = p.walk.gait.cycle_time();
     let mut loop_run = Run::new(RunParts {
         controller: p.controller,
@@ -205,6 +231,9 @@ pub fn run_hardware(
         platform: Metered::new(dxl),
         recorder: Some(recorder),
     })?;
+    if let Some(t) = teleop {
+        loop_run.set_teleop(t);
+    }
     let mut first_step = None;
     let mut observe = |v: &TickView<'_>| {
         if first_step.is_none() {
