@@ -333,3 +333,102 @@ fn the_shipped_layout_matches_the_server() {
         assert_eq!(topics[t]["visible"], true, "{t}");
     }
 }
+
+/// `hexapod run --live --teleop foxglove` on the emulated bus: the CLI's live wiring on a
+/// robot session; a published turn turns the body (the controller's estimate, the log's
+/// body pose on hardware), and the stop flag ends the session with the usual sit-down.
+#[test]
+fn run_on_the_emulator_is_served_live_and_driven() {
+    use hexapod::core::Twist;
+    use hexapod::core::gait::GaitKind;
+    use hexapod::core::terrain::{Flat, TerrainModel};
+    use hexapod::core::terrain_fit::FitMode;
+    use hexapod::hardware::{HardwareRun, RunPlan, SIT_HEIGHT, Walk, run_hardware_with};
+    use hexapod::scenario::ControllerMode;
+    use hexapod_dxl::{Emulator, EmulatorHandle, EmulatorOptions, Pacing, RobotConfig};
+
+    let emu = EmulatorHandle::spawn(Emulator::phantomx(EmulatorOptions::default())).unwrap();
+    let mut config = RobotConfig::phantomx(emu.port_name());
+    config.bus.timeout_margin = Duration::from_secs(10);
+    let dir = std::env::temp_dir().join(format!("hexapod-live-run-{}", std::process::id()));
+    let run = HardwareRun {
+        config,
+        plan: RunPlan::Walk(Walk {
+            gait: GaitKind::Tripod,
+            twist: Twist::default(),
+            duration: None,
+            control_rate: 50.0,
+            fit: FitMode::Off,
+            mode: ControllerMode::Stock,
+            terrain: TerrainModel::Flat(Flat { height: 0.0 }),
+        }),
+        urdf: None,
+        pacing: Pacing::RealTime,
+        stand_time: 1.0,
+        sit_time: 1.0,
+        sit_height: SIT_HEIGHT,
+        log: dir.join("run.mcap"),
+    };
+    let args = LiveArgs {
+        live: true,
+        live_addr: "127.0.0.1:0".to_owned(),
+        teleop: Some(TeleopSource::Foxglove),
+    };
+    let stop = AtomicBool::new(false);
+    let (tx, rx) = mpsc::channel();
+    let report = std::thread::scope(|s| {
+        let session = s.spawn(|| {
+            let mut live = None;
+            let report = run_hardware_with(
+                &run,
+                &stop,
+                |rec, limits, walk| {
+                    let (session, teleop) = hexapod::cli::live::start(&args, rec, *limits, walk)
+                        .map_err(|e| e.message)?;
+                    tx.send(session.addr).unwrap();
+                    live = Some(session);
+                    Ok(teleop)
+                },
+                |_| {},
+            );
+            drop(live);
+            report
+        });
+        let addr = rx.recv_timeout(PATIENCE).expect("served");
+        assert!(addr.ip().is_loopback());
+        let mut c = Client::connect(addr);
+        c.subscribe("/tf");
+        c.send_json(json!({"op": "advertise", "channels": [{
+            "id": 3, "topic": "/cmd_vel", "encoding": "json", "schemaName": "geometry_msgs/Twist"
+        }]}));
+        let mut frame = vec![1u8];
+        frame.extend_from_slice(&3u32.to_le_bytes());
+        frame.extend_from_slice(
+            br#"{"linear":{"x":0,"y":0,"z":0},"angular":{"x":0,"y":0,"z":0.5}}"#,
+        );
+        c.ws.get_mut()
+            .set_read_timeout(Some(Duration::from_millis(50)))
+            .unwrap();
+        let (mut first, mut turned) = (None, 0.0);
+        let mut last_sent = Instant::now() - Duration::from_secs(1);
+        let start = Instant::now();
+        while turned < 0.15 {
+            assert!(start.elapsed() < PATIENCE, "turned {turned} rad");
+            if last_sent.elapsed() >= Duration::from_millis(50) {
+                c.ws.send(Message::binary(frame.clone())).unwrap();
+                last_sent = Instant::now();
+            }
+            if let Some((t, p)) = c.next()
+                && t == "/tf"
+            {
+                let yaw = body_yaw(&p).1;
+                turned = yaw - *first.get_or_insert(yaw);
+            }
+        }
+        stop.store(true, Ordering::Relaxed);
+        session.join().unwrap()
+    })
+    .expect("the session ends cleanly");
+    assert_eq!(report.stopped_by, "interrupt");
+    assert_eq!(report.torque_off, 18, "{report:?}");
+}
