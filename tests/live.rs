@@ -298,6 +298,21 @@ fn a_bad_live_address_is_a_clear_error() {
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(2), "--live-addr needs --live");
+    // Checked before the run: a pace out of range, the keyboard without a terminal.
+    for (args, needle) in [
+        (&["--speed", "0"][..], "--speed = 0 is invalid"),
+        (&["--teleop", "keyboard"][..], "needs a terminal on stdin"),
+    ] {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_hexapod"))
+            .args(["sim", "flat_walk", "--live", "--quiet"])
+            .args(args)
+            .stdin(std::process::Stdio::null())
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{stderr}");
+        assert!(stderr.contains(needle), "{stderr}");
+    }
 }
 
 /// The shipped layout drives the server's teleop topic within the gait's limits and shows
@@ -375,8 +390,16 @@ fn run_on_the_emulator_is_served_live_and_driven() {
         teleop: Some(TeleopSource::Foxglove),
     };
     let stop = AtomicBool::new(false);
+    // A failing assertion must still end the session, or the scope would wait for it.
+    struct StopOnDrop<'a>(&'a AtomicBool);
+    impl Drop for StopOnDrop<'_> {
+        fn drop(&mut self) {
+            self.0.store(true, Ordering::Relaxed);
+        }
+    }
     let (tx, rx) = mpsc::channel();
     let report = std::thread::scope(|s| {
+        let _stop_on_drop = StopOnDrop(&stop);
         let session = s.spawn(|| {
             let mut live = None;
             let report = run_hardware_with(

@@ -8,6 +8,7 @@ use crate::recorder::live::{DEFAULT_LIVE_ADDR, parse_live_addr};
 use crate::runtime::teleop::Teleop;
 use clap::{Args, ValueEnum};
 use hexapod_core::{Command, CommandLimits};
+use std::io::IsTerminal;
 use std::net::SocketAddr;
 
 /// Where teleop commands come from.
@@ -56,6 +57,40 @@ impl LiveArgs {
     pub fn addr(&self) -> Result<SocketAddr, CliError> {
         parse_live_addr(&self.live_addr).map_err(CliError::invalid)
     }
+
+    /// Checks what can be checked before a run starts (before a robot stands up): the
+    /// address, and that the teleop source can exist here.
+    ///
+    /// # Errors
+    /// A bad address; `keyboard` without a terminal on stdin; `gamepad` or `--live` in a
+    /// binary built without its feature.
+    pub fn check(&self) -> Result<(), CliError> {
+        if !self.live {
+            return Ok(());
+        }
+        if !cfg!(feature = "live") {
+            return Err(no_live());
+        }
+        self.addr()?;
+        match self.teleop {
+            Some(TeleopSource::Keyboard) if !std::io::stdin().is_terminal() => {
+                Err(CliError::invalid(
+                    "--teleop keyboard needs a terminal on stdin (use --teleop foxglove or gamepad)",
+                ))
+            }
+            Some(TeleopSource::Gamepad) if !cfg!(feature = "gamepad") => Err(CliError::invalid(
+                "--teleop gamepad: this hexapod was built without the `gamepad` feature \
+                 (cargo build --features gamepad; needs libudev on Linux)",
+            )),
+            _ => Ok(()),
+        }
+    }
+}
+
+fn no_live() -> CliError {
+    CliError::invalid(
+        "--live: this hexapod was built without the `live` feature (cargo build --features live)",
+    )
 }
 
 /// A live server and teleop source while they run.
@@ -132,10 +167,12 @@ fn gamepad(
 
 #[cfg(all(feature = "live", not(feature = "gamepad")))]
 fn gamepad(_: crate::runtime::teleop::TeleopSender, _: CommandLimits) -> Result<(), CliError> {
-    Err(CliError::invalid(
-        "--teleop gamepad: this hexapod was built without the `gamepad` feature \
-         (cargo build --features gamepad; needs libudev on Linux)",
-    ))
+    LiveArgs {
+        live: true,
+        teleop: Some(TeleopSource::Gamepad),
+        ..LiveArgs::default()
+    }
+    .check()
 }
 
 /// Without the `live` feature there is no server: an error naming the feature.
@@ -149,9 +186,7 @@ pub fn start(
     _: CommandLimits,
     _: &Command,
 ) -> Result<(LiveSession, Option<Teleop>), CliError> {
-    Err(CliError::invalid(
-        "--live: this hexapod was built without the `live` feature (cargo build --features live)",
-    ))
+    Err(no_live())
 }
 
 /// Tells the user where to connect (stderr).

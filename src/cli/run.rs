@@ -284,9 +284,7 @@ fn walk_plan(args: &RunArgs) -> Result<Walk, CliError> {
 /// As [`hardware_run`] and [`run_hardware`].
 pub fn run(args: RunArgs) -> Result<(), CliError> {
     let hw = hardware_run(&args)?;
-    if args.live.live {
-        args.live.addr()?;
-    }
+    args.live.check()?;
     let interrupt = super::interrupt::install();
     let stop = interrupt.flag();
     let bar = if args.quiet || args.json {

@@ -149,8 +149,8 @@ pub fn simulate_with(
 /// # Errors
 /// An unreadable or invalid scenario, or a failing run.
 pub fn run(args: SimArgs) -> Result<(), CliError> {
+    args.live.check()?;
     let live = if args.live.live {
-        args.live.addr()?;
         Pacer::new(args.speed).map_err(CliError::invalid)?;
         Some(LiveRun {
             args: args.live.clone(),
