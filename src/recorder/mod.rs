@@ -167,6 +167,7 @@ pub struct Recorder {
     /// The terrain grid once logged (sent again to live clients that subscribe later).
     grid: Arc<OnceLock<Grid>>,
     /// The robot description text (the live view's `/robot_description`).
+    #[cfg(feature = "live")]
     urdf: String,
     #[cfg(feature = "live")]
     live: Option<live::LiveServer>,
@@ -232,6 +233,7 @@ impl Recorder {
             joint_states: channel(&ctx, "/joint_states"),
             terrain: Arc::new(channel(&ctx, "/terrain")),
             grid: Arc::new(OnceLock::new()),
+            #[cfg(feature = "live")]
             urdf: urdf.to_owned(),
             #[cfg(feature = "live")]
             live: None,
