@@ -135,7 +135,7 @@ pub fn simulate_with(
     }
     let result = run.drive(stop, |v| {
         observe(v);
-        if let Some(p) = &pacer {
+        if let Some(p) = &mut pacer {
             p.wait(v.time);
         }
     });

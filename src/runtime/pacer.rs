@@ -5,8 +5,13 @@ use std::time::{Duration, Instant};
 /// The fastest pacing factor `--speed` accepts (a hundred times real time).
 pub const MAX_SPEED: f64 = 100.0;
 
+/// The most wall time a paced run makes up after falling behind (a slow tick); beyond it
+/// the schedule slips, so a machine too slow for the pace runs slower instead of in bursts.
+pub const MAX_CATCH_UP: Duration = Duration::from_millis(100);
+
 /// Holds a simulation to `speed` × real time: run time t (s) is reached no earlier than
-/// t / `speed` of wall time after the start. A simulation slower than that is not held.
+/// t / `speed` of wall time after the start (the start slips by any lag beyond
+/// [`MAX_CATCH_UP`]).
 #[derive(Debug, Clone, Copy)]
 pub struct Pacer {
     start: Instant,
@@ -46,12 +51,25 @@ impl Pacer {
     }
 
     /// Sleeps until run time `time` (s) is due.
-    pub fn wait(&self, time: f64) {
-        let due = self.start + self.due(time);
-        let now = Instant::now();
-        if due > now {
-            std::thread::sleep(due - now);
+    pub fn wait(&mut self, time: f64) {
+        let sleep = self.schedule(time, Instant::now());
+        if !sleep.is_zero() {
+            std::thread::sleep(sleep);
         }
+    }
+
+    /// How long to sleep at wall time `now` before run time `time` is due; a lag beyond
+    /// [`MAX_CATCH_UP`] moves the start instead.
+    fn schedule(&mut self, time: f64, now: Instant) -> Duration {
+        let due = self.start + self.due(time);
+        if due > now {
+            return due - now;
+        }
+        let lag = now - due;
+        if lag > MAX_CATCH_UP {
+            self.start += lag - MAX_CATCH_UP;
+        }
+        Duration::ZERO
     }
 }
 
@@ -64,6 +82,26 @@ mod tests {
         let p = Pacer::new(2.0).unwrap();
         assert_eq!(p.due(3.0), Duration::from_millis(1500));
         assert_eq!(Pacer::new(0.5).unwrap().due(1.0), Duration::from_secs(2));
+    }
+
+    #[test]
+    fn a_lag_is_made_up_only_up_to_the_catch_up_limit() {
+        let mut p = Pacer::new(1.0).unwrap();
+        let t0 = p.start;
+        assert_eq!(p.schedule(0.5, t0), Duration::from_millis(500));
+        // 50 ms late: made up (no sleep, the schedule stays).
+        assert_eq!(
+            p.schedule(1.0, t0 + Duration::from_millis(1050)),
+            Duration::ZERO
+        );
+        assert_eq!(p.start, t0);
+        // 1 s late: the start slips by all but the catch-up limit.
+        assert_eq!(p.schedule(1.0, t0 + Duration::from_secs(2)), Duration::ZERO);
+        assert_eq!(p.start, t0 + Duration::from_millis(900));
+        assert_eq!(
+            p.schedule(1.2, t0 + Duration::from_secs(2)),
+            Duration::from_millis(100)
+        );
     }
 
     #[test]
