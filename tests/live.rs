@@ -26,6 +26,7 @@ const PATIENCE: Duration = Duration::from_secs(240);
 
 struct LiveSim {
     addr: SocketAddr,
+    log: std::path::PathBuf,
     stop: Arc<AtomicBool>,
     run: JoinHandle<bool>,
 }
@@ -47,8 +48,9 @@ impl LiveSim {
         let stop = Arc::new(AtomicBool::new(false));
         let (tx, rx) = mpsc::channel();
         let flag = Arc::clone(&stop);
+        let log = dir.join("live.mcap");
+        let log_path = log.clone();
         let run = std::thread::spawn(move || {
-            let log = dir.join("live.mcap");
             let r = simulate_with(
                 &built,
                 &log,
@@ -61,7 +63,12 @@ impl LiveSim {
             r.map(|o| o.interrupted).unwrap()
         });
         let addr = rx.recv_timeout(PATIENCE).expect("the server starts");
-        LiveSim { addr, stop, run }
+        LiveSim {
+            addr,
+            log: log_path,
+            stop,
+            run,
+        }
     }
 
     fn end(self) -> bool {
@@ -192,7 +199,34 @@ fn a_client_subscribes_decodes_tf_and_sees_run_time_advance() {
     assert!(times.windows(2).all(|w| w[1] > w[0]), "{times:?}");
     assert!(times[19] - times[0] >= 19.0 * 0.02 - 1e-9, "{times:?}");
     assert!(urdf.unwrap().contains("lf_coxa_joint"));
+    let log = sim.log.clone();
     assert!(sim.end(), "stopped by the flag");
+    // The server's channels are the log's (which writes a channel with its first message:
+    // this run logged no event on /log), and the robot description.
+    let bytes = std::fs::read(&log).unwrap();
+    let summary = mcap::read::Summary::read(&bytes).unwrap().unwrap();
+    let mut logged: Vec<String> = summary.channels.values().map(|c| c.topic.clone()).collect();
+    let mut served: Vec<String> = c
+        .channels
+        .keys()
+        .filter(|t| t.as_str() != "/robot_description")
+        .cloned()
+        .collect();
+    logged.sort();
+    served.sort();
+    assert!(
+        logged.iter().all(|t| served.contains(t)),
+        "{logged:?} vs {served:?}"
+    );
+    let recorder = [
+        "/joint_states",
+        "/legs",
+        "/log",
+        "/markers",
+        "/terrain",
+        "/tf",
+    ];
+    assert_eq!(served, recorder);
 }
 
 #[test]

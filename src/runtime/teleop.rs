@@ -242,8 +242,16 @@ mod tests {
         assert!(p.events[0].contains("clamped"), "{:?}", p.events);
         tx.send(Twist::new(1.0, 0.0, 0.0));
         let p = t.poll(0.1);
-        assert!((p.twist.vx - limits.max_speed).abs() < 1e-12 || p.twist.vx < limits.max_speed);
-        assert!(p.events.is_empty(), "{:?}", p.events);
+        let (expected, clamped) = clamp(&Twist::new(1.0, 0.0, 0.0), &limits, 0.0);
+        assert!(clamped);
+        assert!(
+            p.twist.vx > 0.0 && p.twist.vx <= limits.max_speed,
+            "{:?}",
+            p.twist
+        );
+        assert_eq!(p.twist.vy, 0.0);
+        assert!(expected.vx >= p.twist.vx, "the stride limit only lowers it");
+        assert!(p.events.is_empty(), "reported once: {:?}", p.events);
         // Within the limits nothing changes.
         let (ok, clamped) = clamp(&Twist::new(0.03, -0.01, 0.1), &limits, 0.5);
         assert_eq!((ok, clamped), (Twist::new(0.03, -0.01, 0.1), false));
