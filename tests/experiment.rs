@@ -265,7 +265,8 @@ fn reduced_experiment_writes_finite_tables_and_plots_deterministically() {
     let t = &a.torque;
     assert!(t.samples >= 45, "{}", t.samples);
     for j in 0..3 {
-        assert!(t.rms_error[j].is_finite() && t.rms_error[j] > 0.0);
+        assert!(t.paper.rms_error[j].is_finite() && t.paper.rms_error[j] > 0.0);
+        assert!(t.compliant.rms_error[j].is_finite() && t.compliant.rms_error[j] > 0.0);
         assert!(t.sim_rms[j].is_finite() && t.sim_rms[j] > 0.0);
     }
     let dir = std::env::temp_dir().join(format!("hexapod-experiment-{}", std::process::id()));

@@ -15,6 +15,8 @@ use std::path::{Path, PathBuf};
 const STOCK: RGBColor = RGBColor(31, 119, 180);
 /// Closed-loop colour (the paper's red).
 const CLOSED: RGBColor = RGBColor(214, 39, 40);
+/// Colour of the compliant stance-force model in Fig. 12.
+const COMPLIANT: RGBColor = RGBColor(44, 160, 44);
 
 /// The files a report consists of.
 #[derive(Debug, Clone, PartialEq)]
@@ -137,8 +139,8 @@ fn torque_figure(results: &PaperResults) -> Vec<Panel> {
         .enumerate()
         .map(|(j, joint)| Panel {
             title: format!(
-                "flat walk: right-front {joint} torque (RMS error {:.3} N·m)",
-                c.rms_error[j]
+                "flat walk: right-front {joint} torque (RMS error: (53) {:.3}, compliant {:.3} N·m)",
+                c.paper.rms_error[j], c.compliant.rms_error[j]
             ),
             x_desc: "t (s)".to_owned(),
             y_desc: "torque (N·m)".to_owned(),
@@ -155,6 +157,16 @@ fn torque_figure(results: &PaperResults) -> Vec<Panel> {
                         .time
                         .iter()
                         .zip(&c.model)
+                        .map(|(t, m)| (*t, m[j]))
+                        .collect(),
+                },
+                Line {
+                    label: "compliant legs, pinned feet".to_owned(),
+                    color: COMPLIANT,
+                    points: c
+                        .time
+                        .iter()
+                        .zip(&c.compliant_model)
                         .map(|(t, m)| (*t, m[j]))
                         .collect(),
                 },
@@ -452,21 +464,32 @@ pub fn markdown(results: &PaperResults, config: &PaperConfig) -> String {
     let _ = writeln!(
         out,
         "## Model vs simulated torques (§III-B, Fig. 12)\n\n\
-         Flat walk (`{}`, stock controller, seed {}): the dynamic model's (53) torques for the \
+         Flat walk (`{}`, stock controller, seed {}): the dynamic model's torques for the \
          controller's stance set, evaluated each tick for the measured state, against the \
          simulated servos' output torque at the same instant, right-front leg, {} samples from \
-         the walk command on. (53) resolves the statically indeterminate stance with \
-         minimum-norm contact forces, without friction; the simulated feet also carry friction \
-         forces, which change the stance torques, the tibia's most (its lever arm is the leg's \
-         height; `tests/standing_torque.rs`).\n\n\
-         | joint | RMS error (N·m) | RMS simulated torque (N·m) | correlation |\n|---|---|---|---|",
-        config.walk.name, config.walk.seed, t.samples
+         the walk command on, with two stance-force models \
+         (`hexapod_core::dynamics::StanceForces`). **(53)**, the paper's: the statically \
+         indeterminate stance resolved by minimum-norm contact forces, without friction. \
+         **Compliant** (beyond the paper, `dynamics/compliance.rs`): every servo a spring of \
+         {:.2} N·m/rad (the AX-12A's compliance slope 32: 1.5 N·m over 32 ticks), each stance \
+         foot pinned where it touched down, the forces of least compliance energy that carry \
+         the body; it predicts the friction the springy legs lock into the feet, which loads \
+         the tibia most (its lever arm is the leg's height; `tests/standing_torque.rs`).\n\n\
+         | joint | RMS simulated torque (N·m) | RMS error (53) (N·m) | RMS error compliant (N·m) | correlation (53) | correlation compliant |\n|---|---|---|---|---|---|",
+        config.walk.name,
+        config.walk.seed,
+        t.samples,
+        hexapod_core::servo::ax12::FACTORY_STIFFNESS
     );
     for (j, joint) in ["coxa", "femur", "tibia"].iter().enumerate() {
         let _ = writeln!(
             out,
-            "| RF {joint} | {:.3} | {:.3} | {:.2} |",
-            t.rms_error[j], t.sim_rms[j], t.correlation[j]
+            "| RF {joint} | {:.3} | {:.3} | {:.3} | {:.2} | {:.2} |",
+            t.sim_rms[j],
+            t.paper.rms_error[j],
+            t.compliant.rms_error[j],
+            t.paper.correlation[j],
+            t.compliant.correlation[j]
         );
     }
     out.push('\n');

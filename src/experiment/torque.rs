@@ -1,50 +1,67 @@
-//! Dynamic model validation (paper §III-B, Fig. 12): the model's (53) torques against the
-//! simulated servo torques of the right-front leg during a flat walk.
+//! Dynamic model validation (paper §III-B, Fig. 12): the model's torques against the
+//! simulated servo torques of the right-front leg during a flat walk, with both stance-force
+//! models: the paper's minimum-norm (53) and the compliant legs with pinned feet
+//! (`hexapod_core::dynamics::StanceForces`).
 
 use super::RunTrace;
 use serde::Serialize;
 
+/// How well one model's torques follow the simulated ones, per joint (coxa, femur, tibia).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct ModelFit {
+    /// RMS of model minus simulated torque per joint (N·m).
+    pub rms_error: [f64; 3],
+    /// Correlation coefficient of model and simulated torque per joint.
+    pub correlation: [f64; 3],
+}
+
 /// Model vs simulated torques of the right-front leg (coxa, femur, tibia), paired at the
-/// same instant: the model evaluated for the state measured at the start of a control tick,
+/// same instant: the models evaluated for the state measured at the start of a control tick,
 /// the simulator's servo output torque at that instant.
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct TorqueComparison {
     /// Sample times (s), from the walk command's start on.
     #[serde(skip)]
     pub time: Vec<f64>,
-    /// Model torques (N·m).
+    /// The paper's (53) torques (N·m).
     #[serde(skip)]
     pub model: Vec<[f64; 3]>,
+    /// The compliant model's torques (N·m).
+    #[serde(skip)]
+    pub compliant_model: Vec<[f64; 3]>,
     /// Simulated torques (N·m).
     #[serde(skip)]
     pub sim: Vec<[f64; 3]>,
-    /// Samples compared.
+    /// Samples compared: ticks with both models' and the simulated torques.
     pub samples: usize,
-    /// RMS of model minus simulated torque per joint (N·m).
-    pub rms_error: [f64; 3],
-    /// RMS of the simulated torque per joint (N·m), the scale of the error.
+    /// RMS of the simulated torque per joint (N·m), the scale of the errors.
     pub sim_rms: [f64; 3],
-    /// Correlation coefficient of model and simulated torque per joint.
-    pub correlation: [f64; 3],
+    /// The paper's minimum-norm (53).
+    pub paper: ModelFit,
+    /// The compliant legs with pinned feet.
+    pub compliant: ModelFit,
 }
 
 impl TorqueComparison {
-    /// The comparison over the ticks of `trace` from `start` (s) on that have both torques.
+    /// The comparison over the ticks of `trace` from `start` (s) on that have all three
+    /// torques.
     ///
     /// # Errors
-    /// A message if no tick has both (the controller computed no model torques).
+    /// A message if fewer than two ticks have them (the controller computed no model torques).
     pub fn from_trace(trace: &RunTrace, start: f64) -> Result<TorqueComparison, String> {
         let mut c = TorqueComparison::default();
-        for ((t, m), s) in trace
-            .time
-            .iter()
-            .zip(&trace.rf_model_torque)
-            .zip(&trace.rf_sim_torque)
-        {
-            if let (true, Some(m), Some(s)) = (*t >= start, m, s) {
-                c.time.push(*t);
-                c.model.push(*m);
-                c.sim.push(*s);
+        for (k, &t) in trace.time.iter().enumerate() {
+            let get = |v: &Vec<Option<[f64; 3]>>| v.get(k).copied().flatten();
+            if let (true, Some(m), Some(cm), Some(s)) = (
+                t >= start,
+                get(&trace.rf_model_torque),
+                get(&trace.rf_compliant_torque),
+                get(&trace.rf_sim_torque),
+            ) {
+                c.time.push(t);
+                c.model.push(m);
+                c.compliant_model.push(cm);
+                c.sim.push(s);
             }
         }
         c.samples = c.time.len();
@@ -57,12 +74,17 @@ impl TorqueComparison {
         }
         let n = c.samples as f64;
         for j in 0..3 {
-            let m: Vec<f64> = c.model.iter().map(|v| v[j]).collect();
             let s: Vec<f64> = c.sim.iter().map(|v| v[j]).collect();
-            let err: f64 = m.iter().zip(&s).map(|(a, b)| (a - b).powi(2)).sum();
-            c.rms_error[j] = (err / n).sqrt();
             c.sim_rms[j] = (s.iter().map(|v| v * v).sum::<f64>() / n).sqrt();
-            c.correlation[j] = correlation(&m, &s);
+            for (fit, model) in [
+                (&mut c.paper, &c.model),
+                (&mut c.compliant, &c.compliant_model),
+            ] {
+                let m: Vec<f64> = model.iter().map(|v| v[j]).collect();
+                let err: f64 = m.iter().zip(&s).map(|(a, b)| (a - b).powi(2)).sum();
+                fit.rms_error[j] = (err / n).sqrt();
+                fit.correlation[j] = correlation(&m, &s);
+            }
         }
         Ok(c)
     }
@@ -97,18 +119,23 @@ mod tests {
             let t = k as f64 * 0.02;
             let s = (t * 3.0).sin();
             trace.time.push(t);
-            // Model = sim + 0.1 on every joint; the first sample is before the start.
+            // Paper = sim + 0.1 on every joint, compliant = −sim; the first sample is before
+            // the start.
             trace.rf_sim_torque.push(Some([s, 2.0 * s, -s]));
             trace
                 .rf_model_torque
                 .push(Some([s + 0.1, 2.0 * s + 0.1, -s + 0.1]));
+            trace.rf_compliant_torque.push(Some([-s, -2.0 * s, s]));
         }
         trace.rf_model_torque[5] = None;
+        trace.rf_compliant_torque[7] = None;
         let c = TorqueComparison::from_trace(&trace, 0.01).unwrap();
-        assert_eq!(c.samples, n - 2);
+        assert_eq!(c.samples, n - 3);
         for j in 0..3 {
-            assert!((c.rms_error[j] - 0.1).abs() < 1e-12);
-            assert!((c.correlation[j] - 1.0).abs() < 1e-12);
+            assert!((c.paper.rms_error[j] - 0.1).abs() < 1e-12);
+            assert!((c.paper.correlation[j] - 1.0).abs() < 1e-12);
+            assert!((c.compliant.rms_error[j] - 2.0 * c.sim_rms[j]).abs() < 1e-12);
+            assert!((c.compliant.correlation[j] + 1.0).abs() < 1e-12);
         }
         assert!(c.sim_rms[1] > 1.9 * c.sim_rms[0]);
     }
@@ -119,6 +146,7 @@ mod tests {
             time: vec![1.0, 2.0, 3.0],
             rf_sim_torque: vec![Some([0.0; 3]); 3],
             rf_model_torque: vec![None; 3],
+            rf_compliant_torque: vec![Some([0.0; 3]); 3],
             ..RunTrace::default()
         };
         let e = TorqueComparison::from_trace(&trace, 0.0).unwrap_err();

@@ -21,6 +21,9 @@ pub struct RunTrace {
     /// The dynamic model's (53) torques of the right-front leg's coxa, femur, tibia (N·m)
     /// for the state measured at the start of the tick, if the controller computed them.
     pub rf_model_torque: Vec<Option<[f64; 3]>>,
+    /// The compliant stance-force model's torques of the same joints and state
+    /// (`hexapod_core::ControllerData::compliant_torques`), if computed.
+    pub rf_compliant_torque: Vec<Option<[f64; 3]>>,
     /// The simulated servo torques of the same joints at the same instant (N·m, platform
     /// truth), if known.
     pub rf_sim_torque: Vec<Option<[f64; 3]>>,
@@ -64,6 +67,8 @@ impl TraceRecorder {
         tr.femur
             .push(std::array::from_fn(|leg| v.feedback.position[3 * leg + 1]));
         tr.rf_model_torque.push(model_torque_rf(v));
+        tr.rf_compliant_torque
+            .push(v.data.compliant_torques().map(|t| rf(&t.tau.into())));
         tr.rf_sim_torque.push(self.last_torque);
         self.last_torque = Some(rf(&t.motor_torque));
     }
@@ -76,7 +81,5 @@ impl TraceRecorder {
 
 /// The model's RF torques of the tick.
 fn model_torque_rf(v: &TickView<'_>) -> Option<[f64; 3]> {
-    let t = v.data.model_torques()?;
-    let i = 3 * LegId::RF.index();
-    Some([t.tau[i], t.tau[i + 1], t.tau[i + 2]])
+    v.data.model_torques().map(|t| rf(&t.tau.into()))
 }

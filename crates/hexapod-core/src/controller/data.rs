@@ -1,7 +1,7 @@
 //! The controller's per-tick data: all state between ticks, preallocated.
 
 use crate::command::{BodyPose, CommandState, Saturation, Twist};
-use crate::dynamics::{ConstrainedTorques, DynamicsData};
+use crate::dynamics::{Compliance, ConstrainedTorques, DynamicsData};
 use crate::gait::{GaitEngine, GaitMode, LegPhase};
 use crate::kinematics::IkError;
 use crate::leg::{JointAngles, LegId, PerLeg};
@@ -10,7 +10,7 @@ use crate::platform::JointTargets;
 use crate::terrain::{Displaced, Terrain};
 use crate::terrain_fit::{FitReport, TerrainFit};
 use crate::touchdown::ClosedLoopData;
-use nalgebra::{Vector2, Vector6};
+use nalgebra::{Vector2, Vector3, Vector6};
 
 /// Everything that changes from tick to tick (the *Data* of the Model/Data split). Built by
 /// [`super::Controller::init`].
@@ -29,6 +29,14 @@ pub struct ControllerData {
     pub(super) dynamics: DynamicsData,
     /// (53) for the believed stance set, if the last tick's feedback allowed it.
     pub(super) model_torques: Option<ConstrainedTorques>,
+    /// The stance set ip of the last estimate.
+    pub(super) stance: PerLeg<bool>,
+    /// Where each leg of `stance` touched down (world, m; FK of the measured angles placed
+    /// by T_gb at its first stance tick); `None` off the ground.
+    pub(super) pins: PerLeg<Option<Vector3<f64>>>,
+    /// The compliant stance-force model's inputs of the last estimate: AX-12A stiffness, and
+    /// the deflections of `pins` from the commanded feet.
+    pub(super) compliance: Compliance,
     /// X_b of the previous tick, for the body rate.
     pub(super) body_prev: Vector6<f64>,
 
@@ -111,6 +119,43 @@ impl ControllerData {
     /// than three legs, collinear feet).
     pub fn model_torques(&self) -> Option<&ConstrainedTorques> {
         self.model_torques.as_ref()
+    }
+
+    /// The dynamic model's workspace at the last tick's estimated state (τ_a, τ_b of
+    /// (56)-(57), feet and Jacobians): any stance-force model can be evaluated on it.
+    pub fn dynamics(&self) -> &DynamicsData {
+        &self.dynamics
+    }
+
+    /// The stance set ip (49)-(50) of the last estimate: stance legs and held legs.
+    pub fn stance_set(&self) -> &PerLeg<bool> {
+        &self.stance
+    }
+
+    /// Where the legs of [`Self::stance_set`] touched down (world, m, the controller's
+    /// frame): FK (38)-(40) of the measured angles placed by the body pose T_gb at each leg's
+    /// first tick in the stance set; `None` for legs off the ground.
+    pub fn touchdown_points(&self) -> &PerLeg<Option<Vector3<f64>>> {
+        &self.pins
+    }
+
+    /// The compliant stance-force model's inputs at the last estimate
+    /// ([`crate::dynamics::Compliance`]): AX-12A stiffness at the factory slope and each
+    /// stance leg's deflection, its touchdown point minus the foot its commanded angles
+    /// (the goals the servos tracked) reach.
+    pub fn compliance(&self) -> &Compliance {
+        &self.compliance
+    }
+
+    /// The torques of the compliant stance-force model
+    /// ([`crate::dynamics::DynamicsData::compliant_torques`]) at the last estimated state for
+    /// [`Self::stance_set`] and [`Self::compliance`], beside the paper's
+    /// [`Self::model_torques`]. `None` when the feedback was invalid or the model failed.
+    pub fn compliant_torques(&self) -> Option<ConstrainedTorques> {
+        self.model_torques?;
+        self.dynamics
+            .compliant_torques(&self.stance, &self.compliance)
+            .ok()
     }
 
     /// The terrain fit of the last tick (eqs 19-34): Q_ter = `pose.q_ter()` at the gait

@@ -3,10 +3,11 @@
 
 use super::ControllerData;
 use crate::dynamics::{DynamicsModel, State};
-use crate::leg::PerLeg;
+use crate::leg::{JointAngles, LegId, PerLeg};
 use crate::math;
+use crate::model::HexapodModel;
 use crate::platform::Feedback;
-use nalgebra::{Isometry3, Vector6};
+use nalgebra::{Isometry3, Point3, Vector6};
 
 /// X_b = [x, y, z, rot_x, rot_y, rot_z] of a body pose T_gb (m, rad), with
 /// R = Rz(rot_z)·Ry(rot_y)·Rx(rot_x) as in (8).
@@ -20,8 +21,11 @@ pub(super) fn body_coordinates(t: &Isometry3<f64>) -> Vector6<f64> {
 /// controller's body pose T_gb and its finite-difference rate) and the model torques (53)
 /// for the stance set ip of (49)-(50) (stance legs, and legs `held` on the ground by the
 /// closed loop), stored in `data`. With any joint reading invalid the estimate is skipped
-/// (`model_torques` becomes `None`). Returns ip.
+/// (`model_torques` becomes `None`). Also the compliant model's inputs: each leg of ip is
+/// pinned where it entered ip, and its deflection is taken from the commanded angles.
+/// Returns ip.
 pub(super) fn estimate(
+    model: &HexapodModel,
     dynamics: &DynamicsModel,
     data: &mut ControllerData,
     feedback: &Feedback,
@@ -35,8 +39,10 @@ pub(super) fn estimate(
         rate[k] = math::wrap_angle(body[k] - data.body_prev[k]) / dt;
     }
     data.body_prev = body;
+    data.stance = ip;
     if !feedback.valid.iter().all(|&v| v) {
         data.model_torques = None;
+        data.pins = PerLeg::default();
         return ip;
     }
     let mut state = State::default();
@@ -48,5 +54,23 @@ pub(super) fn estimate(
         Ok(()) => data.dynamics.torques(&ip).ok(),
         Err(_) => None,
     };
+    for leg in LegId::ALL {
+        let pin = match (ip[leg], data.pins[leg]) {
+            (false, _) => None,
+            (true, Some(p)) => Some(p),
+            (true, None) => {
+                let i = 3 * leg.index();
+                let p = &feedback.position;
+                let q = JointAngles::new(p[i], p[i + 1], p[i + 2]);
+                // A point: Isometry3 * Vector3 would only rotate it.
+                Some((data.chain.t_gb() * Point3::from(model.leg_fk(leg, &q))).coords)
+            }
+        };
+        data.pins[leg] = pin;
+        data.compliance.deflection[leg] = pin.map_or_else(Default::default, |p| {
+            data.dynamics
+                .pin_deflection(dynamics, leg, &data.joints[leg], &p)
+        });
+    }
     ip
 }

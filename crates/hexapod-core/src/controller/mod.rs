@@ -28,7 +28,7 @@ pub use data::ControllerData;
 
 use crate::command::Twist;
 use crate::command::{Command, CommandError, CommandLimits, CommandState};
-use crate::dynamics::{DynamicsData, DynamicsModel};
+use crate::dynamics::{Compliance, DynamicsData, DynamicsModel};
 use crate::gait::{GaitEngine, LegEvents};
 use crate::kinematics::IkError;
 use crate::leg::LegId;
@@ -265,6 +265,9 @@ impl Controller {
             made_for: self.fingerprint,
             dynamics: DynamicsData::new(&self.dynamics),
             model_torques: None,
+            stance: PerLeg([true; 6]),
+            pins: PerLeg::default(),
+            compliance: Compliance::default(),
             body_prev: estimate::body_coordinates(chain.t_gb()),
             fit,
             fit_report,
@@ -334,7 +337,7 @@ impl Controller {
             .update(input.command, &self.config.limits, push_time, dt)?;
         let twist = data.command.twist;
         let held = data.closed_loop.map_or_else(PerLeg::default, |c| c.held());
-        let ip = estimate::estimate(&self.dynamics, data, input.feedback, &held, dt);
+        let ip = estimate::estimate(model, &self.dynamics, data, input.feedback, &held, dt);
         let waiting = match (&self.closed_loop, data.closed_loop.as_mut()) {
             (Some(algorithm), Some(state)) => algorithm.step(
                 state,

@@ -1,13 +1,15 @@
 //! The per-tick workspace of the dynamic model and the torque queries of (53) and
 //! Algorithm 1.
 
-use super::DynamicsError;
+use super::compliance::{Compliance, StanceForces, cartesian_stiffness, compliant_forces};
 use super::euler::EulerMap;
+use super::rnea::leg_transforms;
+use super::DynamicsError;
 use super::model::DynamicsModel;
 use super::rnea::{body_generalized_force, chain_transforms, foot_and_jacobian, inverse_dynamics};
 use super::state::State;
 use super::support::{contact_force, gram_term, loaded_leg_torques, solve_gram};
-use crate::leg::{LegId, PerLeg};
+use crate::leg::{JointAngles, LegId, PerLeg};
 use nalgebra::{Matrix3, Matrix6, SVector, Vector3, Vector6};
 
 /// Constrained actuator torques of (53) for one choice of stance flags ip.
@@ -35,6 +37,7 @@ pub struct DynamicsData {
     tau_b: Vector6<f64>,
     wrench: Vector6<f64>,
     rotation: Matrix3<f64>,
+    position: Vector3<f64>,
     feet: PerLeg<Vector3<f64>>,
     jacobians: PerLeg<Matrix3<f64>>,
     gram: PerLeg<Matrix6<f64>>,
@@ -49,6 +52,7 @@ impl DynamicsData {
             tau_b: Vector6::zeros(),
             wrench: Vector6::zeros(),
             rotation: Matrix3::identity(),
+            position: Vector3::zeros(),
             feet: PerLeg([Vector3::zeros(); 6]),
             jacobians: PerLeg([Matrix3::zeros(); 6]),
             gram: PerLeg([Matrix6::zeros(); 6]),
@@ -85,6 +89,7 @@ impl DynamicsData {
         self.tau_b = tau_b;
         self.wrench = Vector6::new(w.lin.x, w.lin.y, w.lin.z, w.ang.x, w.ang.y, w.ang.z);
         self.rotation = euler.rotation;
+        self.position = state.body.q.fixed_rows::<3>(0).into_owned();
         for leg in LegId::ALL {
             let (foot, jacobian) = foot_and_jacobian(&chains[leg], model.leg(leg).tibia_length);
             self.feet[leg] = foot;
@@ -120,6 +125,77 @@ impl DynamicsData {
     #[inline]
     pub fn feet(&self) -> &PerLeg<Vector3<f64>> {
         &self.feet
+    }
+
+    /// Body-frame foot Jacobians ∂p/∂[θ, φ, ψ] of the evaluated state (m/rad).
+    #[inline]
+    pub fn jacobians(&self) -> &PerLeg<Matrix3<f64>> {
+        &self.jacobians
+    }
+
+    /// The spring deflection of `leg` for the compliant model ([`Compliance::deflection`]):
+    /// the foot pinned at `pin` (world, m) seen from the evaluated body pose, minus the foot
+    /// the commanded joint angles `commanded` (rad) would reach, FK (38)-(40) (m, body frame).
+    pub fn pin_deflection(
+        &self,
+        model: &DynamicsModel,
+        leg: LegId,
+        commanded: &JointAngles,
+        pin: &Vector3<f64>,
+    ) -> Vector3<f64> {
+        let q = Vector3::new(commanded.theta, commanded.phi, commanded.psi);
+        let joints = leg_transforms(model, leg, &q);
+        let (goal, _) = foot_and_jacobian(&joints, model.leg(leg).tibia_length);
+        self.rotation.tr_mul(&(pin - self.position)) - goal
+    }
+
+    /// The actuator torques with the compliant stance-force model ([`Compliance`],
+    /// `dynamics/compliance.rs`) for stance flags `ip`: τ_l = τ_a,l − J_lᵀ f_l with the
+    /// compliance-energy forces f_l in place of (53)'s minimum-norm ones. With no leg in
+    /// stance, τ = τ_a.
+    ///
+    /// # Errors
+    /// [`DynamicsError::InvalidCompliance`] for a bad stiffness or deflection,
+    /// [`DynamicsError::SingularLeg`] for a stance leg at a kinematic singularity (its
+    /// stiffness is unbounded), and the errors of [`DynamicsData::torques`].
+    pub fn compliant_torques(
+        &self,
+        ip: &PerLeg<bool>,
+        compliance: &Compliance,
+    ) -> Result<ConstrainedTorques, DynamicsError> {
+        compliance.validate()?;
+        if ip.0.iter().all(|&s| !s) {
+            return self.torques(ip);
+        }
+        let mut stiffness = PerLeg([Matrix3::zeros(); 6]);
+        let mut preload = PerLeg([Vector3::zeros(); 6]);
+        for (leg, &s) in ip.iter() {
+            if s {
+                let k = cartesian_stiffness(leg, &self.jacobians[leg], &compliance.stiffness)?;
+                preload[leg] = k * compliance.deflection[leg];
+                stiffness[leg] = k;
+            }
+        }
+        let forces = compliant_forces(ip, &self.feet, &stiffness, &preload, &self.wrench)?;
+        self.loaded(ip, &forces)
+    }
+
+    /// The actuator torques for stance flags `ip` with the stance-force model `forces`:
+    /// [`DynamicsData::torques`] for [`StanceForces::Paper`] (`compliance` unused),
+    /// [`DynamicsData::compliant_torques`] for [`StanceForces::Compliant`].
+    ///
+    /// # Errors
+    /// Those of the chosen model.
+    pub fn stance_torques(
+        &self,
+        ip: &PerLeg<bool>,
+        forces: StanceForces,
+        compliance: &Compliance,
+    ) -> Result<ConstrainedTorques, DynamicsError> {
+        match forces {
+            StanceForces::Paper => self.torques(ip),
+            StanceForces::Compliant => self.compliant_torques(ip, compliance),
+        }
     }
 
     /// The constrained actuator torques of (53) for stance flags `ip` (49)-(50).
@@ -174,13 +250,24 @@ impl DynamicsData {
         g: &Matrix6<f64>,
     ) -> Result<ConstrainedTorques, DynamicsError> {
         let y = solve_gram(g, &self.wrench)?;
+        let forces = PerLeg::from_fn(|leg| contact_force(&self.feet[leg], &y));
+        self.loaded(ip, &forces)
+    }
+
+    /// τ_a with the stance legs of `ip` loaded by the body-frame foot forces `forces` (ground
+    /// on foot, N): the leg rows τ_a,l − J_lᵀ f_l.
+    fn loaded(
+        &self,
+        ip: &PerLeg<bool>,
+        forces: &PerLeg<Vector3<f64>>,
+    ) -> Result<ConstrainedTorques, DynamicsError> {
         let mut tau = self.tau_a;
         let mut contact_forces = PerLeg([Vector3::zeros(); 6]);
         for (leg, &s) in ip.iter() {
             if !s {
                 continue;
             }
-            let f = contact_force(&self.feet[leg], &y);
+            let f = forces[leg];
             let i = 3 * leg.index();
             let t = tau.fixed_rows::<3>(i).into_owned();
             tau.fixed_rows_mut::<3>(i)

@@ -52,6 +52,17 @@ pub enum DynamicsError {
         /// Determinant of the leg's foot Jacobian (m³).
         det: f64,
     },
+    /// An input of the compliant stance-force model ([`super::Compliance`]) is out of range:
+    /// a stiffness not finite and positive, or a deflection not finite.
+    #[error("{field}[{index}] = {value}: a stiffness must be finite and > 0 N·m/rad, a deflection finite (m)")]
+    InvalidCompliance {
+        /// `stiffness` or `deflection.<leg>`.
+        field: &'static str,
+        /// Component (joint, or axis x, y, z).
+        index: usize,
+        /// The offending value.
+        value: f64,
+    },
     /// The Euler-angle map Ψ of (48) is singular (rot_y = ±π/2, gimbal lock).
     #[error("rot_y = {rot_y} rad: the Euler-rate map Psi of (48) is singular (cos rot_y = 0)")]
     GimbalLock {
@@ -63,7 +74,7 @@ pub enum DynamicsError {
 impl DynamicsError {
     /// The failure's snake_case name, the `kind` of the command line's JSON error and of
     /// the Python `DynamicsError`: `non_finite`, `overflow`, `too_few_stance_legs`,
-    /// `degenerate_support`, `singular_leg`, `gimbal_lock`.
+    /// `degenerate_support`, `singular_leg`, `invalid_compliance`, `gimbal_lock`.
     pub const fn kind(&self) -> &'static str {
         match self {
             DynamicsError::NonFinite { .. } => "non_finite",
@@ -71,6 +82,7 @@ impl DynamicsError {
             DynamicsError::TooFewStanceLegs { .. } => "too_few_stance_legs",
             DynamicsError::DegenerateSupport { .. } => "degenerate_support",
             DynamicsError::SingularLeg { .. } => "singular_leg",
+            DynamicsError::InvalidCompliance { .. } => "invalid_compliance",
             DynamicsError::GimbalLock { .. } => "gimbal_lock",
         }
     }

@@ -13,6 +13,10 @@
 //! - τ = τ_a + (−A_c⁺ B_c)ᵀ τ_b (53): the actuator torques with the stance legs carrying the
 //!   body, A_c⁺ = (A_cᵀA_c)⁻¹A_cᵀ the left pseudo-inverse ([`DynamicsData::torques`]), and
 //!   Algorithm 1's hypothetical touchdown of one more leg ([`DynamicsData::touchdown`]).
+//! - Beyond the paper, a second stance-force model ([`StanceForces::Compliant`],
+//!   [`DynamicsData::compliant_torques`]): the legs as the springs their position-controlled
+//!   servos make, feet pinned where they touched down, forces of least compliance energy
+//!   (`dynamics/compliance.rs`). (53) stays the default ([`StanceForces::Paper`]).
 //!
 //! # Conventions
 //! - τ_b is the generalised force conjugate to the plain time derivatives of X_b: its first
@@ -45,6 +49,7 @@
 //!   only the rate map (46) fails, with [`DynamicsError::SingularLeg`].
 //! - NaN or infinite inputs: [`DynamicsError::NonFinite`] naming the entry.
 
+mod compliance;
 mod constraint;
 mod data;
 mod error;
@@ -61,6 +66,9 @@ mod support;
 #[cfg(test)]
 mod tests;
 
+pub use compliance::{
+    Compliance, StanceForces, cartesian_stiffness, compliant_forces, foot_wrench, weighted_gram_term,
+};
 pub use constraint::{
     SINGULAR_LEG_TOLERANCE, constrained_joint_rates, constraint_a, constraint_b,
     constraint_matrices, hat,

@@ -1,19 +1,12 @@
 //! The AX-12A position controller: compliance margin, slope and punch (ROBOTIS
 //! e-Manual, AX-12A Compliance Slope; the Dynamixel RX-64 manual's example, p. 27).
 
+use hexapod_core::servo::ax12;
+
 /// The "representative value" (ticks) the firmware uses for a Compliance Slope register
-/// value: the slope is quantised to 7 steps (AX-12A e-Manual): 0–3 → 2, 4–7 → 4, 8–15 → 8,
-/// 16–31 → 16, 32–63 → 32, 64–127 → 64, 128–254 → 128.
+/// value ([`ax12::compliance_slope_steps`]: quantised to 7 steps, AX-12A e-Manual).
 pub fn slope_steps(register: u8) -> f64 {
-    match register {
-        0..=3 => 2.0,
-        4..=7 => 4.0,
-        8..=15 => 8.0,
-        16..=31 => 16.0,
-        32..=63 => 32.0,
-        64..=127 => 64.0,
-        _ => 128.0,
-    }
+    ax12::compliance_slope_steps(register)
 }
 
 /// One side (CW or CCW) of the compliance law.

@@ -1,6 +1,7 @@
 //! Tests of the dynamic model: each names the equation it checks and asserts numbers that a
 //! wrong formula would change.
 
+mod compliance;
 mod constraints;
 mod degenerate;
 mod fixed_base;

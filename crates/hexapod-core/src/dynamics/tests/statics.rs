@@ -8,7 +8,7 @@ use crate::kinematics::leg_frames;
 use crate::leg::LegId;
 use nalgebra::Vector3;
 
-const STANCES: [[usize; 6]; 6] = [
+pub(super) const STANCES: [[usize; 6]; 6] = [
     TRIPOD_A,
     TRIPOD_B,
     [1, 1, 1, 1, 1, 1],

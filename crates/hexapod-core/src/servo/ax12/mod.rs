@@ -10,10 +10,12 @@
 
 pub mod baud;
 pub mod register;
+pub mod stiffness;
 pub mod units;
 
 pub use baud::{STANDARD_BAUDS, baud_of_register, register_of_baud};
 pub use register::*;
+pub use stiffness::*;
 pub use units::*;
 
 use core::f64::consts::PI;
