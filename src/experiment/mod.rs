@@ -7,12 +7,14 @@
 //! thread count. [`summary`] aggregates them, [`report`] writes `docs/results.md` and the
 //! figures.
 
+mod detection;
 mod over_bus;
 pub mod report;
 pub mod summary;
 mod torque;
 mod trace;
 
+pub use detection::{DetectionSample, DetectionScore, WINDOW_START};
 pub use over_bus::{OverBus, WireReport};
 pub use summary::{Aggregate, ExperimentSummary, Stat};
 pub use torque::TorqueComparison;
@@ -148,6 +150,8 @@ pub struct RunRecord {
     pub time_to_goal: Option<f64>,
     /// The closed loop's events.
     pub touchdown: TouchdownTally,
+    /// Touchdown detection scored against the simulator's truth ([`DetectionScore`]).
+    pub detection: DetectionScore,
     /// What the wire carried, for a run over the servo bus; `None` in the pure simulation.
     pub wire: Option<WireReport>,
     /// The time series for the figures.
@@ -468,6 +472,7 @@ pub fn run_paper_with(
                     seed: j.seed,
                     conditions,
                     tilt_rms: trace.tilt_rms(),
+                    detection: trace.detection_score(),
                     time_to_goal,
                     metrics,
                     touchdown,

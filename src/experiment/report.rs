@@ -460,6 +460,7 @@ pub fn markdown(results: &PaperResults, config: &PaperConfig) -> String {
         out.push('\n');
         over_bus_table(&mut out, results, e);
     }
+    detection_table(&mut out, results);
     let t = &results.torque;
     let _ = writeln!(
         out,
@@ -505,6 +506,52 @@ pub fn markdown(results: &PaperResults, config: &PaperConfig) -> String {
     );
     out.push_str(&acceptance(results));
     out
+}
+
+/// Touchdown detection as a classifier against the simulator's truth, per experiment and
+/// controller ([`super::DetectionScore`]).
+fn detection_table(out: &mut String, results: &PaperResults) {
+    let _ = writeln!(
+        out,
+        "## Touchdown detection against the simulator's truth\n\n\
+         Each leg's touchdown decision scored as a classifier (`src/experiment/detection.rs`), \
+         over all seeds. A sample is one leg in one control tick of its decision window: the \
+         lowering half of its swing (progress ≥ {:.1}; the closed loop's searching and holding \
+         happen there too) and the tick it lands. The prediction is whether the controller \
+         treats the foot as grounded after the tick (closed loop: once it sensed contact and \
+         holds the leg, or from the landing; stock: from the scheduled landing on, it senses \
+         nothing). The truth is the simulator's foot contact at the instant of the measurement \
+         the tick decided on. Accuracy = correct samples / samples; false-contact rate = free \
+         samples declared grounded / free samples; missed-contact rate = contact samples not \
+         yet declared / contact samples. Per touchdown (one window): latency = first tick \
+         declared grounded − first tick of true contact (ticks at the control rate; negative: \
+         declared before the foot touched); *false* touchdowns were declared before the foot \
+         touched (or it never did: a hanging landing), *missed* ones touched but were only \
+         taken as grounded at the landing, unsensed.\n\n\
+         | experiment | controller | samples | accuracy | false-contact rate | missed-contact rate | touchdowns | touched in window | mean latency (ticks) | max latency (ticks) | false touchdowns | missed touchdowns |\n\
+         |---|---|---|---|---|---|---|---|---|---|---|---|",
+        super::WINDOW_START
+    );
+    for s in &results.summaries {
+        let d = &s.detection;
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} | {:.1} % | {:.1} % | {:.1} % | {} | {} | {:.2} | {} | {} | {} |",
+            results.experiments[s.experiment].0,
+            s.mode.name(),
+            d.samples,
+            100.0 * d.accuracy(),
+            100.0 * d.false_contact_rate(),
+            100.0 * d.missed_contact_rate(),
+            d.events,
+            d.touched,
+            d.mean_latency(),
+            d.latency_max,
+            d.false_events,
+            d.missed_events,
+        );
+    }
+    out.push('\n');
 }
 
 /// The closed loop over the servo bus beside the pure simulation, per seed, for experiment

@@ -69,6 +69,8 @@ pub struct ExperimentSummary {
     pub completed: usize,
     /// Time to the goal over the runs that reached it (s; worst: longest).
     pub time_to_goal: Stat,
+    /// Touchdown detection over all the runs ([`super::DetectionScore`]).
+    pub detection: super::DetectionScore,
 }
 
 impl ExperimentSummary {
@@ -91,6 +93,10 @@ impl ExperimentSummary {
             distance_ratio: stat(&|r| r.metrics.distance_ratio, Min),
             completed: runs.iter().filter(|r| r.time_to_goal.is_some()).count(),
             time_to_goal: Stat::of(runs.iter().filter_map(|r| r.time_to_goal), Max),
+            detection: runs.iter().fold(super::DetectionScore::default(), |mut d, r| {
+                d.merge(&r.detection);
+                d
+            }),
         }
     }
 }

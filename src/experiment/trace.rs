@@ -1,6 +1,9 @@
 //! The time series of one run that the figures and the tilt RMS need.
 
+use super::detection::{DetectionSample, WINDOW_START};
 use crate::runtime::TickView;
+use hexapod_core::gait::LegPhase;
+use hexapod_core::touchdown::FootContact;
 use hexapod_core::{LegId, Vector3};
 
 /// Per-tick series of one run (ticks with ground truth only).
@@ -27,6 +30,9 @@ pub struct RunTrace {
     /// The simulated servo torques of the same joints at the same instant (N·m, platform
     /// truth), if known.
     pub rf_sim_torque: Vec<Option<[f64; 3]>>,
+    /// Touchdown detection per leg (ticks after the first, whose measurement's truth is
+    /// known), for [`super::DetectionScore`].
+    pub detection: Vec<[DetectionSample; 6]>,
 }
 
 impl RunTrace {
@@ -37,6 +43,16 @@ impl RunTrace {
         }
         (self.tilt.iter().map(|t| t * t).sum::<f64>() / self.tilt.len() as f64).sqrt()
     }
+
+    /// Touchdown detection over the run, every leg ([`super::DetectionScore`]).
+    pub fn detection_score(&self) -> super::DetectionScore {
+        let mut score = super::DetectionScore::default();
+        for k in 0..6 {
+            let leg: Vec<DetectionSample> = self.detection.iter().map(|s| s[k]).collect();
+            score.add_leg(&leg);
+        }
+        score
+    }
 }
 
 /// Builds a [`RunTrace`] from the run loop's tick views.
@@ -45,6 +61,10 @@ pub struct TraceRecorder {
     trace: RunTrace,
     /// The simulated RF torques after the previous tick: the state the next tick measures.
     last_torque: Option<[f64; 3]>,
+    /// The simulated foot contacts after the previous tick, likewise.
+    last_contact: Option<[bool; 6]>,
+    /// Which legs swung after the previous tick.
+    last_swing: [bool; 6],
 }
 
 fn rf(v: &[f64; 18]) -> [f64; 3] {
@@ -71,12 +91,40 @@ impl TraceRecorder {
             .push(v.data.compliant_torques().map(|t| rf(&t.tau.into())));
         tr.rf_sim_torque.push(self.last_torque);
         self.last_torque = Some(rf(&t.motor_torque));
+        if let Some(contact) = self.last_contact {
+            tr.detection.push(detection(v, &contact, &self.last_swing));
+        }
+        self.last_contact = Some(t.contact);
+        self.last_swing = std::array::from_fn(|k| v.data.leg_phase(LegId::ALL[k]).is_swing());
     }
 
     /// The trace.
     pub fn finish(self) -> RunTrace {
         self.trace
     }
+}
+
+/// The tick's detection samples: `contact` the truth at its measurement, `swung` which legs
+/// swung after the previous tick.
+fn detection(v: &TickView<'_>, contact: &[bool; 6], swung: &[bool; 6]) -> [DetectionSample; 6] {
+    std::array::from_fn(|k| {
+        let leg = LegId::ALL[k];
+        let held = v
+            .data
+            .closed_loop()
+            .is_some_and(|c| c.leg(leg).contact == FootContact::Held);
+        let (window, landed) = match v.data.leg_phase(leg) {
+            LegPhase::Swing(s) => (s.progress() >= WINDOW_START, false),
+            LegPhase::Stance => (swung[k], swung[k]),
+        };
+        DetectionSample {
+            window,
+            landed,
+            declared: held || landed,
+            sensed: held,
+            contact: contact[k],
+        }
+    })
 }
 
 /// The model's RF torques of the tick.

@@ -1,0 +1,257 @@
+//! Touchdown detection scored as a classifier against the simulator's truth.
+//!
+//! **Samples.** One per leg per control tick while the leg is in the touchdown-decision
+//! window: the lowering half of its swing (gait progress ≥ [`WINDOW_START`], where §IV says
+//! both hanging and overstepping happen; the closed loop's searching and holding also happen
+//! there, the gait waiting) and the tick it lands (enters stance).
+//!
+//! **Prediction.** Whether the controller treats the foot as grounded after the tick: the
+//! closed loop once it sensed contact (the leg is held, `FootContact::Held`) and from the
+//! landing on; the stock controller only from the landing on (it senses nothing: its
+//! touchdown is the schedule's).
+//!
+//! **Truth.** The simulator's foot contact (`runtime::Truth::contact`) at the instant of the
+//! measurement the tick decided on: the state after the previous tick's physics step.
+//!
+//! Per tick: accuracy = (TP + TN) / samples, false-contact rate = FP / (FP + TN) (ticks
+//! declared grounded while the foot is free, over the free ticks), missed-contact rate =
+//! FN / (TP + FN). Per touchdown event (one window): the first tick of true contact and the
+//! first tick declared grounded; the latency is their difference in ticks (negative: declared
+//! before the foot touched). An event is *missed* when the foot touched in the window but
+//! the controller only took it as grounded at the landing without sensing it (every stock
+//! touchdown), and *false* when it was declared grounded while the foot had not touched.
+
+use serde::Serialize;
+
+/// Swing progress from which a leg is in the decision window: the lowering half.
+pub const WINDOW_START: f64 = 0.5;
+
+/// One leg's sample in one tick.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct DetectionSample {
+    /// The leg is in the decision window this tick.
+    pub window: bool,
+    /// This tick the leg landed (entered stance): the window's last sample.
+    pub landed: bool,
+    /// The controller treats the foot as grounded after this tick.
+    pub declared: bool,
+    /// The declaration came from sensing (the closed loop's hold), not from the landing.
+    pub sensed: bool,
+    /// The simulator's foot contact at the instant of the tick's measurement.
+    pub contact: bool,
+}
+
+/// The classifier's score over runs: per-tick confusion counts and per-event latencies.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct DetectionScore {
+    /// Window samples (leg-ticks).
+    pub samples: u64,
+    /// Declared grounded, in contact.
+    pub true_contact: u64,
+    /// Declared free, free.
+    pub true_free: u64,
+    /// Declared grounded, free (false contact).
+    pub false_contact: u64,
+    /// Declared free, in contact (missed contact).
+    pub missed_contact: u64,
+    /// Touchdown events (windows that ended in a landing).
+    pub events: u64,
+    /// Events in which the foot touched within the window.
+    pub touched: u64,
+    /// Events with a latency (touched and declared grounded).
+    pub timed: u64,
+    /// Sum of the latencies (ticks).
+    pub latency_sum: i64,
+    /// Largest latency (ticks).
+    pub latency_max: i64,
+    /// Events declared grounded before the foot touched, or without touching at all.
+    pub false_events: u64,
+    /// Events touched in the window but taken as grounded only at the landing, unsensed.
+    pub missed_events: u64,
+}
+
+impl DetectionScore {
+    /// Scores one leg's samples `samples` (in tick order) and adds them.
+    pub fn add_leg(&mut self, samples: &[DetectionSample]) {
+        let mut window: Vec<DetectionSample> = Vec::new();
+        for s in samples {
+            if !s.window {
+                window.clear();
+                continue;
+            }
+            self.samples += 1;
+            match (s.declared, s.contact) {
+                (true, true) => self.true_contact += 1,
+                (false, false) => self.true_free += 1,
+                (true, false) => self.false_contact += 1,
+                (false, true) => self.missed_contact += 1,
+            }
+            window.push(*s);
+            if s.landed {
+                self.event(&window);
+                window.clear();
+            }
+        }
+    }
+
+    /// Scores one window ending in a landing.
+    fn event(&mut self, w: &[DetectionSample]) {
+        self.events += 1;
+        let touch = w.iter().position(|s| s.contact);
+        let declare = w.iter().position(|s| s.declared);
+        let sensed = w.iter().any(|s| s.sensed);
+        if touch.is_some() {
+            self.touched += 1;
+            if !sensed {
+                self.missed_events += 1;
+            }
+        }
+        match (touch, declare) {
+            (Some(t), Some(d)) => {
+                let latency = d as i64 - t as i64;
+                self.latency_sum += latency;
+                self.latency_max = if self.timed == 0 {
+                    latency
+                } else {
+                    self.latency_max.max(latency)
+                };
+                self.timed += 1;
+                if latency < 0 {
+                    self.false_events += 1;
+                }
+            }
+            (None, Some(_)) => self.false_events += 1,
+            _ => {}
+        }
+    }
+
+    /// Adds another score.
+    pub fn merge(&mut self, o: &DetectionScore) {
+        if o.timed > 0 {
+            self.latency_max = if self.timed == 0 {
+                o.latency_max
+            } else {
+                self.latency_max.max(o.latency_max)
+            };
+        }
+        self.samples += o.samples;
+        self.true_contact += o.true_contact;
+        self.true_free += o.true_free;
+        self.false_contact += o.false_contact;
+        self.missed_contact += o.missed_contact;
+        self.events += o.events;
+        self.touched += o.touched;
+        self.timed += o.timed;
+        self.latency_sum += o.latency_sum;
+        self.false_events += o.false_events;
+        self.missed_events += o.missed_events;
+    }
+
+    /// (TP + TN) / samples (0 without samples).
+    pub fn accuracy(&self) -> f64 {
+        ratio(self.true_contact + self.true_free, self.samples)
+    }
+
+    /// FP / (FP + TN): free ticks declared grounded.
+    pub fn false_contact_rate(&self) -> f64 {
+        ratio(self.false_contact, self.false_contact + self.true_free)
+    }
+
+    /// FN / (TP + FN): contact ticks not (yet) declared.
+    pub fn missed_contact_rate(&self) -> f64 {
+        ratio(self.missed_contact, self.missed_contact + self.true_contact)
+    }
+
+    /// Mean latency from true contact to declaration over the timed events (ticks).
+    pub fn mean_latency(&self) -> f64 {
+        if self.timed == 0 {
+            0.0
+        } else {
+            self.latency_sum as f64 / self.timed as f64
+        }
+    }
+}
+
+fn ratio(a: u64, b: u64) -> f64 {
+    if b == 0 { 0.0 } else { a as f64 / b as f64 }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A window of `n` ticks: contact from tick `touch` on, declared from `declare` on
+    /// (sensed unless it is the landing), landing at the last tick; then one tick off.
+    fn window(n: usize, touch: Option<usize>, declare: usize) -> Vec<DetectionSample> {
+        let mut v: Vec<DetectionSample> = (0..n)
+            .map(|k| DetectionSample {
+                window: true,
+                landed: k == n - 1,
+                declared: k >= declare,
+                sensed: k >= declare && declare < n - 1,
+                contact: touch.is_some_and(|t| k >= t),
+            })
+            .collect();
+        v.push(DetectionSample::default());
+        v
+    }
+
+    #[test]
+    fn a_late_sensed_touchdown_counts_its_latency_and_missed_ticks() {
+        let mut s = DetectionScore::default();
+        // Touch at tick 3, declared at 5, land at 7: ticks 3, 4 missed, 0..3 free, 5..8 hit.
+        s.add_leg(&window(8, Some(3), 5));
+        assert_eq!(s.samples, 8);
+        assert_eq!((s.true_free, s.missed_contact, s.true_contact), (3, 2, 3));
+        assert_eq!(s.false_contact, 0);
+        assert_eq!((s.events, s.touched, s.timed), (1, 1, 1));
+        assert_eq!(s.mean_latency(), 2.0);
+        assert_eq!(s.latency_max, 2);
+        assert_eq!((s.missed_events, s.false_events), (0, 0));
+        assert!((s.accuracy() - 6.0 / 8.0).abs() < 1e-12);
+        assert!((s.missed_contact_rate() - 2.0 / 5.0).abs() < 1e-12);
+        assert_eq!(s.false_contact_rate(), 0.0);
+    }
+
+    #[test]
+    fn early_declarations_hanging_and_unsensed_landings() {
+        let mut s = DetectionScore::default();
+        // Declared at 2 but contact only at 4: two false-contact ticks, latency −2.
+        let mut leg = window(6, Some(4), 2);
+        // A hanging foot: the schedule lands it, it never touches (stock).
+        leg.extend(window(5, None, 4));
+        // An overstep the stock controller does not sense: contact at 1, landing at 4.
+        leg.extend(window(5, Some(1), 4));
+        s.add_leg(&leg);
+        assert_eq!(s.events, 3);
+        assert_eq!(s.touched, 2);
+        assert_eq!(s.timed, 2);
+        assert_eq!(s.latency_sum, -2 + 3);
+        assert_eq!(s.latency_max, 3);
+        assert_eq!(s.false_events, 2); // the early one and the hanging one
+        assert_eq!(s.missed_events, 1); // the overstep, landed unsensed
+        assert_eq!(s.false_contact, 2 + 1);
+        assert_eq!(s.missed_contact, 3);
+        assert!((s.false_contact_rate() - 3.0 / (3.0 + s.true_free as f64)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn perfect_detection_and_merging() {
+        let mut a = DetectionScore::default();
+        a.add_leg(&window(6, Some(3), 3));
+        assert_eq!(a.accuracy(), 1.0);
+        assert_eq!(a.mean_latency(), 0.0);
+        let mut b = DetectionScore::default();
+        b.add_leg(&window(4, Some(1), 2));
+        let mut m = a;
+        m.merge(&b);
+        assert_eq!(m.samples, 10);
+        assert_eq!(m.events, 2);
+        assert_eq!(m.latency_max, 1);
+        assert!((m.mean_latency() - 0.5).abs() < 1e-12);
+        // An unfinished window (run ended) counts its ticks but no event.
+        let mut c = DetectionScore::default();
+        c.add_leg(&window(4, Some(1), 2)[..2]);
+        assert_eq!((c.samples, c.events), (2, 0));
+    }
+}
