@@ -3,9 +3,12 @@
 
 use super::{CliError, common, output};
 use clap::{Args, Subcommand};
-use hexapod_core::dynamics::{DynamicsData, DynamicsError, DynamicsModel, Motion, State};
-use hexapod_core::{LegId, PerLeg};
-use nalgebra::SVector;
+use hexapod_core::dynamics::{
+    DynamicsData, DynamicsError, DynamicsModel, Motion, StanceForces, State,
+};
+use hexapod_core::servo::ax12::FACTORY_STIFFNESS;
+use hexapod_core::{JointAngles, LegId, PerLeg};
+use nalgebra::{SVector, Vector3};
 use serde_json::{Map, Value, json};
 use std::path::PathBuf;
 
@@ -36,6 +39,42 @@ pub struct TorquesArgs {
     /// exits non-zero if any line failed.
     #[arg(long, conflicts_with = "state")]
     pub batch: bool,
+    /// Stance-force model: `paper` (eq 53, minimum-norm contact forces; the default) or
+    /// `compliant` (servo springs, feet pinned at touchdown, least compliance energy).
+    #[arg(long, value_name = "MODEL", default_value = "paper", value_parser = stance_forces)]
+    pub stance_forces: StanceForces,
+}
+
+/// Parses a `--stance-forces` value.
+fn stance_forces(name: &str) -> Result<StanceForces, String> {
+    StanceForces::from_name(name).ok_or_else(|| {
+        let names: Vec<&str> = StanceForces::ALL.iter().map(|m| m.name()).collect();
+        format!(
+            "unknown stance-force model `{name}`, expected one of {}",
+            names.join(", ")
+        )
+    })
+}
+
+/// The optional inputs of the compliant stance-force model in a state document.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CompliantInputs {
+    /// `commanded`: the servos' goal angles (rad), if given.
+    pub commanded: Option<PerLeg<JointAngles>>,
+    /// `touchdown`: where each stance foot is pinned (world, m), if known.
+    pub touchdown: PerLeg<Option<Vector3<f64>>>,
+    /// `stiffness`: coxa, femur, tibia servo stiffness (N·m/rad).
+    pub stiffness: Vector3<f64>,
+}
+
+impl Default for CompliantInputs {
+    fn default() -> Self {
+        CompliantInputs {
+            commanded: None,
+            touchdown: PerLeg::default(),
+            stiffness: Vector3::repeat(FACTORY_STIFFNESS),
+        }
+    }
 }
 
 /// JSON error of a dynamics failure, with the numbers that explain it.
@@ -53,6 +92,11 @@ pub fn dynamics_error(e: &DynamicsError) -> CliError {
         }
         DynamicsError::SingularLeg { leg, det } => json!({"leg": leg.name(), "det": det}),
         DynamicsError::GimbalLock { rot_y } => json!({"rot_y": rot_y}),
+        DynamicsError::InvalidCompliance {
+            field,
+            index,
+            value,
+        } => json!({"field": field, "index": index, "value": value.to_string()}),
         _ => Value::Null,
     };
     CliError::new(e.kind(), e.to_string()).with_details(details)
@@ -102,12 +146,60 @@ fn motion<const N: usize>(v: &Value, path: &str) -> Result<Motion<N>, CliError> 
     })
 }
 
-/// Parses a state document: the state (52) and the stance flags (49)-(50).
+/// Parses a state document: the state (52) and the stance flags (49)-(50); the compliant
+/// model's optional fields are checked and dropped ([`parse_document`] keeps them).
 ///
 /// # Errors
 /// A malformed document, naming the field path (`body.qd`, `stance[3]`, ...).
 pub fn parse_state(v: &Value) -> Result<(State, PerLeg<bool>), CliError> {
-    let obj = object(v, "state", &["body", "joints", "stance"])?;
+    parse_document(v).map(|(state, ip, _)| (state, ip))
+}
+
+/// The state document's keys.
+const KEYS: [&str; 6] = [
+    "body",
+    "joints",
+    "stance",
+    "commanded",
+    "touchdown",
+    "stiffness",
+];
+
+/// Parses a state document with the compliant model's optional fields `commanded`,
+/// `touchdown` and `stiffness`.
+///
+/// # Errors
+/// A malformed document, naming the field path (`touchdown[2]`, `stiffness[0]`, ...).
+pub fn parse_document(v: &Value) -> Result<(State, PerLeg<bool>, CompliantInputs), CliError> {
+    let obj = object(v, "state", &KEYS)?;
+    let mut inputs = CompliantInputs::default();
+    if let Some(c) = obj.get("commanded") {
+        let q = numbers::<18>(c, "commanded")?;
+        inputs.commanded = Some(PerLeg::from_fn(|leg| {
+            let i = 3 * leg.index();
+            JointAngles::new(q[i], q[i + 1], q[i + 2])
+        }));
+    }
+    if let Some(t) = obj.get("touchdown") {
+        let items = t.as_array().filter(|a| a.len() == 6).ok_or_else(|| {
+            CliError::invalid("touchdown: expected an array of 6 points [x, y, z] or null")
+        })?;
+        for (leg, p) in LegId::ALL.into_iter().zip(items) {
+            if !p.is_null() {
+                inputs.touchdown[leg] =
+                    Some(numbers::<3>(p, &format!("touchdown[{}]", leg.index()))?);
+            }
+        }
+    }
+    if let Some(k) = obj.get("stiffness") {
+        inputs.stiffness = numbers::<3>(k, "stiffness")?;
+        if let Some(j) = inputs.stiffness.iter().position(|&x| x <= 0.0) {
+            return Err(CliError::invalid(format!(
+                "stiffness[{j}]: {} N·m/rad must be > 0",
+                inputs.stiffness[j]
+            )));
+        }
+    }
     let state = State {
         body: motion::<6>(field(obj, "state", "body")?, "body")?,
         joints: motion::<18>(field(obj, "state", "joints")?, "joints")?,
@@ -125,7 +217,7 @@ pub fn parse_state(v: &Value) -> Result<(State, PerLeg<bool>), CliError> {
             ))
         })?;
     }
-    Ok((state, ip))
+    Ok((state, ip, inputs))
 }
 
 /// Parses a state document from JSON text (see [`parse_state`]).
@@ -137,28 +229,46 @@ pub fn parse_state_str(text: &str) -> Result<(State, PerLeg<bool>), CliError> {
     parse_state(&doc)
 }
 
-/// Evaluates (53) for one state document.
+/// Evaluates one state document with the stance-force model `forces`.
 fn torques_json(
     model: &DynamicsModel,
     data: &mut DynamicsData,
+    forces: StanceForces,
     doc: &Value,
 ) -> Result<Value, CliError> {
-    evaluate(model, data, parse_state(doc)?)
+    evaluate(model, data, forces, parse_document(doc)?)
 }
 
-/// Evaluates (53) for a parsed state and stance flags.
+/// Evaluates a parsed document with the stance-force model `forces`.
 fn evaluate(
     model: &DynamicsModel,
     data: &mut DynamicsData,
-    (state, ip): (State, PerLeg<bool>),
+    forces: StanceForces,
+    (state, ip, inputs): (State, PerLeg<bool>, CompliantInputs),
 ) -> Result<Value, CliError> {
     data.update(model, &state).map_err(|e| dynamics_error(&e))?;
-    let out = data.torques(&ip).map_err(|e| dynamics_error(&e))?;
+    let compliance = data.pinned_compliance(
+        model,
+        inputs.stiffness,
+        inputs.commanded.as_ref(),
+        &inputs.touchdown,
+    );
+    let out = data
+        .stance_torques(&ip, forces, &compliance)
+        .map_err(|e| dynamics_error(&e))?;
     let list = |v: &[f64]| v.to_vec();
+    let contact: Vec<[f64; 3]> = out
+        .contact_forces
+        .0
+        .iter()
+        .map(|f| [f.x, f.y, f.z])
+        .collect();
     Ok(json!({
         "tau": list(out.tau.as_slice()),
         "tau_a": list(data.tau_a().as_slice()),
         "tau_b": list(data.tau_b().as_slice()),
+        "contact_forces": contact,
+        "stance_forces": forces.name(),
     }))
 }
 
@@ -172,15 +282,19 @@ pub fn run(cmd: DynamicsCommand) -> Result<(), CliError> {
     let model = DynamicsModel::new(&robot);
     let mut data = DynamicsData::new(&model);
     if a.batch {
-        return common::json_lines(|doc: Value| torques_json(&model, &mut data, &doc));
+        return common::json_lines(|doc: Value| {
+            torques_json(&model, &mut data, a.stance_forces, &doc)
+        });
     }
     let Some(path) = a.state else {
         return Err(CliError::invalid("--state is required without --batch"));
     };
     let text = super::files::read_text(&path)?;
-    let parsed = parse_state_str(&text)
+    let doc: Value = serde_json::from_str(&text)
+        .map_err(|e| CliError::invalid(format!("{}: {e}", path.display())))?;
+    let parsed = parse_document(&doc)
         .map_err(|e| CliError::invalid(format!("{}: {}", path.display(), e.message)))?;
-    output::line(evaluate(&model, &mut data, parsed)?)
+    output::line(evaluate(&model, &mut data, a.stance_forces, parsed)?)
 }
 
 #[cfg(test)]
@@ -204,7 +318,7 @@ mod tests {
         let model = DynamicsModel::new(&robot);
         let mut data = DynamicsData::new(&model);
         let doc = document([true, false, true, false, true, false]);
-        let out = torques_json(&model, &mut data, &doc).expect("valid");
+        let out = torques_json(&model, &mut data, StanceForces::Paper, &doc).expect("valid");
         let (state, ip) = parse_state(&doc).expect("valid");
         assert!((state.body.q[5] - 0.7).abs() < 1e-15);
         assert!((state.joints.qdd[17] + 1.0).abs() < 1e-15);
@@ -215,6 +329,65 @@ mod tests {
         assert_eq!(printed.as_slice(), tau.as_slice());
         assert_eq!(out["tau_b"].as_array().map(Vec::len), Some(6));
         assert_eq!(out["tau_a"].as_array().map(Vec::len), Some(18));
+    }
+
+    /// `compliant` is the core's compliant model with the document's pins, commands and
+    /// stiffness; without them it still differs from (53) (the springs share the load).
+    #[test]
+    fn compliant_model_reads_the_optional_fields() {
+        let robot = HexapodModel::phantomx();
+        let model = DynamicsModel::new(&robot);
+        let mut data = DynamicsData::new(&model);
+        let mut doc = document([true, false, true, false, true, false]);
+        let paper = torques_json(&model, &mut data, StanceForces::Paper, &doc).expect("valid");
+        let bare = torques_json(&model, &mut data, StanceForces::Compliant, &doc).expect("valid");
+        assert_eq!(bare["stance_forces"], json!("compliant"));
+        assert_ne!(paper["tau"], bare["tau"]);
+        let q = robot.neutral_joints().to_array();
+        let mut commanded = q;
+        commanded[1] += 0.05;
+        doc["commanded"] = json!(commanded);
+        doc["touchdown"] = json!([
+            [0.2, 0.1, 0.0],
+            null,
+            [-0.2, 0.1, 0.0],
+            null,
+            [0.0, -0.2, 0.0],
+            null
+        ]);
+        doc["stiffness"] = json!([5.0, 9.0, 12.0]);
+        let out = torques_json(&model, &mut data, StanceForces::Compliant, &doc).expect("valid");
+        let (state, ip, inputs) = parse_document(&doc).expect("valid");
+        let mut d = DynamicsData::new(&model);
+        d.update(&model, &state).expect("finite");
+        let c = d.pinned_compliance(
+            &model,
+            inputs.stiffness,
+            inputs.commanded.as_ref(),
+            &inputs.touchdown,
+        );
+        assert!(c.deflection[LegId::LF].norm() > 1e-3);
+        assert_eq!(c.deflection[LegId::LM], Vector3::zeros());
+        let tau = d.compliant_torques(&ip, &c).expect("tripod").tau;
+        let printed: Vec<f64> = serde_json::from_value(out["tau"].clone()).expect("numbers");
+        assert_eq!(printed.as_slice(), tau.as_slice());
+        assert_ne!(out["tau"], bare["tau"]);
+        // The paper's model ignores them.
+        let p2 = torques_json(&model, &mut data, StanceForces::Paper, &doc).expect("valid");
+        assert_eq!(p2["tau"], paper["tau"]);
+        // Bad optional fields name themselves.
+        doc["touchdown"][4] = json!([0.0, 1.0]);
+        let e = parse_document(&doc).expect_err("short point");
+        assert!(e.message.starts_with("touchdown[4]:"), "{}", e.message);
+        doc["touchdown"][4] = json!(null);
+        doc["stiffness"] = json!([5.0, 0.0, 1.0]);
+        let e = parse_document(&doc).expect_err("zero stiffness");
+        assert!(e.message.starts_with("stiffness[1]"), "{}", e.message);
+        assert!(
+            stance_forces("min-norm")
+                .unwrap_err()
+                .contains("paper, compliant")
+        );
     }
 
     #[test]
@@ -238,7 +411,7 @@ mod tests {
         let model = DynamicsModel::new(&robot);
         let mut data = DynamicsData::new(&model);
         let doc = document([true, true, false, false, false, false]);
-        let e = torques_json(&model, &mut data, &doc).expect_err("two legs");
+        let e = torques_json(&model, &mut data, StanceForces::Paper, &doc).expect_err("two legs");
         assert_eq!(e.kind, "too_few_stance_legs");
         assert_eq!(e.to_json()["error"]["stance_legs"], json!(2));
     }

@@ -93,10 +93,12 @@ impl ExperimentSummary {
             distance_ratio: stat(&|r| r.metrics.distance_ratio, Min),
             completed: runs.iter().filter(|r| r.time_to_goal.is_some()).count(),
             time_to_goal: Stat::of(runs.iter().filter_map(|r| r.time_to_goal), Max),
-            detection: runs.iter().fold(super::DetectionScore::default(), |mut d, r| {
-                d.merge(&r.detection);
-                d
-            }),
+            detection: runs
+                .iter()
+                .fold(super::DetectionScore::default(), |mut d, r| {
+                    d.merge(&r.detection);
+                    d
+                }),
         }
     }
 }

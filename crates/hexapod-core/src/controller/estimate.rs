@@ -55,7 +55,7 @@ pub(super) fn estimate(
         Err(_) => None,
     };
     for leg in LegId::ALL {
-        let pin = match (ip[leg], data.pins[leg]) {
+        data.pins[leg] = match (ip[leg], data.pins[leg]) {
             (false, _) => None,
             (true, Some(p)) => Some(p),
             (true, None) => {
@@ -66,11 +66,12 @@ pub(super) fn estimate(
                 Some((data.chain.t_gb() * Point3::from(model.leg_fk(leg, &q))).coords)
             }
         };
-        data.pins[leg] = pin;
-        data.compliance.deflection[leg] = pin.map_or_else(Default::default, |p| {
-            data.dynamics
-                .pin_deflection(dynamics, leg, &data.joints[leg], &p)
-        });
     }
+    data.compliance = data.dynamics.pinned_compliance(
+        dynamics,
+        data.compliance.stiffness,
+        Some(&data.joints),
+        &data.pins,
+    );
     ip
 }

@@ -1,11 +1,11 @@
 //! The per-tick workspace of the dynamic model and the torque queries of (53) and
 //! Algorithm 1.
 
+use super::DynamicsError;
 use super::compliance::{Compliance, StanceForces, cartesian_stiffness, compliant_forces};
 use super::euler::EulerMap;
-use super::rnea::leg_transforms;
-use super::DynamicsError;
 use super::model::DynamicsModel;
+use super::rnea::leg_transforms;
 use super::rnea::{body_generalized_force, chain_transforms, foot_and_jacobian, inverse_dynamics};
 use super::state::State;
 use super::support::{contact_force, gram_term, loaded_leg_torques, solve_gram};
@@ -147,6 +147,31 @@ impl DynamicsData {
         let joints = leg_transforms(model, leg, &q);
         let (goal, _) = foot_and_jacobian(&joints, model.leg(leg).tibia_length);
         self.rotation.tr_mul(&(pin - self.position)) - goal
+    }
+
+    /// The compliant model's inputs for feet pinned at `pins` (world, m; `None`: unknown)
+    /// with the servos commanded to `commanded` (rad; `None`: unknown) and joint stiffness
+    /// `stiffness` (N·m/rad): each leg with both a pin and a command gets its
+    /// [`DynamicsData::pin_deflection`], the others none.
+    pub fn pinned_compliance(
+        &self,
+        model: &DynamicsModel,
+        stiffness: Vector3<f64>,
+        commanded: Option<&PerLeg<JointAngles>>,
+        pins: &PerLeg<Option<Vector3<f64>>>,
+    ) -> Compliance {
+        let mut c = Compliance {
+            stiffness,
+            deflection: PerLeg([Vector3::zeros(); 6]),
+        };
+        if let Some(q) = commanded {
+            for leg in LegId::ALL {
+                if let Some(pin) = &pins[leg] {
+                    c.deflection[leg] = self.pin_deflection(model, leg, &q[leg], pin);
+                }
+            }
+        }
+        c
     }
 
     /// The actuator torques with the compliant stance-force model ([`Compliance`],

@@ -54,7 +54,9 @@ pub enum DynamicsError {
     },
     /// An input of the compliant stance-force model ([`super::Compliance`]) is out of range:
     /// a stiffness not finite and positive, or a deflection not finite.
-    #[error("{field}[{index}] = {value}: a stiffness must be finite and > 0 N·m/rad, a deflection finite (m)")]
+    #[error(
+        "{field}[{index}] = {value}: a stiffness must be finite and > 0 N·m/rad, a deflection finite (m)"
+    )]
     InvalidCompliance {
         /// `stiffness` or `deflection.<leg>`.
         field: &'static str,

@@ -67,7 +67,8 @@ mod support;
 mod tests;
 
 pub use compliance::{
-    Compliance, StanceForces, cartesian_stiffness, compliant_forces, foot_wrench, weighted_gram_term,
+    Compliance, StanceForces, cartesian_stiffness, compliant_forces, foot_wrench,
+    weighted_gram_term,
 };
 pub use constraint::{
     SINGULAR_LEG_TOLERANCE, constrained_joint_rates, constraint_a, constraint_b,

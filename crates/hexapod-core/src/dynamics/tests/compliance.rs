@@ -59,10 +59,7 @@ fn compliant_forces_carry_the_body_wrench() {
             for leg in LegId::ALL.into_iter().filter(|&l| !ip[l]) {
                 assert_eq!(out.contact_forces[leg], Vector3::zeros());
                 let i = 3 * leg.index();
-                assert_eq!(
-                    out.tau.fixed_rows::<3>(i),
-                    data.tau_a().fixed_rows::<3>(i)
-                );
+                assert_eq!(out.tau.fixed_rows::<3>(i), data.tau_a().fixed_rows::<3>(i));
             }
             // It is not (53): the stiffness redistributes the load.
             let paper = data.torques(&ip).expect("full rank");
@@ -207,7 +204,11 @@ fn joint_springs_predict_friction_in_the_neutral_stance() {
     let springs = data
         .compliant_torques(&ip, &Compliance::default())
         .expect("six legs");
-    let paper_horizontal: f64 = paper.contact_forces.iter().map(|(_, f)| f.xy().norm()).sum();
+    let paper_horizontal: f64 = paper
+        .contact_forces
+        .iter()
+        .map(|(_, f)| f.xy().norm())
+        .sum();
     let spring_horizontal: f64 = springs
         .contact_forces
         .iter()
@@ -224,7 +225,10 @@ fn joint_springs_predict_friction_in_the_neutral_stance() {
         data.stance_torques(&ip, StanceForces::Compliant, &Compliance::default()),
         Ok(springs)
     );
-    assert_eq!(StanceForces::from_name("compliant"), Some(StanceForces::Compliant));
+    assert_eq!(
+        StanceForces::from_name("compliant"),
+        Some(StanceForces::Compliant)
+    );
     assert_eq!(StanceForces::from_name("paper"), Some(StanceForces::Paper));
     assert_eq!(StanceForces::from_name("min-norm"), None);
 }
