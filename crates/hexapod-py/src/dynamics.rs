@@ -1,14 +1,18 @@
 //! Dynamics as `Robot` methods: the constrained actuator torques of paper eq (53)
 //! (Algorithm 1, eqs (46)-(57)) for a body and joint motion and the stance flags, and the
-//! "leg touched down now" what-if. The inputs are those of the CLI's `hexapod dynamics
-//! torques` document.
+//! "leg touched down now" what-if, with the paper's minimum-norm stance forces or the
+//! compliant legs with pinned feet (`stance_forces`). The inputs are those of the CLI's
+//! `hexapod dynamics torques` document.
 
 use crate::convert::{PER_LEG_VEC3, read_batch, to_numpy};
 use crate::errors::{dynamics_error, guard, value_error};
 use crate::robot::Robot;
-use hexapod_core::dynamics::{ConstrainedTorques, DynamicsData, DynamicsModel, Motion, State};
-use hexapod_core::{LegId, PerLeg};
-use nalgebra::SVector;
+use hexapod_core::dynamics::{
+    ConstrainedTorques, DynamicsData, DynamicsModel, Motion, StanceForces, State,
+};
+use hexapod_core::servo::ax12::FACTORY_STIFFNESS;
+use hexapod_core::{JointAngles, LegId, PerLeg};
+use nalgebra::{SVector, Vector3};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict};
 
@@ -54,6 +58,67 @@ fn stance(obj: &Bound<'_, PyAny>) -> PyResult<PerLeg<bool>> {
         ip[leg] = item.is_truthy()?;
     }
     Ok(ip)
+}
+
+/// The stance-force model named `name` (`paper`, `compliant`).
+fn stance_forces(name: &str) -> PyResult<StanceForces> {
+    StanceForces::from_name(name).ok_or_else(|| {
+        value_error(format!(
+            "stance_forces: unknown model {name:?}, expected \"paper\" or \"compliant\""
+        ))
+    })
+}
+
+/// The compliant model's optional inputs: commanded joint angles ((18,) or (6, 3), rad),
+/// touchdown points (a sequence of 6 entries, each (3,) world m or None) and the joint
+/// stiffness ((3,), N·m/rad).
+struct Pins {
+    commanded: Option<PerLeg<JointAngles>>,
+    touchdown: PerLeg<Option<Vector3<f64>>>,
+    stiffness: Vector3<f64>,
+}
+
+impl Pins {
+    fn read(
+        commanded: Option<&Bound<'_, PyAny>>,
+        touchdown: Option<&Bound<'_, PyAny>>,
+        stiffness: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Pins> {
+        let mut pins = Pins {
+            commanded: None,
+            touchdown: PerLeg::default(),
+            stiffness: Vector3::repeat(FACTORY_STIFFNESS),
+        };
+        if let Some(c) = commanded {
+            let q = vector::<18>(c, "commanded", PER_LEG_VEC3)?;
+            pins.commanded = Some(PerLeg::from_fn(|leg| {
+                let i = 3 * leg.index();
+                JointAngles::new(q[i], q[i + 1], q[i + 2])
+            }));
+        }
+        if let Some(t) = touchdown {
+            let items: Vec<Bound<'_, PyAny>> = t
+                .try_iter()
+                .map_err(|_| value_error("touchdown: expected 6 points (3,) or None"))?
+                .collect::<PyResult<_>>()?;
+            if items.len() != 6 {
+                return Err(value_error(format!(
+                    "touchdown: expected 6 points (3,) or None, got {}",
+                    items.len()
+                )));
+            }
+            for (leg, item) in LegId::ALL.into_iter().zip(&items) {
+                if !item.is_none() {
+                    let name = format!("touchdown[{}]", leg.index());
+                    pins.touchdown[leg] = Some(vector::<3>(item, &name, &[&[3]])?);
+                }
+            }
+        }
+        if let Some(k) = stiffness {
+            pins.stiffness = vector::<3>(k, "stiffness", &[&[3]])?;
+        }
+        Ok(pins)
+    }
 }
 
 /// The state of (56)-(57) from the six arguments.
@@ -121,16 +186,24 @@ impl Robot {
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
         qdd: &Bound<'py, PyAny>,
-        f: impl FnOnce(
-            &DynamicsData,
-        ) -> Result<ConstrainedTorques, hexapod_core::dynamics::DynamicsError>,
+        forces: StanceForces,
+        pins: &Pins,
+        ip: &PerLeg<bool>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let state = state(body_q, body_qd, body_qdd, q, qd, qdd)?;
         let model = DynamicsModel::new(&self.model);
         let mut data = DynamicsData::new(&model);
         data.update(&model, &state)
             .map_err(|e| dynamics_error(py, &e))?;
-        let out = f(&data).map_err(|e| dynamics_error(py, &e))?;
+        let compliance = data.pinned_compliance(
+            &model,
+            pins.stiffness,
+            pins.commanded.as_ref(),
+            &pins.touchdown,
+        );
+        let out = data
+            .stance_torques(ip, forces, &compliance)
+            .map_err(|e| dynamics_error(py, &e))?;
         result(py, &data, &out)
     }
 }
@@ -142,13 +215,23 @@ impl Robot {
     /// plain time derivatives), the joint motion `q`, `qd`, `qdd` ((18,) or (6, 3); rad,
     /// rad/s, rad/s²) and the stance flags `stance` (6 booleans, leg order).
     ///
+    /// `stance_forces` picks the model of the statically indeterminate stance forces:
+    /// "paper" (eq 53's minimum norm, the default) or "compliant" (every servo a spring of
+    /// `stiffness` (3,) N·m/rad, default the AX-12A's 9.17; each stance foot pinned at its
+    /// `touchdown` point (6 entries, (3,) world m or None) and deflected from where its
+    /// `commanded` joint angles ((18,) or (6, 3), rad) would put it; the forces of least
+    /// compliance energy that carry the body). Without pins or commands the springs only
+    /// share the load.
+    ///
     /// Returns a dict: "tau" (18,) the constrained torques (N·m), "tau_a" (18,) and "tau_b"
-    /// (6,) of (56)-(57), "contact_forces" (6, 3) the minimum-norm ground force on each
-    /// stance foot (N, world axes; zero for swing legs). No stance leg: tau = tau_a.
+    /// (6,) of (56)-(57), "contact_forces" (6, 3) the model's ground force on each stance
+    /// foot (N, world axes; zero for swing legs). No stance leg: tau = tau_a.
     ///
     /// Raises DynamicsError for one or two stance legs, collinear stance feet, a singular
-    /// leg or Euler-rate map, ValueError for bad shapes or non-finite values.
+    /// leg or Euler-rate map, a non-positive stiffness; ValueError for bad shapes,
+    /// non-finite values or an unknown model.
     #[allow(clippy::too_many_arguments)]
+    #[pyo3(signature = (body_q, body_qd, body_qdd, q, qd, qdd, stance, *, stance_forces = "paper", commanded = None, touchdown = None, stiffness = None))]
     fn torques<'py>(
         &self,
         py: Python<'py>,
@@ -159,12 +242,18 @@ impl Robot {
         qd: &Bound<'py, PyAny>,
         qdd: &Bound<'py, PyAny>,
         stance: &Bound<'py, PyAny>,
+        stance_forces: &str,
+        commanded: Option<&Bound<'py, PyAny>>,
+        touchdown: Option<&Bound<'py, PyAny>>,
+        stiffness: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyDict>> {
         guard(py, || {
             let ip = self::stance(stance)?;
-            self.dynamics(py, body_q, body_qd, body_qdd, q, qd, qdd, |d| {
-                d.torques(&ip)
-            })
+            let forces = self::stance_forces(stance_forces)?;
+            let pins = Pins::read(commanded, touchdown, stiffness)?;
+            self.dynamics(
+                py, body_q, body_qd, body_qdd, q, qd, qdd, forces, &pins, &ip,
+            )
         })
     }
 
@@ -172,6 +261,7 @@ impl Robot {
     /// down now, i.e. with its stance flag set on top of `stance`. Arguments, result and
     /// errors as `torques`.
     #[allow(clippy::too_many_arguments)]
+    #[pyo3(signature = (body_q, body_qd, body_qdd, q, qd, qdd, stance, leg, *, stance_forces = "paper", commanded = None, touchdown = None, stiffness = None))]
     fn touchdown<'py>(
         &self,
         py: Python<'py>,
@@ -183,12 +273,19 @@ impl Robot {
         qdd: &Bound<'py, PyAny>,
         stance: &Bound<'py, PyAny>,
         #[pyo3(from_py_with = crate::convert::leg)] leg: LegId,
+        stance_forces: &str,
+        commanded: Option<&Bound<'py, PyAny>>,
+        touchdown: Option<&Bound<'py, PyAny>>,
+        stiffness: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyDict>> {
         guard(py, || {
-            let ip = self::stance(stance)?;
-            self.dynamics(py, body_q, body_qd, body_qdd, q, qd, qdd, |d| {
-                d.touchdown(&ip, leg)
-            })
+            let mut ip = self::stance(stance)?;
+            ip[leg] = true;
+            let forces = self::stance_forces(stance_forces)?;
+            let pins = Pins::read(commanded, touchdown, stiffness)?;
+            self.dynamics(
+                py, body_q, body_qd, body_qdd, q, qd, qdd, forces, &pins, &ip,
+            )
         })
     }
 }

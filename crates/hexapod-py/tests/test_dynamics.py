@@ -91,3 +91,38 @@ def test_errors(robot: hexapod.Robot) -> None:
     assert robot.torques(*a, np.ones(6, dtype=bool))["tau"].shape == (18,)
     with pytest.raises(ValueError, match=r"leg"):
         robot.touchdown(*a, [True] * 6, "xx")
+
+
+def test_compliant_stance_forces_agree_with_the_cli(robot: hexapod.Robot, cli: CliRunner) -> None:
+    tripod = [True, False, True, False, True, False]
+    commanded = robot.neutral_joints().copy()
+    commanded[:, 1] += 0.05
+    touchdown = [[0.2, 0.1, 0.0], None, [-0.2, 0.1, 0.0], None, [0.0, -0.2, 0.0], None]
+    doc = document(robot, tripod)
+    doc.update(commanded=commanded.ravel().tolist(), touchdown=touchdown, stiffness=[5.0, 9.0, 12.0])
+    [expected] = cli("dynamics", "torques", "--batch", "--stance-forces", "compliant", stdin=[doc])
+    out = robot.torques(
+        *args(robot), tripod, stance_forces="compliant", commanded=commanded, touchdown=touchdown, stiffness=[5.0, 9.0, 12.0]
+    )
+    np.testing.assert_allclose(out["tau"], expected["tau"], rtol=1e-13, atol=1e-13)
+    np.testing.assert_allclose(out["contact_forces"], expected["contact_forces"], rtol=1e-13, atol=1e-13)
+    assert expected["stance_forces"] == "compliant"
+    paper = robot.torques(*args(robot), tripod)
+    assert np.abs(out["tau"] - paper["tau"]).max() > 1e-3
+    # Both carry the same body: equal total force.
+    np.testing.assert_allclose(out["contact_forces"].sum(axis=0), paper["contact_forces"].sum(axis=0), atol=1e-9)
+    # The what-if selects the model too.
+    what_if = robot.touchdown(*args(robot), [True, False, True, False, False, False], "rm", stance_forces="compliant")
+    direct = robot.torques(*args(robot), tripod, stance_forces="compliant")
+    np.testing.assert_array_equal(what_if["tau"], direct["tau"])
+
+
+def test_compliant_errors(robot: hexapod.Robot) -> None:
+    a = args(robot)
+    with pytest.raises(ValueError, match=r"stance_forces: unknown model"):
+        robot.torques(*a, [True] * 6, stance_forces="min-norm")  # type: ignore[arg-type]
+    with pytest.raises(ValueError, match=r"touchdown: expected 6 points"):
+        robot.torques(*a, [True] * 6, stance_forces="compliant", touchdown=[None] * 5)
+    with pytest.raises(hexapod.DynamicsError) as e:
+        robot.torques(*a, [True] * 6, stance_forces="compliant", stiffness=[9.0, -1.0, 9.0])
+    assert e.value.kind == "invalid_compliance" and e.value.field == "stiffness" and e.value.index == 1

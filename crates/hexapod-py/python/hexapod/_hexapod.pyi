@@ -4,7 +4,7 @@
 
 from os import PathLike
 from pathlib import Path
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Mapping, Sequence
 from typing import Any, ClassVar, Final, Literal, final, overload
 
 from typing_extensions import disjoint_base
@@ -268,6 +268,11 @@ class Robot:
         qd: npt.ArrayLike,
         qdd: npt.ArrayLike,
         stance: Iterable[bool | np.bool_],
+        *,
+        stance_forces: Literal["paper", "compliant"] = "paper",
+        commanded: npt.ArrayLike | None = None,
+        touchdown: Sequence[npt.ArrayLike | None] | None = None,
+        stiffness: npt.ArrayLike | None = None,
     ) -> dict[str, _Array]: ...
     def touchdown(
         self,
@@ -279,6 +284,11 @@ class Robot:
         qdd: npt.ArrayLike,
         stance: Iterable[bool | np.bool_],
         leg: _Leg,
+        *,
+        stance_forces: Literal["paper", "compliant"] = "paper",
+        commanded: npt.ArrayLike | None = None,
+        touchdown: Sequence[npt.ArrayLike | None] | None = None,
+        stiffness: npt.ArrayLike | None = None,
     ) -> dict[str, _Array]: ...
 
 # --- terrain (src/terrain.rs) -----------------------------------------------------------
