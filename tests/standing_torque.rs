@@ -94,3 +94,61 @@ fn standing_torques_match_the_static_model() {
         "largest femur/tibia difference {worst:.4} N·m is over 10% of {scale:.4} N·m"
     );
 }
+
+/// The compliant stance-force model predicts the settled standing torques from the model
+/// alone (no measured forces): the AX-12A springs, feet pinned where the servos' goals put
+/// them, sag under the weight and press the friction into the feet that (53)'s minimum norm
+/// lacks. Its worst femur/tibia error is a fraction of (53)'s. No deflection is given: the
+/// goals are the neutral stance and the feet stand where it put them.
+#[test]
+fn compliant_legs_predict_the_standing_friction() {
+    use hexapod::core::dynamics::Compliance;
+    let model = HexapodModel::phantomx();
+    let mut sim = SimPlatform::new(&model, &SimConfig::default(), &Scene::flat()).unwrap();
+    let neutral = model.neutral_joints();
+    sim.write(&JointTargets {
+        position: neutral.to_array(),
+        ..JointTargets::default()
+    })
+    .unwrap();
+    sim.advance(1.5).unwrap();
+    let mut tau_sim = [0.0; 18];
+    let n = 50;
+    for _ in 0..n {
+        sim.advance(0.01).unwrap();
+        for (a, t) in tau_sim.iter_mut().zip(sim.motor_torques()) {
+            *a += t / f64::from(n);
+        }
+    }
+    let world = sim.world();
+    let q = PerLeg::<JointAngles>::from_array(&world.joint_positions());
+    let body = Vector6::from(world.body_pose().x_b);
+    let dm = DynamicsModel::new(&model);
+    let mut data = DynamicsData::new(&dm);
+    data.update(&dm, &State::at_rest(body, &q)).unwrap();
+    let ip = PerLeg([true; 6]);
+    let paper = data.torques(&ip).unwrap().tau;
+    let springs = data
+        .compliant_torques(&ip, &Compliance::default())
+        .unwrap()
+        .tau;
+    let worst = |tau: &nalgebra::SVector<f64, 18>| {
+        (0..18)
+            .filter(|k| k % 3 != 0)
+            .map(|k| (tau_sim[k] - tau[k]).abs())
+            .fold(0.0, f64::max)
+    };
+    let (e_paper, e_springs) = (worst(&paper), worst(&springs));
+    eprintln!(
+        "sim     {tau_sim:.3?}\n(53)    {:.3?}\nsprings {:.3?}",
+        paper.as_slice(),
+        springs.as_slice()
+    );
+    eprintln!("worst femur/tibia error: (53) {e_paper:.4} N·m, compliant {e_springs:.4} N·m");
+    // Measured: (53) 0.184 N·m (the tibia's sign wrong), compliant 0.012 N·m.
+    assert!(e_paper > 0.1, "{e_paper}");
+    assert!(
+        e_springs < 0.03 && e_springs < 0.2 * e_paper,
+        "{e_springs} vs {e_paper}"
+    );
+}
