@@ -28,6 +28,8 @@ use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
 /// Which model resolves the statically indeterminate stance forces of (53).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum StanceForces {
     /// The paper's (53): the minimum-norm contact forces (A_c⁺)ᵀ τ_b, no friction.
     #[default]

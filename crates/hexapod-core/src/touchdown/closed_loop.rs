@@ -8,7 +8,7 @@ use super::{
     TouchdownCounts, correspondence,
 };
 use crate::command::CommandLimits;
-use crate::dynamics::DynamicsData;
+use crate::dynamics::{Compliance, ConstrainedTorques, DynamicsData, DynamicsError, StanceForces};
 use crate::gait::{GaitEngine, LegPhase};
 use crate::leg::{JointAngles, LegId, PerLeg};
 use crate::locomotion::{FootMode, Locomotion};
@@ -146,7 +146,7 @@ impl ClosedLoop {
                 continue;
             }
             let i = 3 * leg.index();
-            let Ok(touchdown) = tick.dynamics.touchdown(tick.ip, leg) else {
+            let Ok(touchdown) = hypothesis(tick, leg, config.stance_forces) else {
                 if !held {
                     state.contact = FootContact::Swing;
                 }
@@ -364,6 +364,26 @@ impl ClosedLoopData {
             dz: self.ground_offset,
             shift: self.ground_shift,
             yaw: self.ground_yaw,
+        }
+    }
+}
+
+/// Algorithm 1, lines 5-7: the torques if `leg` touched down now, with the stance-force
+/// model `forces`. The compliant model shares the load by the AX-12A springs alone: the
+/// tested foot has just touched, so the stance feet's pins say nothing about the share it
+/// will take (with them, a foot that touched a tick ago carries nothing yet).
+fn hypothesis(
+    tick: &Tick<'_>,
+    leg: LegId,
+    forces: StanceForces,
+) -> Result<ConstrainedTorques, DynamicsError> {
+    match forces {
+        StanceForces::Paper => tick.dynamics.touchdown(tick.ip, leg),
+        StanceForces::Compliant => {
+            let mut with = *tick.ip;
+            with[leg] = true;
+            tick.dynamics
+                .compliant_torques(&with, &Compliance::default())
         }
     }
 }

@@ -49,6 +49,10 @@ pub struct TouchdownConfig {
     /// Longest wait at one search depth (s): a leg that has neither stopped nor sensed
     /// contact by then is stalled against something and is taken as in contact.
     pub step_timeout: f64,
+    /// The stance-force model of the "touched down" hypothesis (Algorithm 1, lines 5-7):
+    /// `paper`, (53)'s minimum norm, or `compliant`, the share of the load the leg's servo
+    /// springs would give it ([`crate::dynamics::StanceForces`]).
+    pub stance_forces: crate::dynamics::StanceForces,
 }
 
 impl Default for TouchdownConfig {
@@ -74,6 +78,8 @@ impl Default for TouchdownConfig {
             // About 10 AX-12A ticks (0.0051 rad each).
             stop_error: 0.05,
             step_timeout: 0.5,
+            // The paper's model until the compliant one is proven in Algorithm 1.
+            stance_forces: crate::dynamics::StanceForces::Paper,
         }
     }
 }

@@ -9,7 +9,9 @@
 //!    [`crate::dynamics::DynamicsData::update`].
 //! 2. **Test** (lines 3-8), for every leg in the lowering part of its swing
 //!    (progress ≥ [`TouchdownConfig::start_progress`]): the hypothetical touchdown of (53)
-//!    with ip_leg = 1 ([`crate::dynamics::DynamicsData::touchdown`]) and the swing torques
+//!    with ip_leg = 1 ([`crate::dynamics::DynamicsData::touchdown`]; or, with
+//!    [`TouchdownConfig::stance_forces`] `compliant`, the share the AX-12A springs give the
+//!    leg, [`crate::dynamics::DynamicsData::compliant_torques`]) and the swing torques
 //!    τ_a are the two hypotheses ([`Hypotheses`]); [`correspondence`] scores the sensed load
 //!    against them (a log-likelihood ratio) and a [`ContactTrigger`] (Page's CUSUM with
 //!    [`TouchdownConfig::threshold`], each tick clipped so that at least
