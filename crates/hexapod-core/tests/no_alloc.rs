@@ -46,8 +46,12 @@ fn the_control_tick_does_not_allocate() {
         ..CommandLimits::default()
     };
     // Stock, and closed loop (Algorithm 1) with feedback whose loads never show contact:
-    // every lowering leg searches to the depth limit.
-    for touchdown in [None, Some(TouchdownConfig::default())] {
+    // every lowering leg searches to the depth limit; with either stance-force model.
+    let compliant = TouchdownConfig {
+        stance_forces: hexapod_core::dynamics::StanceForces::Compliant,
+        ..TouchdownConfig::default()
+    };
+    for touchdown in [None, Some(TouchdownConfig::default()), Some(compliant)] {
         run_without_allocating(limits, touchdown);
     }
 }
@@ -77,6 +81,7 @@ fn run_without_allocating(limits: CommandLimits, touchdown: Option<TouchdownConf
     ];
     let mut ik_failures = 0;
     let mut fit_iterations = 0;
+    let mut compliant_ticks = 0;
     let before = ALLOCATIONS.load(Ordering::SeqCst);
     COUNTING.with(|c| c.set(true));
     for (gait, twist, z) in commands {
@@ -95,6 +100,8 @@ fn run_without_allocating(limits: CommandLimits, touchdown: Option<TouchdownConf
             };
             let ticked = controller.tick(&mut data, &input);
             fit_iterations += u64::from(data.fit_report().iterations);
+            // The compliant model beside (53) (what Fig. 12 evaluates each tick).
+            compliant_ticks += usize::from(data.compliant_torques().is_some());
             feedback.position = data.targets().position;
             ik_failures += usize::from(data.any_ik_error());
             if ticked.is_err() {
@@ -107,6 +114,7 @@ fn run_without_allocating(limits: CommandLimits, touchdown: Option<TouchdownConf
     let after = ALLOCATIONS.load(Ordering::SeqCst);
     assert_eq!(after - before, 0, "allocations during 3000 ticks");
     assert!(ik_failures > 0, "the IK failure path was exercised");
+    assert!(compliant_ticks > 1000, "the compliant model ran: {compliant_ticks}");
     assert!(
         fit_iterations > 3000,
         "the terrain fit iterated: {fit_iterations}"
