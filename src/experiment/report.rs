@@ -473,9 +473,13 @@ pub fn markdown(results: &PaperResults, config: &PaperConfig) -> String {
          indeterminate stance resolved by minimum-norm contact forces, without friction. \
          **Compliant** (beyond the paper, `dynamics/compliance.rs`): every servo a spring of \
          {:.2} N·m/rad (the AX-12A's compliance slope 32: 1.5 N·m over 32 ticks), each stance \
-         foot pinned where it touched down, the forces of least compliance energy that carry \
-         the body; it predicts the friction the springy legs lock into the feet, which loads \
-         the tibia most (its lever arm is the leg's height; `tests/standing_torque.rs`).\n\n\
+         foot pinned where its goal put it as it landed and deflected by how the goals moved \
+         since, the forces of least compliance energy that carry the body; it predicts the \
+         friction the springy legs lock into the feet, which loads the tibia most (its lever \
+         arm is the leg's height; `tests/standing_torque.rs`). Both models use the \
+         controller's stance set and no joint accelerations, so the swing phases, lift-off and \
+         the landing ticks (a foot that touched before the schedule's stance) are the same \
+         for both and bound the correlation.\n\n\
          | joint | RMS simulated torque (N·m) | RMS error (53) (N·m) | RMS error compliant (N·m) | correlation (53) | correlation compliant |\n|---|---|---|---|---|---|",
         config.walk.name,
         config.walk.seed,

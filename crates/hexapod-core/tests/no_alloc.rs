@@ -114,7 +114,10 @@ fn run_without_allocating(limits: CommandLimits, touchdown: Option<TouchdownConf
     let after = ALLOCATIONS.load(Ordering::SeqCst);
     assert_eq!(after - before, 0, "allocations during 3000 ticks");
     assert!(ik_failures > 0, "the IK failure path was exercised");
-    assert!(compliant_ticks > 1000, "the compliant model ran: {compliant_ticks}");
+    assert!(
+        compliant_ticks > 1000,
+        "the compliant model ran: {compliant_ticks}"
+    );
     assert!(
         fit_iterations > 3000,
         "the terrain fit iterated: {fit_iterations}"

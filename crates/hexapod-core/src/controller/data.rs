@@ -31,8 +31,8 @@ pub struct ControllerData {
     pub(super) model_torques: Option<ConstrainedTorques>,
     /// The stance set ip of the last estimate.
     pub(super) stance: PerLeg<bool>,
-    /// Where each leg of `stance` touched down (world, m; FK of the measured angles placed
-    /// by T_gb at its first stance tick); `None` off the ground.
+    /// Where each leg of `stance` is pinned (world, m; FK of its commanded angles placed by
+    /// T_gb at its first stance tick); `None` off the ground.
     pub(super) pins: PerLeg<Option<Vector3<f64>>>,
     /// The compliant stance-force model's inputs of the last estimate: AX-12A stiffness, and
     /// the deflections of `pins` from the commanded feet.
@@ -132,17 +132,21 @@ impl ControllerData {
         &self.stance
     }
 
-    /// Where the legs of [`Self::stance_set`] touched down (world, m, the controller's
-    /// frame): FK (38)-(40) of the measured angles placed by the body pose T_gb at each leg's
-    /// first tick in the stance set; `None` for legs off the ground.
+    /// Where the legs of [`Self::stance_set`] are pinned (world, m, the controller's frame):
+    /// FK (38)-(40) of the commanded angles placed by the body pose T_gb at each leg's first
+    /// tick in the stance set, where its goal put the foot as it landed; `None` for legs off
+    /// the ground. (FK of the measured angles at that tick was tried: the landing foot still
+    /// lags its goal there, and the Fig. 12 torques got worse, tibia RMS error 0.083 against
+    /// 0.072 N·m.)
     pub fn touchdown_points(&self) -> &PerLeg<Option<Vector3<f64>>> {
         &self.pins
     }
 
     /// The compliant stance-force model's inputs at the last estimate
     /// ([`crate::dynamics::Compliance`]): AX-12A stiffness at the factory slope and each
-    /// stance leg's deflection, its touchdown point minus the foot its commanded angles
-    /// (the goals the servos tracked) reach.
+    /// stance leg's deflection, its pin ([`Self::touchdown_points`]) minus the foot its
+    /// commanded angles (the goals the servos tracked) reach: how far the goals moved the
+    /// feet against the ground since they landed.
     pub fn compliance(&self) -> &Compliance {
         &self.compliance
     }

@@ -3,7 +3,7 @@
 
 use super::ControllerData;
 use crate::dynamics::{DynamicsModel, State};
-use crate::leg::{JointAngles, LegId, PerLeg};
+use crate::leg::{LegId, PerLeg};
 use crate::math;
 use crate::model::HexapodModel;
 use crate::platform::Feedback;
@@ -22,7 +22,8 @@ pub(super) fn body_coordinates(t: &Isometry3<f64>) -> Vector6<f64> {
 /// for the stance set ip of (49)-(50) (stance legs, and legs `held` on the ground by the
 /// closed loop), stored in `data`. With any joint reading invalid the estimate is skipped
 /// (`model_torques` becomes `None`). Also the compliant model's inputs: each leg of ip is
-/// pinned where it entered ip, and its deflection is taken from the commanded angles.
+/// pinned where its goal put the foot as it entered ip, and deflected by how its goal moved
+/// since.
 /// Returns ip.
 pub(super) fn estimate(
     model: &HexapodModel,
@@ -59,11 +60,11 @@ pub(super) fn estimate(
             (false, _) => None,
             (true, Some(p)) => Some(p),
             (true, None) => {
-                let i = 3 * leg.index();
-                let p = &feedback.position;
-                let q = JointAngles::new(p[i], p[i + 1], p[i + 2]);
-                // A point: Isometry3 * Vector3 would only rotate it.
-                Some((data.chain.t_gb() * Point3::from(model.leg_fk(leg, &q))).coords)
+                // Where the leg's goal put the foot as it entered stance (a point: Isometry3
+                // * Vector3 would only rotate it). The measured foot lags its goal while it
+                // lands; the ground stops it near the goal.
+                let foot = model.leg_fk(leg, &data.joints[leg]);
+                Some((data.chain.t_gb() * Point3::from(foot)).coords)
             }
         };
     }
