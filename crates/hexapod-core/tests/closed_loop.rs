@@ -317,6 +317,33 @@ fn on_flat_ground_every_touchdown_is_sensed_where_planned() {
     assert!(run.data.model_torques().is_some());
 }
 
+/// Where contact is expected (a foot waiting at its planned touchdown) a lower CUSUM
+/// threshold, one tick of evidence, decides sooner: the gait waits fewer ticks on flat
+/// ground, and every touchdown is still sensed on time, none early.
+#[test]
+fn a_ground_threshold_shortens_the_wait_at_the_planned_touchdown() {
+    let default = walk(
+        Some(TouchdownConfig::default()),
+        &Flat::default(),
+        LegId::RF,
+        3.0,
+    );
+    let quick = TouchdownConfig {
+        ground_threshold: Some(2.0),
+        ..TouchdownConfig::default()
+    };
+    let run = walk(Some(quick), &Flat::default(), LegId::RF, 3.0);
+    let counts = counts_of(&run);
+    assert_eq!((counts.early, counts.late), (0, 0), "{counts:?}");
+    assert!(counts.on_time >= counts_of(&default).on_time, "{counts:?}");
+    assert!(
+        run.waiting < default.waiting,
+        "waited {} ticks, {} with the default",
+        run.waiting,
+        default.waiting
+    );
+}
+
 #[test]
 fn invalid_feedback_lands_open_loop() {
     // No joint reading is valid: the closed loop cannot sense, so every leg lands where

@@ -186,7 +186,13 @@ impl ClosedLoop {
                 }
                 continue;
             }
-            if state.trigger.update(&state.evidence, config) {
+            let at_ground =
+                matches!(state.contact, FootContact::Searching { depth, .. } if depth == 0.0);
+            let fired = match (at_ground, config.ground_threshold) {
+                (true, Some(h)) => state.trigger.update_with(&state.evidence, h, 1),
+                _ => state.trigger.update(&state.evidence, config),
+            };
+            if fired {
                 match state.contact {
                     FootContact::Searching { depth, .. } if depth > 0.0 => data.counts.late += 1,
                     FootContact::Searching { .. } => data.counts.on_time += 1,

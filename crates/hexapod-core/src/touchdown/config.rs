@@ -53,6 +53,11 @@ pub struct TouchdownConfig {
     /// `paper`, (53)'s minimum norm, or `compliant`, the share of the load the leg's servo
     /// springs would give it ([`crate::dynamics::StanceForces`]).
     pub stance_forces: crate::dynamics::StanceForces,
+    /// The CUSUM threshold while a foot waits at its planned touchdown (the gait waiting for
+    /// it, searching at depth 0), where contact is expected: one tick of evidence may then
+    /// declare it (dimensionless, > 0). `None` (the default): [`Self::threshold`] and
+    /// [`Self::min_ticks`] there too.
+    pub ground_threshold: Option<f64>,
 }
 
 impl Default for TouchdownConfig {
@@ -80,6 +85,7 @@ impl Default for TouchdownConfig {
             step_timeout: 0.5,
             // The paper's model until the compliant one is proven in Algorithm 1.
             stance_forces: crate::dynamics::StanceForces::Paper,
+            ground_threshold: None,
         }
     }
 }
@@ -126,6 +132,9 @@ impl TouchdownConfig {
             "≥ 0",
         )?;
         check("threshold", self.threshold, self.threshold > 0.0, "> 0")?;
+        if let Some(h) = self.ground_threshold {
+            check("ground_threshold", h, h > 0.0, "> 0")?;
+        }
         let n = f64::from(self.min_ticks);
         check("min_ticks", n, self.min_ticks >= 1, "≥ 1")?;
         let p = self.start_progress;

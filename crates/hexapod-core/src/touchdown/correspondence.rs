@@ -102,11 +102,17 @@ pub struct ContactTrigger {
 impl ContactTrigger {
     /// Feeds one tick's evidence; true once contact is declared.
     pub fn update(&mut self, evidence: &Evidence, config: &TouchdownConfig) -> bool {
+        self.update_with(evidence, config.threshold, config.min_ticks)
+    }
+
+    /// Feeds one tick's evidence against threshold `threshold` with at least `min_ticks`
+    /// ticks needed; true once contact is declared.
+    pub fn update_with(&mut self, evidence: &Evidence, threshold: f64, min_ticks: u32) -> bool {
         let step = evidence
             .llr
-            .min(config.threshold / f64::from(config.min_ticks) * 1.0001);
+            .min(threshold / f64::from(min_ticks.max(1)) * 1.0001);
         self.sum = (self.sum + step).max(0.0);
-        self.sum > config.threshold
+        self.sum > threshold
     }
 
     /// The CUSUM statistic S_k (dimensionless).
@@ -226,5 +232,11 @@ mod tests {
         t.reset();
         assert!(!t.update(&e(90.0), &c)); // a spike alone is clipped to h/2
         assert!(t.update(&e(9.0), &c)); // two strong ticks
+        // A lower threshold with one tick: a single tick above it decides.
+        t.reset();
+        assert!(!t.update_with(&e(1.5), 2.0, 1));
+        t.reset();
+        assert!(t.update_with(&e(90.0), 2.0, 1));
+        assert!((t.sum() - 2.0002).abs() < 1e-9); // clipped to h/1
     }
 }
