@@ -384,7 +384,7 @@ pub fn run_paper_with(
     // The torque walk runs alongside the experiments as one more job.
     enum Out {
         Run(Box<Result<RunOut, String>>),
-        Walk(Result<TorqueComparison, String>),
+        Walk(Box<Result<TorqueComparison, String>>),
     }
     let walk_job = jobs.len();
     let all: Vec<Option<&Job>> = jobs.iter().map(Some).chain([None]).collect();
@@ -407,7 +407,7 @@ pub fn run_paper_with(
                     interrupt,
                 )))
             }
-            None => Out::Walk(
+            None => Out::Walk(Box::new(
                 run_one(
                     &config.walk,
                     ControllerMode::Stock,
@@ -422,7 +422,7 @@ pub fn run_paper_with(
                 .and_then(|(_, _, _, trace, _, _)| {
                     TorqueComparison::from_trace(&trace, config.walk.command.start)
                 }),
-            ),
+            )),
         },
         progress,
     );
@@ -487,7 +487,7 @@ pub fn run_paper_with(
             }
             Out::Walk(r) => {
                 debug_assert_eq!(k, walk_job);
-                torque = Some(r.map_err(fail)?);
+                torque = Some((*r).map_err(fail)?);
             }
         }
     }

@@ -149,7 +149,9 @@ pub fn cartesian_stiffness(
     let det = jacobian.determinant();
     let norm = jacobian.norm();
     let singular = DynamicsError::SingularLeg { leg, det };
-    if !(det.abs() > super::SINGULAR_LEG_TOLERANCE * norm * norm * norm) {
+    // A NaN determinant is singular too.
+    let regular = det.abs() > super::SINGULAR_LEG_TOLERANCE * norm * norm * norm;
+    if !regular {
         return Err(singular);
     }
     let inv = jacobian.try_inverse().ok_or(singular)?;
