@@ -279,6 +279,9 @@ fn reduced_experiment_writes_finite_tables_and_plots_deterministically() {
         "| oversteps |",
         "| distance travelled (mm) |",
         "| RF femur |",
+        "## Touchdown detection against the simulator's truth",
+        "| obstacle | closed_loop |",
+        "RMS error compliant",
         "closed_loop",
         "results/fig16_femur.svg",
     ] {
