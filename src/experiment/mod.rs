@@ -7,12 +7,14 @@
 //! thread count. [`summary`] aggregates them, [`report`] writes `docs/results.md` and the
 //! figures.
 
+mod detection;
 mod over_bus;
 pub mod report;
 pub mod summary;
 mod torque;
 mod trace;
 
+pub use detection::{DetectionSample, DetectionScore, WINDOW_START};
 pub use over_bus::{OverBus, WireReport};
 pub use summary::{Aggregate, ExperimentSummary, Stat};
 pub use torque::TorqueComparison;
@@ -148,6 +150,8 @@ pub struct RunRecord {
     pub time_to_goal: Option<f64>,
     /// The closed loop's events.
     pub touchdown: TouchdownTally,
+    /// Touchdown detection scored against the simulator's truth ([`DetectionScore`]).
+    pub detection: DetectionScore,
     /// What the wire carried, for a run over the servo bus; `None` in the pure simulation.
     pub wire: Option<WireReport>,
     /// The time series for the figures.
@@ -380,7 +384,7 @@ pub fn run_paper_with(
     // The torque walk runs alongside the experiments as one more job.
     enum Out {
         Run(Box<Result<RunOut, String>>),
-        Walk(Result<TorqueComparison, String>),
+        Walk(Box<Result<TorqueComparison, String>>),
     }
     let walk_job = jobs.len();
     let all: Vec<Option<&Job>> = jobs.iter().map(Some).chain([None]).collect();
@@ -403,7 +407,7 @@ pub fn run_paper_with(
                     interrupt,
                 )))
             }
-            None => Out::Walk(
+            None => Out::Walk(Box::new(
                 run_one(
                     &config.walk,
                     ControllerMode::Stock,
@@ -418,7 +422,7 @@ pub fn run_paper_with(
                 .and_then(|(_, _, _, trace, _, _)| {
                     TorqueComparison::from_trace(&trace, config.walk.command.start)
                 }),
-            ),
+            )),
         },
         progress,
     );
@@ -468,6 +472,7 @@ pub fn run_paper_with(
                     seed: j.seed,
                     conditions,
                     tilt_rms: trace.tilt_rms(),
+                    detection: trace.detection_score(),
                     time_to_goal,
                     metrics,
                     touchdown,
@@ -482,7 +487,7 @@ pub fn run_paper_with(
             }
             Out::Walk(r) => {
                 debug_assert_eq!(k, walk_job);
-                torque = Some(r.map_err(fail)?);
+                torque = Some((*r).map_err(fail)?);
             }
         }
     }

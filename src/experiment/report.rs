@@ -15,6 +15,8 @@ use std::path::{Path, PathBuf};
 const STOCK: RGBColor = RGBColor(31, 119, 180);
 /// Closed-loop colour (the paper's red).
 const CLOSED: RGBColor = RGBColor(214, 39, 40);
+/// Colour of the compliant stance-force model in Fig. 12.
+const COMPLIANT: RGBColor = RGBColor(44, 160, 44);
 
 /// The files a report consists of.
 #[derive(Debug, Clone, PartialEq)]
@@ -137,8 +139,8 @@ fn torque_figure(results: &PaperResults) -> Vec<Panel> {
         .enumerate()
         .map(|(j, joint)| Panel {
             title: format!(
-                "flat walk: right-front {joint} torque (RMS error {:.3} N·m)",
-                c.rms_error[j]
+                "flat walk: right-front {joint} torque (RMS error: (53) {:.3}, compliant {:.3} N·m)",
+                c.paper.rms_error[j], c.compliant.rms_error[j]
             ),
             x_desc: "t (s)".to_owned(),
             y_desc: "torque (N·m)".to_owned(),
@@ -155,6 +157,16 @@ fn torque_figure(results: &PaperResults) -> Vec<Panel> {
                         .time
                         .iter()
                         .zip(&c.model)
+                        .map(|(t, m)| (*t, m[j]))
+                        .collect(),
+                },
+                Line {
+                    label: "compliant legs, pinned feet".to_owned(),
+                    color: COMPLIANT,
+                    points: c
+                        .time
+                        .iter()
+                        .zip(&c.compliant_model)
                         .map(|(t, m)| (*t, m[j]))
                         .collect(),
                 },
@@ -448,25 +460,41 @@ pub fn markdown(results: &PaperResults, config: &PaperConfig) -> String {
         out.push('\n');
         over_bus_table(&mut out, results, e);
     }
+    detection_table(&mut out, results);
     let t = &results.torque;
     let _ = writeln!(
         out,
         "## Model vs simulated torques (§III-B, Fig. 12)\n\n\
-         Flat walk (`{}`, stock controller, seed {}): the dynamic model's (53) torques for the \
+         Flat walk (`{}`, stock controller, seed {}): the dynamic model's torques for the \
          controller's stance set, evaluated each tick for the measured state, against the \
          simulated servos' output torque at the same instant, right-front leg, {} samples from \
-         the walk command on. (53) resolves the statically indeterminate stance with \
-         minimum-norm contact forces, without friction; the simulated feet also carry friction \
-         forces, which change the stance torques, the tibia's most (its lever arm is the leg's \
-         height; `tests/standing_torque.rs`).\n\n\
-         | joint | RMS error (N·m) | RMS simulated torque (N·m) | correlation |\n|---|---|---|---|",
-        config.walk.name, config.walk.seed, t.samples
+         the walk command on, with two stance-force models \
+         (`hexapod_core::dynamics::StanceForces`). **(53)**, the paper's: the statically \
+         indeterminate stance resolved by minimum-norm contact forces, without friction. \
+         **Compliant** (beyond the paper, `dynamics/compliance.rs`): every servo a spring of \
+         {:.2} N·m/rad (the AX-12A's compliance slope 32: 1.5 N·m over 32 ticks), each stance \
+         foot pinned where its goal put it as it landed and deflected by how the goals moved \
+         since, the forces of least compliance energy that carry the body; it predicts the \
+         friction the springy legs lock into the feet, which loads the tibia most (its lever \
+         arm is the leg's height; `tests/standing_torque.rs`). Both models use the \
+         controller's stance set and no joint accelerations, so the swing phases, lift-off and \
+         the landing ticks (a foot that touched before the schedule's stance) are the same \
+         for both and bound the correlation.\n\n\
+         | joint | RMS simulated torque (N·m) | RMS error (53) (N·m) | RMS error compliant (N·m) | correlation (53) | correlation compliant |\n|---|---|---|---|---|---|",
+        config.walk.name,
+        config.walk.seed,
+        t.samples,
+        hexapod_core::servo::ax12::FACTORY_STIFFNESS
     );
     for (j, joint) in ["coxa", "femur", "tibia"].iter().enumerate() {
         let _ = writeln!(
             out,
-            "| RF {joint} | {:.3} | {:.3} | {:.2} |",
-            t.rms_error[j], t.sim_rms[j], t.correlation[j]
+            "| RF {joint} | {:.3} | {:.3} | {:.3} | {:.2} | {:.2} |",
+            t.sim_rms[j],
+            t.paper.rms_error[j],
+            t.compliant.rms_error[j],
+            t.paper.correlation[j],
+            t.compliant.correlation[j]
         );
     }
     out.push('\n');
@@ -482,6 +510,52 @@ pub fn markdown(results: &PaperResults, config: &PaperConfig) -> String {
     );
     out.push_str(&acceptance(results));
     out
+}
+
+/// Touchdown detection as a classifier against the simulator's truth, per experiment and
+/// controller ([`super::DetectionScore`]).
+fn detection_table(out: &mut String, results: &PaperResults) {
+    let _ = writeln!(
+        out,
+        "## Touchdown detection against the simulator's truth\n\n\
+         Each leg's touchdown decision scored as a classifier (`src/experiment/detection.rs`), \
+         over all seeds. A sample is one leg in one control tick of its decision window: the \
+         lowering half of its swing (progress ≥ {:.1}; the closed loop's searching and holding \
+         happen there too) and the tick it lands. The prediction is whether the controller \
+         treats the foot as grounded after the tick (closed loop: once it sensed contact and \
+         holds the leg, or from the landing; stock: from the scheduled landing on, it senses \
+         nothing). The truth is the simulator's foot contact at the instant of the measurement \
+         the tick decided on. Accuracy = correct samples / samples; false-contact rate = free \
+         samples declared grounded / free samples; missed-contact rate = contact samples not \
+         yet declared / contact samples. Per touchdown (one window): latency = first tick \
+         declared grounded − first tick of true contact (ticks at the control rate; negative: \
+         declared before the foot touched); *false* touchdowns were declared before the foot \
+         touched (or it never did: a hanging landing), *missed* ones touched but were only \
+         taken as grounded at the landing, unsensed.\n\n\
+         | experiment | controller | samples | accuracy | false-contact rate | missed-contact rate | touchdowns | touched in window | mean latency (ticks) | max latency (ticks) | false touchdowns | missed touchdowns |\n\
+         |---|---|---|---|---|---|---|---|---|---|---|---|",
+        super::WINDOW_START
+    );
+    for s in &results.summaries {
+        let d = &s.detection;
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} | {:.1} % | {:.1} % | {:.1} % | {} | {} | {:.2} | {} | {} | {} |",
+            results.experiments[s.experiment].0,
+            s.mode.name(),
+            d.samples,
+            100.0 * d.accuracy(),
+            100.0 * d.false_contact_rate(),
+            100.0 * d.missed_contact_rate(),
+            d.events,
+            d.touched,
+            d.mean_latency(),
+            d.latency_max,
+            d.false_events,
+            d.missed_events,
+        );
+    }
+    out.push('\n');
 }
 
 /// The closed loop over the servo bus beside the pure simulation, per seed, for experiment

@@ -49,6 +49,15 @@ pub struct TouchdownConfig {
     /// Longest wait at one search depth (s): a leg that has neither stopped nor sensed
     /// contact by then is stalled against something and is taken as in contact.
     pub step_timeout: f64,
+    /// The stance-force model of the "touched down" hypothesis (Algorithm 1, lines 5-7):
+    /// `paper`, (53)'s minimum norm, or `compliant`, the share of the load the leg's servo
+    /// springs would give it ([`crate::dynamics::StanceForces`]).
+    pub stance_forces: crate::dynamics::StanceForces,
+    /// The CUSUM threshold while a foot waits at its planned touchdown (the gait waiting for
+    /// it, searching at depth 0), where contact is expected: one tick of evidence may then
+    /// declare it (dimensionless, > 0). `None` (the default): [`Self::threshold`] and
+    /// [`Self::min_ticks`] there too.
+    pub ground_threshold: Option<f64>,
 }
 
 impl Default for TouchdownConfig {
@@ -74,6 +83,9 @@ impl Default for TouchdownConfig {
             // About 10 AX-12A ticks (0.0051 rad each).
             stop_error: 0.05,
             step_timeout: 0.5,
+            // The paper's model until the compliant one is proven in Algorithm 1.
+            stance_forces: crate::dynamics::StanceForces::Paper,
+            ground_threshold: None,
         }
     }
 }
@@ -120,6 +132,9 @@ impl TouchdownConfig {
             "≥ 0",
         )?;
         check("threshold", self.threshold, self.threshold > 0.0, "> 0")?;
+        if let Some(h) = self.ground_threshold {
+            check("ground_threshold", h, h > 0.0, "> 0")?;
+        }
         let n = f64::from(self.min_ticks);
         check("min_ticks", n, self.min_ticks >= 1, "≥ 1")?;
         let p = self.start_progress;
