@@ -17,5 +17,6 @@ pub mod physics_bus;
 pub mod recorder;
 pub mod runtime;
 pub mod scenario;
+pub mod sweep;
 
 pub use hexapod_core as core;

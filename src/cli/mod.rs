@@ -21,6 +21,7 @@ pub mod physics_bus;
 pub mod plot;
 pub mod run;
 pub mod sim;
+pub mod sweep;
 pub mod terrain_fit;
 pub mod usage;
 
@@ -65,6 +66,9 @@ pub enum Command {
     /// The paper's experiments (§V): stock vs closed loop over seeds, docs/results.md.
     #[command(subcommand)]
     Experiment(experiment::ExperimentCommand),
+    /// A parameter sweep: a scenario run over a grid, list or random draws of its fields,
+    /// on every core, one resumable row per run, with a summary.
+    Sweep(sweep::SweepArgs),
     /// MCAP log tools: `recover` turns the remains of a killed run's log into a readable file.
     #[command(subcommand)]
     Log(log::LogCommand),
@@ -85,6 +89,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::TerrainFit(cmd) => terrain_fit::run(cmd),
         Command::Gait(args) => gait::run(args),
         Command::Experiment(cmd) => experiment::run(cmd),
+        Command::Sweep(args) => sweep::run(args),
         Command::Log(cmd) => log::run(cmd),
     }
 }

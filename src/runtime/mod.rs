@@ -10,11 +10,13 @@
 mod drift;
 mod kinematic;
 mod metrics;
+mod parallel;
 mod run_loop;
 mod truth;
 
 pub use drift::{DriftOffset, DriftedTerrain, OdometryDrift};
 pub use kinematic::KinematicPlatform;
 pub use metrics::{Metrics, MetricsReport};
+pub use parallel::{run_parallel, worker_count};
 pub use run_loop::{Run, RunError, RunOutcome, RunParts, SharedTerrain, TickView, run};
 pub use truth::{Observe, Truth};
