@@ -81,7 +81,8 @@ pub fn run(args: SweepArgs) -> Result<(), CliError> {
         interrupt.check()?;
     }
     let finished = sweep::finish(&plan, &out).map_err(sweep_error)?;
-    let figures = sweep::plots::write(&finished.summary, &out).map_err(|e| CliError::new("io", e))?;
+    let figures =
+        sweep::plots::write(&finished.summary, &out).map_err(|e| CliError::new("io", e))?;
     let files: Vec<String> = finished
         .files
         .iter()

@@ -195,7 +195,9 @@ mod tests {
                 Segment::Index(2)
             ]
         );
-        for bad in ["", "a..b", "[0]", "a[x]", "a[0", "a]b", ".a", "a.", "a b", "a[0]b"] {
+        for bad in [
+            "", "a..b", "[0]", "a[x]", "a[0", "a]b", ".a", "a.", "a b", "a[0]b",
+        ] {
             assert!(FieldPath::parse(bad).is_err(), "{bad:?} was accepted");
         }
     }
@@ -233,12 +235,18 @@ mod tests {
             .unwrap()
             .set(&mut t, toml::Value::Float(0.05))
             .unwrap_err();
-        assert!(e.contains("index 3 out of range: `obstacles[0].size` has 3 elements"), "{e}");
+        assert!(
+            e.contains("index 3 out of range: `obstacles[0].size` has 3 elements"),
+            "{e}"
+        );
         let e = FieldPath::parse("command.vx.y")
             .unwrap()
             .set(&mut t, toml::Value::Float(0.05))
             .unwrap_err();
-        assert_eq!(e, "field `command.vx.y`: `command.vx` is a float (0.05), not a table");
+        assert_eq!(
+            e,
+            "field `command.vx.y`: `command.vx` is a float (0.05), not a table"
+        );
         let e = FieldPath::parse("command[0]")
             .unwrap()
             .set(&mut t, toml::Value::Float(0.05))

@@ -175,11 +175,7 @@ fn check(plan: &SweepPlan, row: &Row, path: &Path, line: usize) -> Result<(), Sw
 
 /// The rows of `text` (the rows file's content) and the length of its complete lines: a
 /// last line without its newline is the remains of a killed write and is dropped.
-fn parse_rows(
-    plan: &SweepPlan,
-    text: &str,
-    path: &Path,
-) -> Result<(Vec<Row>, usize), SweepError> {
+fn parse_rows(plan: &SweepPlan, text: &str, path: &Path) -> Result<(Vec<Row>, usize), SweepError> {
     let complete = text.rfind('\n').map_or(0, |i| i + 1);
     let mut rows = Vec::new();
     for (k, line) in text[..complete].lines().enumerate() {
@@ -308,19 +304,20 @@ fn cell(v: Option<&Value>) -> String {
     }
 }
 
-/// The rows as CSV: `run,key,seed`, one column per axis (its field path; `scenario.PATH`
-/// where the path is also a metric's name), one per metric, `error`.
+/// The rows as CSV: `run,key,seed`, one column per varied field (its path; `scenario.PATH`
+/// where the path is also a metric's name; none for `seed`, which has its column), one per
+/// metric, `error`.
 pub fn csv(plan: &SweepPlan, rows: &[Row]) -> String {
     let metrics = metric_names();
     let fields: Vec<String> = plan
         .axes
         .iter()
         .flat_map(|a| a.fields().map(ToString::to_string))
+        .filter(|f| f != "seed")
         .collect();
     let mut header = vec!["run".to_owned(), "key".to_owned(), "seed".to_owned()];
     header.extend(fields.iter().map(|f| {
-        if metrics.contains(&f.as_str()) || ["run", "key", "seed", "error"].contains(&f.as_str())
-        {
+        if metrics.contains(&f.as_str()) || ["run", "key", "error"].contains(&f.as_str()) {
             format!("scenario.{f}")
         } else {
             f.clone()

@@ -182,7 +182,9 @@ impl AxisFile {
         } else if let Some([lo, hi]) = self.linspace {
             unused("step", self.step.is_some())?;
             unused("draws", self.draws.is_some())?;
-            let n = self.steps.ok_or("`linspace` needs `steps` (the number of values)")?;
+            let n = self
+                .steps
+                .ok_or("`linspace` needs `steps` (the number of values)")?;
             if !(lo.is_finite() && hi.is_finite()) {
                 return Err(format!("`linspace` = [{lo}, {hi}]: must be finite"));
             }
@@ -214,7 +216,9 @@ impl AxisFile {
         } else if let Some([lo, hi]) = self.uniform {
             unused("steps", self.steps.is_some())?;
             unused("step", self.step.is_some())?;
-            let n = self.draws.ok_or("`uniform` needs `draws` (the number of samples)")?;
+            let n = self
+                .draws
+                .ok_or("`uniform` needs `draws` (the number of samples)")?;
             if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
                 return Err(format!("`uniform` = [{lo}, {hi}]: needs finite lo <= hi"));
             }
@@ -238,7 +242,9 @@ fn check_count(what: &str, n: usize) -> Result<(), String> {
     if n == 0 {
         Err(format!("`{what}` = 0: has no values"))
     } else if n > MAX_RUNS {
-        Err(format!("`{what}` = {n}: more than {MAX_RUNS} values (MAX_RUNS)"))
+        Err(format!(
+            "`{what}` = {n}: more than {MAX_RUNS} values (MAX_RUNS)"
+        ))
     } else {
         Ok(())
     }
@@ -327,8 +333,8 @@ impl SweepPlan {
                 .map_err(|e| spec_err(format!("`axis[{k}]` (field `{field}`): {e}")))?;
             let mut with = Vec::new();
             for (p, v) in &a.with {
-                let f = FieldPath::parse(p)
-                    .map_err(|e| spec_err(format!("`axis[{k}].with`: {e}")))?;
+                let f =
+                    FieldPath::parse(p).map_err(|e| spec_err(format!("`axis[{k}].with`: {e}")))?;
                 let list = match v {
                     toml::Value::Array(list) if list.len() == values.len() => list.clone(),
                     other => {
@@ -410,12 +416,10 @@ impl SweepPlan {
                 f.set(&mut table, v.clone())
                     .map_err(|e| spec_err(format!("run {index} ({}): {e}", described())))?;
             }
-            let text = toml::to_string(&table).map_err(|e| {
-                spec_err(format!("run {index} ({}): {e}", described()))
-            })?;
-            let scenario = Scenario::from_toml(&text, &base_source).map_err(|e| {
-                spec_err(format!("run {index} ({}): {e}", described()))
-            })?;
+            let text = toml::to_string(&table)
+                .map_err(|e| spec_err(format!("run {index} ({}): {e}", described())))?;
+            let scenario = Scenario::from_toml(&text, &base_source)
+                .map_err(|e| spec_err(format!("run {index} ({}): {e}", described())))?;
             let mut hashed = index.to_le_bytes().to_vec();
             hashed.extend_from_slice(text.as_bytes());
             runs.push(SweepRun {

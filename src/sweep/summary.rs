@@ -162,10 +162,7 @@ impl Summary {
             })
             .map(|a| AxisTable {
                 field: a.field.to_string(),
-                numeric: a
-                    .values
-                    .iter()
-                    .all(|v| v.is_float() || v.is_integer()),
+                numeric: a.values.iter().all(|v| v.is_float() || v.is_integer()),
                 lines: a
                     .values
                     .iter()
@@ -248,7 +245,7 @@ impl Summary {
             t
         };
         out.push_str("\n## All runs\n\n");
-        out.push_str(&head("runs"));
+        out.push_str(&head(""));
         for l in &self.overall {
             out.push_str(&line(l));
         }
