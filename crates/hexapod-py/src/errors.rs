@@ -17,6 +17,7 @@
 //! │   ├── ControllerError (+ ValueError) a controller tick or setup was rejected
 //! │   ├── ScenarioError (+ ValueError)  a scenario (file or dict) was rejected, naming the field
 //! │   ├── SimulationError               a simulated run failed (controller, physics, log)
+//! │   ├── SweepError (+ ValueError)     a sweep spec or its rows file was rejected
 //! │   └── ServoError (+ OSError)        a Dynamixel bus transaction failed, naming the servo
 //! │       ├── ServoTimeoutError (+ TimeoutError)
 //! │       ├── ServoChecksumError
@@ -109,7 +110,7 @@ impl ExceptionClass {
     }
 
     /// A new instance with message `message` and the attributes `attrs`.
-    fn error<'py>(
+    pub fn error<'py>(
         &'static self,
         py: Python<'py>,
         message: String,
@@ -240,6 +241,17 @@ pub static SIMULATION_ERROR: ExceptionClass = ExceptionClass::new(
     &[Base::Class(&HEXAPOD_ERROR)],
 );
 
+/// `hexapod.SweepError`.
+pub static SWEEP_ERROR: ExceptionClass = ExceptionClass::new(
+    "SweepError",
+    "A sweep spec was rejected, naming the field (an unknown or mistyped scenario field, an \
+     index out of range, an empty axis), or its rows file holds rows of another spec. Also a \
+     ValueError. An unreadable file is an OSError instead.\n\n\
+     Attributes: kind ('spec': the spec or one of its runs; 'scenario': the base scenario; \
+     'rows': the rows file).",
+    &[Base::Class(&HEXAPOD_ERROR), Base::ValueError],
+);
+
 /// `hexapod.ServoError`.
 pub static SERVO_ERROR: ExceptionClass = ExceptionClass::new(
     "ServoError",
@@ -297,6 +309,7 @@ pub const CLASSES: &[&ExceptionClass] = &[
     &CONTROLLER_ERROR,
     &SCENARIO_ERROR,
     &SIMULATION_ERROR,
+    &SWEEP_ERROR,
     &SERVO_ERROR,
     &SERVO_TIMEOUT_ERROR,
     &SERVO_CHECKSUM_ERROR,

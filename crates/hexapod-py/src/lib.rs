@@ -11,6 +11,7 @@
 //! - [`terrain`]: `Terrain` and its types (h(x, y), gradient, normal, heightmaps);
 //! - [`terrain_fit`]: `TerrainFit` and `FitReport` (Q_ter, eqs (19)-(34));
 //! - [`simulation`]: `Simulation`, `SimState`, `Metrics` (scenario runs in the simulator);
+//! - [`sweep`]: `SweepPlan` and `sweep_run`, the pieces of `hexapod.sweep` (local or Ray);
 //! - [`dxl`]: the Dynamixel `Bus` and the AX-12A `Emulator` (`hexapod.dxl`).
 //!
 //! Entry points run inside [`errors::guard`], so a Rust panic reaches Python as
@@ -24,6 +25,7 @@ mod errors;
 mod kinematics;
 mod robot;
 mod simulation;
+mod sweep;
 mod terrain;
 mod terrain_fit;
 
@@ -39,6 +41,7 @@ fn _hexapod(m: &Bound<'_, PyModule>) -> PyResult<()> {
     terrain_fit::register(m)?;
     controller::register(m)?;
     simulation::register(m)?;
+    sweep::register(m)?;
     dxl::register(m)?;
     Ok(())
 }

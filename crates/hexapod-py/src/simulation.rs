@@ -177,7 +177,7 @@ fn start_run(
 
 /// The scenario dict as a TOML table ([`toml_value_with`]): a value TOML cannot hold is a
 /// `ScenarioError` naming its field, a non-str key a `TypeError`.
-fn toml_table(dict: &Bound<'_, PyDict>) -> PyResult<toml::Table> {
+pub fn toml_table(dict: &Bound<'_, PyDict>) -> PyResult<toml::Table> {
     let py = dict.py();
     let bad = |field: &str, problem: TomlProblem| match problem {
         TomlProblem::Key(what) => PyTypeError::new_err(format!(

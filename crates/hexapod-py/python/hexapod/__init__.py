@@ -24,7 +24,9 @@ Errors: bad arguments (shape, dtype, unknown leg, non-finite angle) raise ``Valu
 deliberately outside ``HexapodError``).
 
 The simulator is ``Simulation.from_scenario(path_or_dict)`` (``step``, ``run``, ``state``,
-``metrics``, MCAP ``log=``); the Dynamixel bus and its emulator are in ``hexapod.dxl``.
+``metrics``, MCAP ``log=``); parameter sweeps are ``sweep(spec, out, backend="local"|"ray")``
+(one row of metrics per run, resumable); the Dynamixel bus and its emulator are in
+``hexapod.dxl``.
 
 Example::
 
@@ -75,11 +77,15 @@ from ._hexapod import (
     Sine,
     SingularError,
     Steps,
+    SweepError,
+    SweepPlan,
     Terrain,
     TerrainError,
     TerrainFit,
     __version__,
+    sweep_run,
 )
+from ._sweep import sweep
 
 __all__ = [
     "JOINTS",
@@ -112,6 +118,8 @@ __all__ = [
     "Sine",
     "SingularError",
     "Steps",
+    "SweepError",
+    "SweepPlan",
     "Terrain",
     "TerrainError",
     "TerrainFit",
@@ -122,6 +130,8 @@ __all__ = [
     "leg_fk",
     "leg_ik",
     "leg_jacobian",
+    "sweep",
+    "sweep_run",
 ]
 
 #: The robot the module-level functions use when none is given: the PhantomX Mark II.

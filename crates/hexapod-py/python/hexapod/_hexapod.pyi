@@ -26,6 +26,7 @@ __all__ = [
     "ControllerError",
     "ScenarioError",
     "SimulationError",
+    "SweepError",
     "ServoError",
     "ServoTimeoutError",
     "ServoChecksumError",
@@ -48,6 +49,8 @@ __all__ = [
     "Simulation",
     "SimState",
     "Metrics",
+    "SweepPlan",
+    "sweep_run",
     "Bus",
     "Emulator",
 ]
@@ -162,6 +165,11 @@ class SimulationError(HexapodError):
     part: Literal["controller", "platform", "sim", "log"]
     time: float | None
     """Run time of the failure (s)."""
+
+class SweepError(HexapodError, ValueError):
+    """A sweep spec or its rows file was rejected, naming the field."""
+
+    kind: Literal["spec", "scenario", "rows"]
 
 class ServoError(HexapodError, OSError):
     """A Dynamixel bus transaction failed, naming the servo."""
@@ -614,6 +622,28 @@ class Simulation:
     def metrics(self) -> Metrics: ...
     @property
     def log(self) -> Path | None: ...
+
+# --- sweeps (src/sweep.rs; joined by hexapod.sweep in _sweep.py) ---------------------------
+
+@final
+class SweepPlan:
+    """A sweep spec (TOML path or dict) expanded into its runs."""
+
+    def __init__(self, spec: str | PathLike[str] | Mapping[str, Any]) -> None: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def fields(self) -> list[str]: ...
+    def __len__(self) -> int: ...
+    def runs(self) -> list[dict[str, Any]]: ...
+    def payload(self, index: int) -> str: ...
+    def pending(self, out: str | PathLike[str]) -> list[int]: ...
+    def append(self, out: str | PathLike[str], line: str) -> None: ...
+    def run_local(self, out: str | PathLike[str], jobs: int | None = None) -> dict[str, int]: ...
+    def finish(self, out: str | PathLike[str]) -> dict[str, Any]: ...
+
+def sweep_run(payload: str) -> str:
+    """Makes the run of a SweepPlan payload; returns its row as a JSON line."""
 
 # --- Dynamixel bus (src/dxl.rs; re-exported by hexapod.dxl) ------------------------------
 
