@@ -11,8 +11,10 @@ cd "$(dirname "$0")/.."
 root=$(pwd)
 crate=crates/hexapod-py
 
-# Pinned test and build tools (versions published on PyPI for CPython 3.9+ / 3.11).
-PY_DEPS=(pytest==9.2.0 numpy==2.4.6 mypy==2.4.1 matplotlib==3.11.2 maturin==1.16.0 mcap==1.6.0 mcap-protobuf-support==0.6.0)
+# Pinned test and build tools (versions published on PyPI for CPython 3.9+ / 3.11); Ray for
+# the test of hexapod.sweep's Ray backend (the optional extra `hexapod[ray]`).
+PY_DEPS=(pytest==9.2.0 numpy==2.4.6 mypy==2.4.1 matplotlib==3.11.2 maturin==1.16.0 mcap==1.6.0 mcap-protobuf-support==0.6.0
+         ray==2.60.0)
 
 step() { printf '\n== %s ==\n' "$*"; }
 if ! command -v cargo >/dev/null 2>&1; then

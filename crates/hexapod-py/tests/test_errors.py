@@ -23,6 +23,7 @@ HIERARCHY = {
     hexapod.TerrainError: (hexapod.HexapodError, ValueError),
     hexapod.DynamicsError: (hexapod.HexapodError, ValueError),
     hexapod.ControllerError: (hexapod.HexapodError, ValueError),
+    hexapod.SweepError: (hexapod.HexapodError, ValueError),
     hexapod.InternalError: (RuntimeError,),
 }
 
