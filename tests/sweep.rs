@@ -437,10 +437,22 @@ fn summary_pools_runs_per_value_and_controller() {
 
 #[test]
 fn the_shipped_example_sweep_is_a_thousand_valid_runs() {
-    let p = SweepPlan::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/sweeps/obstacle_height.toml")).unwrap();
+    let p = SweepPlan::load(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/sweeps/obstacle_height.toml"),
+    )
+    .unwrap();
     assert_eq!(p.runs.len(), 1000);
     let last = p.runs[999].scenario().unwrap();
-    assert_eq!(last.controller.mode, hexapod::scenario::ControllerMode::ClosedLoop);
-    assert_eq!((last.obstacles[0].size[2], last.obstacles[0].center[2]), (0.05, 0.025));
-    assert_eq!((last.obstacles[0].center[0], last.seed, last.duration), (0.46, 20, 9.0));
+    assert_eq!(
+        last.controller.mode,
+        hexapod::scenario::ControllerMode::ClosedLoop
+    );
+    assert_eq!(
+        (last.obstacles[0].size[2], last.obstacles[0].center[2]),
+        (0.05, 0.025)
+    );
+    assert_eq!(
+        (last.obstacles[0].center[0], last.seed, last.duration),
+        (0.46, 20, 9.0)
+    );
 }

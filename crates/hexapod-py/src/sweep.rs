@@ -72,8 +72,7 @@ impl PySweepPlan {
         guard(py, || {
             let plan = if let Ok(dict) = spec.cast::<PyDict>() {
                 let table = toml_table(dict)?;
-                let dir = std::env::current_dir()
-                    .map_err(|e| os_error(&e, Path::new(".")))?;
+                let dir = std::env::current_dir().map_err(|e| os_error(&e, Path::new(".")))?;
                 SweepPlan::from_table(table, Path::new(DICT_SOURCE), &dir, "sweep")
             } else {
                 let path: PathBuf = spec.extract().map_err(|_| {
@@ -171,7 +170,8 @@ impl PySweepPlan {
             };
             let outcome = std::thread::scope(|scope| {
                 let worker = scope.spawn(|| {
-                    let r = sweep::run_local(&self.plan, &out, jobs.unwrap_or(0), &stop, &|_, _| {});
+                    let r =
+                        sweep::run_local(&self.plan, &out, jobs.unwrap_or(0), &stop, &|_, _| {});
                     let _ = tx.send(());
                     r
                 });
