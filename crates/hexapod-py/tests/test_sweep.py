@@ -133,6 +133,18 @@ def test_python_rows_equal_the_cli_rows(tmp_path: Path, cli: CliRunner) -> None:
     assert py["ran"] == 2
 
 
+def test_the_ray_backend_starts_no_ray_servers_itself(tmp_path: Path) -> None:
+    if importlib.util.find_spec("ray") is None:
+        pytest.skip("ray is not installed (pip install 'hexapod[ray]'; scripts/py-test.sh installs it)")
+    import ray
+
+    assert not ray.is_initialized()
+    with pytest.raises(RuntimeError, match=r"ray\.init"):
+        hexapod.sweep(SPEC, tmp_path / "ray", backend="ray")
+    assert not ray.is_initialized()
+    assert not (tmp_path / "ray" / "rows.jsonl").exists()
+
+
 @pytest.fixture(scope="module")
 def local_ray() -> Iterator[Any]:
     """A local Ray instance of 2 CPUs (skipped only where Ray is not installed)."""

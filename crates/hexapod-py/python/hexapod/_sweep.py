@@ -39,8 +39,12 @@ def _run_on_ray(plan: SweepPlan, out: Path) -> int:
             "backend='ray' needs Ray: pip install 'hexapod[ray]' (or ray==2.60.0)"
         ) from e
     if not ray.is_initialized():
-        # A local instance; for a cluster call ray.init(address=...) before hexapod.sweep.
-        ray.init(include_dashboard=False)
+        # Ray's own servers listen on every interface, so starting them is the caller's call.
+        raise RuntimeError(
+            "backend='ray' needs a Ray connection: call ray.init(address=...) for a cluster, "
+            "or ray.init() for a local instance (its servers listen on all interfaces), "
+            "before hexapod.sweep"
+        )
     task = ray.remote(_run_payload)
     pending = [task.remote(plan.payload(k)) for k in plan.pending(out)]
     ran = 0
@@ -63,8 +67,9 @@ def sweep(
     :class:`SweepPlan`), writing its rows and summary into the directory ``out``.
 
     ``backend="local"`` makes the runs on ``jobs`` threads (None: one per core);
-    ``backend="ray"`` makes each run a Ray task, on the cluster ``ray.init(address=...)``
-    connected to, or on a local Ray instance started here if none is. Runs that already
+    ``backend="ray"`` makes each run a Ray task on the Ray instance the caller connected to
+    with ``ray.init(...)`` (a cluster, or a local instance); without one it raises
+    ``RuntimeError``, since Ray's servers listen on every interface. Runs that already
     have a row in ``out/rows.jsonl`` are skipped (a stopped sweep resumes); rows of another
     spec raise :class:`SweepError`.
 
