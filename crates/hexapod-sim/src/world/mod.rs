@@ -18,8 +18,8 @@ use hexapod_core::{HexapodModel, Isometry3, Joint, LegId, PerLeg, Vector3};
 use rapier3d::dynamics::{IntegrationParameters, SpringCoefficients};
 use rapier3d::math::Vector;
 use rapier3d::prelude::{
-    ColliderBuilder, ColliderHandle, ImpulseJointHandle, JointAxis, MotorModel, MultibodyIndex,
-    PhysicsWorld, Ray, RigidBodyHandle,
+    ColliderBuilder, ColliderHandle, ImpulseJointHandle, JointAxesMask, JointAxis, JointLimits,
+    MotorModel, MultibodyIndex, MultibodyJoint, PhysicsWorld, Ray, RigidBodyHandle,
 };
 use truth::{BodyPose, BodyVelocity, FootState, RobotPoses, euler_rates};
 
@@ -44,6 +44,8 @@ pub struct SimWorld {
     coxa_joints: PerLeg<ImpulseJointHandle>,
     /// Implicit damping currently set on each coxa joint's motor (N·m·s/rad).
     coxa_damping: PerLeg<f64>,
+    /// Whether each coxa joint's limit currently has a solver row ([`near_limit`]).
+    coxa_limited: PerLeg<bool>,
     /// Each leg's multibody (coxa link as free root, femur and tibia joints).
     leg_multibodies: PerLeg<MultibodyIndex>,
     /// Multibody link ids of the femur and tibia links.
@@ -185,6 +187,7 @@ impl SimWorld {
             body_offsets,
             coxa_joints: PerLeg::from_fn(|l| coxa_joints[l.index()]),
             coxa_damping: PerLeg([f64::NAN; 6]),
+            coxa_limited: PerLeg([true; 6]),
             leg_multibodies: PerLeg::from_fn(|l| leg_multibodies[l.index()]),
             leg_links,
             leg_dofs,
@@ -273,14 +276,7 @@ impl SimWorld {
         let body = convert::rot_to_na(*bodies[self.body].rotation());
         for leg in LegId::ALL {
             let i = 3 * leg.index();
-            // Coxa: Rz(θ) = (R_body · Rz(ε))ᵀ · R_coxa (eq 38).
-            let coxa = convert::rot_to_na(*bodies[self.links[leg][0]].rotation());
-            let mount = hexapod_core::UnitQuaternion::from_axis_angle(
-                &Vector3::z_axis(),
-                self.epsilon[leg],
-            );
-            let rel = ((body * mount).inverse() * coxa) * Vector3::x();
-            q[i] = rel.y.atan2(rel.x);
+            q[i] = self.coxa_angle(&body, leg);
             if let Some(mb) = self
                 .physics
                 .multibody_joints
@@ -294,6 +290,40 @@ impl SimWorld {
             }
         }
         q
+    }
+
+    /// Coxa angle θ (rad) of `leg` given the body's rotation: Rz(θ) = (R_body · Rz(ε))ᵀ ·
+    /// R_coxa (eq 38).
+    fn coxa_angle(&self, body: &hexapod_core::UnitQuaternion<f64>, leg: LegId) -> f64 {
+        let coxa = convert::rot_to_na(*self.physics.bodies[self.links[leg][0]].rotation());
+        let mount =
+            hexapod_core::UnitQuaternion::from_axis_angle(&Vector3::z_axis(), self.epsilon[leg]);
+        let rel = ((body * mount).inverse() * coxa) * Vector3::x();
+        rel.y.atan2(rel.x)
+    }
+
+    /// Gives each coxa joint's limit a solver row only near or past it ([`near_limit`]),
+    /// editing a joint only when that changes (an edit invalidates rapier's solver caches).
+    fn gate_coxa_limits(&mut self) {
+        let body = convert::rot_to_na(*self.physics.bodies[self.body].rotation());
+        for leg in LegId::ALL {
+            let angle = self.coxa_angle(&body, leg) as f32;
+            let joints = &mut self.physics.impulse_joints;
+            let Some(JointLimits { min, max, .. }) = joints
+                .get(self.coxa_joints[leg])
+                .map(|j| j.data.limits[JointAxis::AngX as usize])
+            else {
+                continue;
+            };
+            let near = near_limit(angle, min, max);
+            if near == self.coxa_limited[leg] {
+                continue;
+            }
+            if let Some(j) = joints.get_mut(self.coxa_joints[leg], false) {
+                j.data.limit_axes.set(JointAxesMask::ANG_X, near);
+            }
+            self.coxa_limited[leg] = near;
+        }
     }
 
     /// True joint velocities (rad/s), leg-major.
@@ -358,9 +388,15 @@ impl SimWorld {
                 for k in 0..2 {
                     damping[self.leg_dofs[leg][k]] = drives[i + 1 + k].damping as f32;
                 }
+                for k in 0..2 {
+                    if let Some(link) = mb.link_mut(self.leg_links[leg][k]) {
+                        gate_limit(&mut link.joint);
+                    }
+                }
             }
         }
         self.set_coxa_damping(&core::array::from_fn(|l| drives[3 * l].damping));
+        self.gate_coxa_limits();
         self.physics.step();
         self.steps += 1;
         let p = self.physics.bodies[self.body].translation();
@@ -497,6 +533,27 @@ impl SimWorld {
         let inv_dt = 1.0 / self.dt;
         (to_na(force) * inv_dt, f64::from(normal) * inv_dt, touching)
     }
+}
+
+/// A joint limit gets a solver row only within this angle (rad) of the joint's position: far
+/// more than a joint turns in one step (~6 mrad at the servos' 59 rpm and 1 kHz).
+const LIMIT_MARGIN: f32 = 0.05;
+
+/// Whether a joint at `angle` (rad) is within [`LIMIT_MARGIN`] of, or past, its limits
+/// `min`..`max`. Rapier builds a solver row for every limited axis, but a row whose joint
+/// lies inside its limits has zero impulse bounds and applies nothing: leaving it out
+/// changes no result and saves its mass-matrix solve and its solver sweeps (18 of a walking
+/// step's ~80 rows).
+fn near_limit(angle: f32, min: f32, max: f32) -> bool {
+    angle < min + LIMIT_MARGIN || angle > max - LIMIT_MARGIN
+}
+
+/// Enables the limit of the revolute multibody `joint` only near or past it ([`near_limit`]).
+fn gate_limit(joint: &mut MultibodyJoint) {
+    let axis = JointAxis::AngX as usize;
+    let JointLimits { min, max, .. } = joint.data.limits[axis];
+    let near = near_limit(joint.coords()[axis], min, max);
+    joint.data.limit_axes.set(JointAxesMask::ANG_X, near);
 }
 
 fn integration_parameters(config: &SimConfig) -> IntegrationParameters {
