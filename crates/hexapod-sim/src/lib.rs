@@ -102,7 +102,7 @@
 //! prediction distance, exact convex ground for ramps, steps and blocks, 2 cm sine cells, 4
 //! PGS sweeps, link capsules off flat ground, no CCD, one joint-state read per step, joint
 //! limits given a solver row only within 0.05 rad of them (an inactive limit row applies
-//! nothing), and a release build with fat LTO; the physics rate stays at the AX-12A's 1 kHz
+//! nothing), and (the `fast` profile) a build with fat LTO; the physics rate stays at the AX-12A's 1 kHz
 //! and at 1 substep (500 Hz halves the cost but changes foot slip by +60 % and height
 //! errors by +20 %). The remaining cost is rapier's dense multibody algebra, fixed per leg
 //! and step: flat walk at ~17.5× real time on one core. The measurements behind each
