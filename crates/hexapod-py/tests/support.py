@@ -17,6 +17,35 @@ EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 #: `cli(*args, stdin=[...], check=True)` -> the JSON lines the CLI printed.
 CliRunner = Callable[..., "list[dict[str, Any]]"]
 
+#: A 1.2 s tripod walk (50 Hz, seed 3) towards a hidden block: the logs the log tests read.
+SHORT_WALK = """
+name = "short_walk"
+description = "short walk towards a hidden block for the log tests"
+duration = 1.2
+seed = 3
+
+[command]
+gait = "tripod"
+vx = 0.05
+start = 0.2
+
+[terrain]
+type = "flat"
+
+[[obstacles]]
+center = [0.5, 0.0, 0.015]
+size = [0.1, 0.3, 0.03]
+hidden_from_controller = true
+"""
+
+
+def sim_short_walk(cli: CliRunner, tmp_path: Path) -> "tuple[dict[str, Any], Path]":
+    """Runs SHORT_WALK with the CLI into tmp_path/out: its JSON report and its MCAP log."""
+    scenario = tmp_path / "short_walk.toml"
+    scenario.write_text(SHORT_WALK)
+    report = cli("sim", str(scenario), "--json", "--out", str(tmp_path / "out"))[-1]
+    return report, Path(report["log"])
+
 
 class Spinner:
     """A thread counting as fast as the GIL lets it: `count` grows only while the GIL is free.

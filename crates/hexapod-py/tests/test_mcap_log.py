@@ -11,26 +11,8 @@ from typing import Any, Callable
 
 from mcap.reader import make_reader
 from mcap_protobuf.decoder import DecoderFactory
+from support import sim_short_walk
 
-SCENARIO = """
-name = "log_check"
-description = "short walk for the log test"
-duration = 1.2
-seed = 3
-
-[command]
-gait = "tripod"
-vx = 0.05
-start = 0.2
-
-[terrain]
-type = "flat"
-
-[[obstacles]]
-center = [0.5, 0.0, 0.015]
-size = [0.1, 0.3, 0.03]
-hidden_from_controller = true
-"""
 
 EXPECTED = {
     ("/tf", "foxglove.FrameTransforms"),
@@ -41,11 +23,7 @@ EXPECTED = {
 
 
 def run_sim(cli: Callable[..., list[dict[str, Any]]], tmp_path: Path) -> tuple[dict[str, Any], Path]:
-    scenario = tmp_path / "log_check.toml"
-    scenario.write_text(SCENARIO)
-    out = cli("sim", str(scenario), "--json", "--out", str(tmp_path / "out"))
-    report = out[-1]
-    return report, Path(report["log"])
+    return sim_short_walk(cli, tmp_path)
 
 
 def test_log_has_the_foxglove_topics_counts_and_monotonic_time(
@@ -82,7 +60,7 @@ def test_log_has_the_foxglove_topics_counts_and_monotonic_time(
         assert [a.name for a in attachments] == ["robot.urdf"]
         assert b'<robot name="phantomx_mk2">' in attachments[0].data
         metadata = {m.name: m.metadata for m in reader.iter_metadata()}
-        assert metadata["run"]["scenario"] == "log_check"
+        assert metadata["run"]["scenario"] == "short_walk"
         assert metadata["run"]["seed"] == "3"
         assert "hidden_from_controller = true" in metadata["run"]["scenario_toml"]
 

@@ -13,29 +13,11 @@ from typing import Any, Callable
 import pytest
 from mcap.reader import make_reader
 from mcap_protobuf.decoder import DecoderFactory
+from support import sim_short_walk
 
 rr_chunk = pytest.importorskip("rerun.chunk")
 import hexapod.rerun as hrr  # noqa: E402 (after the skip: needs the rerun extra)
 
-SCENARIO = """
-name = "rerun_check"
-description = "short walk towards a hidden block for the Rerun test"
-duration = 1.2
-seed = 3
-
-[command]
-gait = "tripod"
-vx = 0.05
-start = 0.2
-
-[terrain]
-type = "flat"
-
-[[obstacles]]
-center = [0.5, 0.0, 0.015]
-size = [0.1, 0.3, 0.03]
-hidden_from_controller = true
-"""
 TICKS = round(1.2 * 50)
 FRAMES = ["base_link"] + [
     f"{leg}_{part}" for leg in hrr.LEGS for part in ("coxa_link", "femur_link", "tibia_link", "foot")
@@ -43,10 +25,7 @@ FRAMES = ["base_link"] + [
 
 
 def run_sim(cli: Callable[..., list[dict[str, Any]]], tmp_path: Path) -> Path:
-    scenario = tmp_path / "rerun_check.toml"
-    scenario.write_text(SCENARIO)
-    out = cli("sim", str(scenario), "--json", "--out", str(tmp_path / "out"))
-    return Path(out[-1]["log"])
+    return sim_short_walk(cli, tmp_path)[1]
 
 
 def read_rrd(path: Path) -> dict[str, list[Any]]:
