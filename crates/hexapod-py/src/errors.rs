@@ -450,6 +450,11 @@ pub fn dynamics_error(py: Python<'_>, e: &DynamicsError) -> PyErr {
                 field,
                 index,
                 value,
+            }
+            | DynamicsError::InvalidCompliance {
+                field,
+                index,
+                value,
             } => vec![
                 ("field", s(field)?),
                 ("index", index.into_pyobject(py)?.into_any()),
@@ -466,15 +471,6 @@ pub fn dynamics_error(py: Python<'_>, e: &DynamicsError) -> PyErr {
                 vec![("leg", s(leg.name())?), ("det", f(det)?)]
             }
             DynamicsError::GimbalLock { rot_y } => vec![("rot_y", f(rot_y)?)],
-            DynamicsError::InvalidCompliance {
-                field,
-                index,
-                value,
-            } => vec![
-                ("field", s(field)?),
-                ("index", index.into_pyobject(py)?.into_any()),
-                ("value", f(value)?),
-            ],
             _ => vec![],
         };
         extra.insert(0, ("kind", s(e.kind())?));
