@@ -202,16 +202,11 @@ fn a_client_subscribes_decodes_tf_and_sees_run_time_advance() {
     let log = sim.log.clone();
     assert!(sim.end(), "stopped by the flag");
     // The server's channels are the log's (which writes a channel with its first message:
-    // this run logged no event on /log), and the robot description.
+    // this run logged no event on /log), the robot description included.
     let bytes = std::fs::read(&log).unwrap();
     let summary = mcap::read::Summary::read(&bytes).unwrap().unwrap();
     let mut logged: Vec<String> = summary.channels.values().map(|c| c.topic.clone()).collect();
-    let mut served: Vec<String> = c
-        .channels
-        .keys()
-        .filter(|t| t.as_str() != "/robot_description")
-        .cloned()
-        .collect();
+    let mut served: Vec<String> = c.channels.keys().cloned().collect();
     logged.sort();
     served.sort();
     assert!(
@@ -223,6 +218,7 @@ fn a_client_subscribes_decodes_tf_and_sees_run_time_advance() {
         "/legs",
         "/log",
         "/markers",
+        "/robot_description",
         "/terrain",
         "/tf",
     ];

@@ -87,7 +87,8 @@ fn an_open_log_holds_every_tick_up_to_about_a_second_ago() {
     assert!(end - last <= 1.0 + DT, "{last} s of {end} s in the file");
     // Every tick up to there, none twice.
     assert_eq!(times.len(), (last / DT).round() as usize, "{times:?}");
-    assert_eq!(r.messages, 1 + 4 * times.len() as u64);
+    // The robot description and the terrain, then four channels a tick.
+    assert_eq!(r.messages, 2 + 4 * times.len() as u64);
 }
 
 #[test]
@@ -99,7 +100,7 @@ fn every_prefix_of_a_log_recovers_to_a_readable_log_of_its_complete_chunks() {
     let whole = recover_ok(&path, &dir.join("whole.mcap"));
     assert!(whole.complete, "{whole:?}");
     assert_eq!(whole.dropped_bytes, 0);
-    assert_eq!(whole.messages, 1 + 4 * 250);
+    assert_eq!(whole.messages, 2 + 4 * 250);
     assert_eq!(tf_times(&dir.join("whole.mcap")).len(), 250);
 
     let cut = dir.join("cut.mcap");

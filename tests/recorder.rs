@@ -3,7 +3,9 @@
 
 use hexapod::core::terrain::Flat;
 use hexapod::core::{HexapodModel, Isometry3, Vector3};
-use hexapod::recorder::{ObstacleMarker, Recorder, Snapshot};
+use hexapod::recorder::{
+    ObstacleMarker, ROBOT_DESCRIPTION_SCHEMA, ROBOT_DESCRIPTION_TOPIC, Recorder, Snapshot,
+};
 use std::collections::{BTreeMap, HashMap};
 
 const URDF: &str = include_str!("../robots/phantomx_mk2.urdf");
@@ -41,7 +43,7 @@ fn write_log(path: &std::path::Path, ticks: u32, finish: bool) {
     for k in 0..ticks {
         rec.record(&snapshot(&model, k));
     }
-    assert_eq!(rec.message_count(), 2 + 4 * u64::from(ticks));
+    assert_eq!(rec.message_count(), 3 + 4 * u64::from(ticks));
     if finish {
         rec.finish().expect("finish");
     }
@@ -55,8 +57,19 @@ fn check(path: &std::path::Path, ticks: usize) {
     let mut topics: HashMap<String, String> = HashMap::new();
     for c in summary.channels.values() {
         let schema = c.schema.as_ref().expect("schema");
-        assert_eq!(schema.encoding, "protobuf");
-        assert_eq!(c.message_encoding, "protobuf");
+        // Protobuf for Rerun; the robot description is JSON, as Foxglove reads a
+        // `std_msgs/String` outside ROS.
+        let encoding = if c.topic == ROBOT_DESCRIPTION_TOPIC {
+            ("jsonschema", "json")
+        } else {
+            ("protobuf", "protobuf")
+        };
+        assert_eq!(
+            (schema.encoding.as_str(), c.message_encoding.as_str()),
+            encoding,
+            "{}",
+            c.topic
+        );
         topics.insert(c.topic.clone(), schema.name.clone());
     }
     for (topic, schema) in [
@@ -65,6 +78,7 @@ fn check(path: &std::path::Path, ticks: usize) {
         ("/terrain", "foxglove.Grid"),
         ("/markers", "foxglove.SceneUpdate"),
         ("/log", "foxglove.Log"),
+        (ROBOT_DESCRIPTION_TOPIC, ROBOT_DESCRIPTION_SCHEMA),
     ] {
         assert_eq!(
             topics.get(topic).map(String::as_str),
@@ -78,6 +92,15 @@ fn check(path: &std::path::Path, ticks: usize) {
     for m in mcap::MessageStream::new(&bytes).expect("stream") {
         let m = m.expect("message");
         let topic = m.channel.topic.clone();
+        if topic == ROBOT_DESCRIPTION_TOPIC {
+            let v: serde_json::Value = serde_json::from_slice(&m.data).expect("description JSON");
+            assert_eq!(
+                v["data"].as_str(),
+                Some(URDF),
+                "the description is the URDF"
+            );
+            assert_eq!(m.log_time, 0);
+        }
         let prev = last.insert(topic.clone(), m.log_time).unwrap_or(0);
         assert!(m.log_time >= prev, "{topic}: time went back");
         *counts.entry(topic).or_default() += 1;
@@ -86,6 +109,7 @@ fn check(path: &std::path::Path, ticks: usize) {
     assert_eq!(counts["/joint_states"], ticks);
     assert_eq!(counts["/markers"], ticks);
     assert_eq!(counts["/terrain"], 1);
+    assert_eq!(counts[ROBOT_DESCRIPTION_TOPIC], 1);
     assert_eq!(summary.attachment_indexes.len(), 1);
     assert_eq!(summary.attachment_indexes[0].name, "robot.urdf");
     assert_eq!(summary.metadata_indexes.len(), 1);

@@ -13,7 +13,10 @@
 //! | `/legs` | `hexapod.LegStates` | per leg: gait phase, swing/stance, lowering, contact |
 //! | `/log` | `foxglove.Log` | controller and run-loop events |
 //!
-//! The URDF is attached (`robot.urdf`) and the run description is a `run` metadata record.
+//! One more channel, `/robot_description` (`std_msgs/String` in JSON, `data` = the URDF, once
+//! at time 0), is what Foxglove's 3D panel loads as the robot model: JSON because that is the
+//! encoding Foxglove reads for a `std_msgs/String` outside ROS. The URDF is also attached
+//! (`robot.urdf`) for other readers, and the run description is a `run` metadata record.
 //! [`Recorder::finish`] writes the summary and footer; dropping a recorder finishes it too
 //! (so an error or Ctrl-C that unwinds the run loop still leaves a valid file).
 //!
@@ -23,6 +26,7 @@
 //! with a summary. The log-size budget ([`DEFAULT_MAX_BYTES`], [`Recorder::set_max_bytes`])
 //! stops a run before a runaway duration fills the disk.
 
+mod description;
 mod disk_sync;
 mod frames;
 pub mod live;
@@ -31,6 +35,7 @@ pub mod recover;
 mod scene;
 mod terrain_grid;
 
+pub use description::{ROBOT_DESCRIPTION_SCHEMA, ROBOT_DESCRIPTION_TOPIC};
 pub use scene::ObstacleMarker;
 
 use disk_sync::DiskSync;
@@ -172,9 +177,10 @@ pub struct Recorder {
     terrain: Arc<Channel<Grid>>,
     /// The terrain grid once logged (sent again to live clients that subscribe later).
     grid: Arc<OnceLock<Grid>>,
-    /// The robot description text (the live view's `/robot_description`).
-    #[cfg(feature = "live")]
-    urdf: String,
+    /// The robot description on `/robot_description` (logged once; sent again to live
+    /// clients that subscribe later).
+    #[cfg_attr(not(feature = "live"), allow(dead_code))]
+    description: Arc<description::Description>,
     #[cfg(feature = "live")]
     live: Option<live::LiveServer>,
     markers: Channel<SceneUpdate>,
@@ -213,13 +219,7 @@ impl Recorder {
         let file = LogFile::new(file);
         let size = file.size();
         let ctx = Context::new();
-        // Live-only channels (the robot description for Foxglove's 3D panel) stay out of the
-        // file, which has the URDF as an attachment.
-        let writer = McapWriter::new()
-            .context(&ctx)
-            .channel_filter_fn(|c| c.topic() != live::ROBOT_DESCRIPTION_TOPIC)
-            .create(file)
-            .map_err(err)?;
+        let writer = McapWriter::new().context(&ctx).create(file).map_err(err)?;
         writer
             .attach(&McapAttachment {
                 log_time: 0,
@@ -230,6 +230,8 @@ impl Recorder {
             })
             .map_err(err)?;
         writer.write_metadata("run", metadata).map_err(err)?;
+        let description = description::Description::new(&ctx, urdf).map_err(err)?;
+        description.log(None);
         let joint_names = LegId::ALL
             .iter()
             .flat_map(|l| Joint::ALL.map(|j| format!("{}_{}_joint", l.name(), j.name())))
@@ -239,8 +241,7 @@ impl Recorder {
             joint_states: channel(&ctx, "/joint_states"),
             terrain: Arc::new(channel(&ctx, "/terrain")),
             grid: Arc::new(OnceLock::new()),
-            #[cfg(feature = "live")]
-            urdf: urdf.to_owned(),
+            description: Arc::new(description),
             #[cfg(feature = "live")]
             live: None,
             markers: channel(&ctx, "/markers"),
@@ -257,7 +258,7 @@ impl Recorder {
             _context: ctx,
             obstacles: Vec::new(),
             joint_names,
-            messages: 0,
+            messages: 1,
             last_time: 0,
         })
     }
@@ -357,7 +358,7 @@ impl Recorder {
         let server = live::LiveServer::start(
             &self._context,
             addr,
-            &self.urdf,
+            Arc::clone(&self.description),
             Arc::clone(&self.terrain),
             Arc::clone(&self.grid),
             teleop,

@@ -6,6 +6,7 @@ attachment, the run metadata, and the decoded content of a /tf message.
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 from typing import Any, Callable
 
@@ -19,6 +20,7 @@ EXPECTED = {
     ("/joint_states", "foxglove.JointStates"),
     ("/terrain", "foxglove.Grid"),
     ("/markers", "foxglove.SceneUpdate"),
+    ("/robot_description", "std_msgs/String"),
 }
 
 
@@ -44,8 +46,9 @@ def test_log_has_the_foxglove_topics_counts_and_monotonic_time(
         legs = [name for topic, name in got if topic == "/legs"]
         assert len(legs) == 1 and legs[0].endswith("LegStates"), legs
         for c in summary.channels.values():
-            assert c.message_encoding == "protobuf"
-            assert summary.schemas[c.schema_id].encoding == "protobuf"
+            # Protobuf for Rerun; the robot description is JSON, as Foxglove reads std_msgs/String.
+            want = ("json", "jsonschema") if c.topic == "/robot_description" else ("protobuf", "protobuf")
+            assert (c.message_encoding, summary.schemas[c.schema_id].encoding) == want, c.topic
         counts: dict[str, int] = {}
         last: dict[int, int] = {}
         for _schema, channel, message in reader.iter_messages(log_time_order=False):
@@ -55,6 +58,7 @@ def test_log_has_the_foxglove_topics_counts_and_monotonic_time(
         for topic in ("/tf", "/joint_states", "/markers", "/legs"):
             assert counts[topic] == ticks, (topic, counts[topic])
         assert counts["/terrain"] == 1
+        assert counts["/robot_description"] == 1
         assert summary.statistics.message_count == sum(counts.values())
         attachments = list(reader.iter_attachments())
         assert [a.name for a in attachments] == ["robot.urdf"]
@@ -87,3 +91,21 @@ def test_tf_messages_decode_to_the_urdf_frame_tree(
     body = next(t for t in first.transforms if t.child_frame_id == "base_link")
     # The robot stands 100 mm above the ground plus the 8 mm foot sphere, within servo sag.
     assert 0.095 < body.translation.z < 0.112
+
+
+def test_robot_description_topic_is_the_attached_urdf(
+    cli: Callable[..., list[dict[str, Any]]], tmp_path: Path
+) -> None:
+    # Foxglove's 3D panel loads the robot from this topic when it opens the file.
+    _report, log = run_sim(cli, tmp_path)
+    with log.open("rb") as f:
+        reader = make_reader(f)
+        urdf = next(a.data for a in reader.iter_attachments() if a.name == "robot.urdf")
+        found = [
+            (message.log_time, json.loads(message.data))
+            for _schema, _channel, message in reader.iter_messages(topics=["/robot_description"])
+        ]
+    assert len(found) == 1
+    log_time, description = found[0]
+    assert log_time == 0
+    assert description["data"].encode() == urdf

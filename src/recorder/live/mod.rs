@@ -2,8 +2,8 @@
 //! (<https://docs.foxglove.dev/docs/sdk/websocket-server>) as a second sink of the log's
 //! context, so a live client sees exactly what the MCAP file gets, as it happens.
 //!
-//! Besides the log's channels the server offers `/robot_description` (`std_msgs/String` in
-//! JSON, `data` = the URDF text), which Foxglove's 3D panel loads as the robot model, and
+//! The log's channels include `/robot_description` (`std_msgs/String` in JSON, `data` = the
+//! URDF text), which Foxglove's 3D panel loads as the robot model. The server also
 //! accepts client publishing of `geometry_msgs/Twist` in JSON on [`TELEOP_TOPIC`] (Foxglove's
 //! Teleop panel) for [`crate::runtime::teleop`]. Messages logged once (`/terrain`, the
 //! robot description) are sent again to each client that subscribes later. The server's
@@ -23,8 +23,7 @@ pub const DEFAULT_LIVE_ADDR: &str = "127.0.0.1:8765";
 /// The topic teleop clients publish `geometry_msgs/Twist` (JSON) on: the Teleop panel's default.
 pub const TELEOP_TOPIC: &str = "/cmd_vel";
 
-/// The live-only topic carrying the URDF for Foxglove's 3D panel.
-pub const ROBOT_DESCRIPTION_TOPIC: &str = "/robot_description";
+pub use super::description::ROBOT_DESCRIPTION_TOPIC;
 
 /// A `--live-addr` value as a socket address: `IP:PORT` (port 0 picks a free one).
 ///

@@ -1,26 +1,20 @@
 //! The live server and its listener (cargo feature `live`).
 
-use super::{ROBOT_DESCRIPTION_TOPIC, TELEOP_TOPIC};
+use super::TELEOP_TOPIC;
 use crate::recorder::RecorderError;
+use crate::recorder::description::Description;
 use crate::runtime::teleop::{TeleopSender, twist_from_json};
 use foxglove::messages::Grid;
 use foxglove::websocket::{Capability, ChannelView, Client, ClientChannel, ServerListener};
-use foxglove::{
-    Channel, ChannelBuilder, Context, PartialMetadata, RawChannel, Schema, WebSocketServer,
-    WebSocketServerHandle,
-};
+use foxglove::{Channel, Context, PartialMetadata, WebSocketServer, WebSocketServerHandle};
 use std::net::SocketAddr;
 use std::sync::{Arc, OnceLock};
-
-const STRING_SCHEMA: &str =
-    r#"{"type":"object","properties":{"data":{"type":"string"}},"required":["data"]}"#;
 
 /// What the listener answers with: the latched messages and the teleop inbox.
 struct Listener {
     terrain: Arc<Channel<Grid>>,
     grid: Arc<OnceLock<Grid>>,
-    description: Arc<RawChannel>,
-    urdf_json: Vec<u8>,
+    description: Arc<Description>,
     teleop: Option<TeleopSender>,
 }
 
@@ -32,9 +26,8 @@ impl ServerListener for Listener {
                 self.terrain
                     .log_with_meta_to_sink(grid, at_start, client.sink_id());
             }
-        } else if channel.id() == self.description.id() {
-            self.description
-                .log_with_meta_to_sink(&self.urdf_json, at_start, client.sink_id());
+        } else if channel.id() == self.description.channel.id() {
+            self.description.log(client.sink_id());
         }
     }
 
@@ -64,29 +57,17 @@ pub(crate) struct LiveServer {
 }
 
 impl LiveServer {
-    /// Serves `ctx`'s channels on `addr`, with the robot description `urdf`, the latched
-    /// terrain grid, and client publishing into `teleop` if given.
+    /// Serves `ctx`'s channels on `addr`, with the latched robot description and terrain
+    /// grid, and client publishing into `teleop` if given.
     pub(crate) fn start(
         ctx: &Arc<Context>,
         addr: SocketAddr,
-        urdf: &str,
+        description: Arc<Description>,
         terrain: Arc<Channel<Grid>>,
         grid: Arc<OnceLock<Grid>>,
         teleop: Option<TeleopSender>,
     ) -> Result<LiveServer, RecorderError> {
         let err = |message: String| RecorderError::Live { addr, message };
-        let description = ChannelBuilder::new(ROBOT_DESCRIPTION_TOPIC)
-            .message_encoding("json")
-            .schema(Schema::new(
-                "std_msgs/String",
-                "jsonschema",
-                STRING_SCHEMA.as_bytes().to_vec(),
-            ))
-            .context(ctx)
-            .build_raw()
-            .map_err(|e| err(e.to_string()))?;
-        let urdf_json = serde_json::to_vec(&serde_json::json!({ "data": urdf }))
-            .map_err(|e| err(e.to_string()))?;
         let mut capabilities = vec![Capability::Time];
         if teleop.is_some() {
             capabilities.push(Capability::ClientPublish);
@@ -95,7 +76,6 @@ impl LiveServer {
             terrain,
             grid,
             description,
-            urdf_json,
             teleop,
         };
         let handle = WebSocketServer::new()

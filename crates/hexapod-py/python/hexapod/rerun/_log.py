@@ -2,12 +2,22 @@
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 from types import TracebackType
-from typing import Any, BinaryIO, Iterator
+from typing import Any, BinaryIO, Callable, Iterator
 
+from mcap.decoder import DecoderFactory as McapDecoderFactory
 from mcap.reader import McapReader, make_reader
+from mcap.records import Schema
 from mcap_protobuf.decoder import DecoderFactory
+
+
+class _JsonDecoderFactory(McapDecoderFactory):
+    """Decodes JSON channels (``/robot_description``, ``std_msgs/String``) into dicts."""
+
+    def decoder_for(self, message_encoding: str, schema: Schema | None) -> Callable[[bytes], Any] | None:
+        return json.loads if message_encoding == "json" else None
 
 
 class LogReader:
@@ -15,8 +25,8 @@ class LogReader:
 
     ``urdf`` is the attached robot description (``None`` if the log has none), ``metadata``
     the metadata records by name; ``messages()`` yields ``(topic, time s, message)`` in log
-    time order, each message decoded (``foxglove.FrameTransforms`` for ``/tf``, ...), without
-    holding the log in memory.
+    time order, each message decoded (``foxglove.FrameTransforms`` for ``/tf``, ..., a dict
+    for the JSON ``/robot_description``), without holding the log in memory.
 
     Raises ``FileNotFoundError`` for a missing file, and ``ValueError`` naming the file for one
     that is not a finished hexapod log (an unfinished one: ``hexapod log recover`` first).
@@ -26,7 +36,7 @@ class LogReader:
         self.path = Path(path)
         self._file: BinaryIO = self.path.open("rb")
         try:
-            self._reader: McapReader = make_reader(self._file, decoder_factories=[DecoderFactory()])
+            self._reader: McapReader = make_reader(self._file, decoder_factories=[DecoderFactory(), _JsonDecoderFactory()])
             summary = self._reader.get_summary()
             if summary is None:
                 raise ValueError("no summary")
