@@ -385,34 +385,21 @@ fn the_shipped_layout_matches_the_server() {
 #[test]
 fn run_on_the_emulator_is_served_live_and_driven() {
     use hexapod::core::Twist;
-    use hexapod::core::gait::GaitKind;
-    use hexapod::core::terrain::{Flat, TerrainModel};
-    use hexapod::core::terrain_fit::FitMode;
-    use hexapod::hardware::{HardwareRun, RunPlan, SIT_HEIGHT, Walk, run_hardware_with};
-    use hexapod::scenario::ControllerMode;
-    use hexapod_dxl::{Emulator, EmulatorHandle, EmulatorOptions, Pacing, RobotConfig};
+    use hexapod::hardware::{HardwareRun, RunPlan, Walk, run_hardware_with};
+    use hexapod_dxl::{Emulator, EmulatorHandle, EmulatorOptions, RobotConfig};
 
     let emu = EmulatorHandle::spawn(Emulator::phantomx(EmulatorOptions::default())).unwrap();
     let mut config = RobotConfig::phantomx(emu.port_name());
     config.bus.timeout_margin = Duration::from_secs(10);
     let dir = std::env::temp_dir().join(format!("hexapod-live-run-{}", std::process::id()));
     let run = HardwareRun {
-        config,
-        plan: RunPlan::Walk(Walk {
-            gait: GaitKind::Tripod,
-            twist: Twist::default(),
-            duration: None,
-            control_rate: 50.0,
-            fit: FitMode::Off,
-            mode: ControllerMode::Stock,
-            terrain: TerrainModel::Flat(Flat { height: 0.0 }),
-        }),
-        urdf: None,
-        pacing: Pacing::RealTime,
         stand_time: 1.0,
         sit_time: 1.0,
-        sit_height: SIT_HEIGHT,
-        log: dir.join("run.mcap"),
+        ..HardwareRun::new(
+            config,
+            RunPlan::Walk(Walk::tripod(Twist::default(), None)),
+            dir.join("run.mcap"),
+        )
     };
     let args = LiveArgs {
         live: true,

@@ -9,7 +9,7 @@ mod support;
 use hexapod::cli::sim::simulate;
 use hexapod::core::gait::LegPhase;
 use hexapod::core::{Isometry3, LegId, Terrain, Vector3};
-use hexapod::hardware::{HardwareRun, RunPlan, SIT_HEIGHT, run_hardware};
+use hexapod::hardware::{HardwareRun, RunPlan, run_hardware};
 use hexapod::physics_bus::{Pacing, PhysicsBus, PhysicsBusOptions};
 use hexapod::runtime::Truth;
 use hexapod::scenario::{ControllerMode, Scenario};
@@ -156,14 +156,14 @@ fn hardware_log_over_the_physics_bus_draws_the_robot_on_its_ground() {
     // Lock step answers after a period of physics; a reply that comes is taken at once.
     config.bus.timeout_margin = Duration::from_secs(10);
     let run = HardwareRun {
-        config,
-        plan: RunPlan::Scenario(Box::new(s.clone())),
-        urdf: None,
         stand_time: 1.0,
         sit_time: 1.0,
-        sit_height: SIT_HEIGHT,
         pacing: BusPacing::Unpaced,
-        log: dir.join("run.mcap"),
+        ..HardwareRun::new(
+            config,
+            RunPlan::Scenario(Box::new(s.clone())),
+            dir.join("run.mcap"),
+        )
     };
     let mut seen: Vec<(u64, Isometry3<f64>, [bool; 6])> = Vec::new();
     let report = run_hardware(&run, &AtomicBool::new(false), |v| {

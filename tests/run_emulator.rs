@@ -15,19 +15,16 @@
 
 use hexapod::core::gait::GaitKind;
 use hexapod::core::terrain::TerrainDesc;
-use hexapod::core::terrain::{Flat, TerrainModel};
-use hexapod::core::terrain_fit::FitMode;
 use hexapod::core::{HexapodModel, LegId, Twist};
 use hexapod::hardware::{
     HardwareRun, RunPlan, SETTLE_MARGIN, SIT_HEIGHT, Walk, run_hardware, sitting_pose,
 };
-use hexapod::scenario::ControllerMode;
 use hexapod_dxl::ax12;
 use hexapod_dxl::config::PHANTOMX_IDS;
 use hexapod_dxl::config::joint_name;
 use hexapod_dxl::emulator::EmulatedServo;
 use hexapod_dxl::protocol1::{ErrorBits, Frame, Instruction};
-use hexapod_dxl::{Emulator, EmulatorHandle, EmulatorOptions, FaultPolicy, Pacing, RobotConfig};
+use hexapod_dxl::{Emulator, EmulatorHandle, EmulatorOptions, FaultPolicy, RobotConfig};
 use serde_json::Value;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -85,22 +82,13 @@ fn out_dir(name: &str) -> PathBuf {
 
 fn hardware_run(config: RobotConfig, duration: Option<f64>, log: PathBuf) -> HardwareRun {
     HardwareRun {
-        config,
-        plan: RunPlan::Walk(Walk {
-            gait: GaitKind::Tripod,
-            twist: Twist::new(0.04, 0.0, 0.0),
-            duration,
-            control_rate: RATE,
-            fit: FitMode::Off,
-            mode: ControllerMode::Stock,
-            terrain: TerrainModel::Flat(Flat { height: 0.0 }),
-        }),
-        urdf: None,
-        pacing: Pacing::RealTime,
         stand_time: 1.0,
         sit_time: 1.0,
-        sit_height: SIT_HEIGHT,
-        log,
+        ..HardwareRun::new(
+            config,
+            RunPlan::Walk(Walk::tripod(Twist::new(0.04, 0.0, 0.0), duration)),
+            log,
+        )
     }
 }
 

@@ -7,7 +7,10 @@ use super::CliError;
 use super::common::scenario_error;
 use super::dxl::{config_error, platform_error};
 use super::live::{LiveArgs, LiveSession};
-use crate::hardware::{HardwareError, HardwareRun, RunPlan, SIT_HEIGHT, Walk, run_hardware_with};
+use crate::hardware::{
+    DEFAULT_CONTROL_RATE, HardwareError, HardwareRun, POSE_TIME, RunPlan, SIT_HEIGHT, Walk,
+    run_hardware_with,
+};
 use crate::scenario::{ControllerMode, Scenario};
 use clap::Args;
 use hexapod_core::gait::GaitKind;
@@ -76,7 +79,7 @@ pub struct RunArgs {
     #[arg(long)]
     pub duration: Option<f64>,
     /// Control rate (Hz).
-    #[arg(long, default_value_t = 50.0, conflicts_with = "scenario")]
+    #[arg(long, default_value_t = DEFAULT_CONTROL_RATE, conflicts_with = "scenario")]
     pub control_rate: f64,
     /// Terrain compensation Q_ter: full, height_only or off.
     #[arg(long, default_value = "off", conflicts_with = "scenario")]
@@ -92,10 +95,10 @@ pub struct RunArgs {
     #[arg(long)]
     pub no_pacing: bool,
     /// Time to stand up from the present pose (s).
-    #[arg(long, default_value_t = 2.0)]
+    #[arg(long, default_value_t = POSE_TIME)]
     pub stand_time: f64,
     /// Time to sit down at the end (s).
-    #[arg(long, default_value_t = 2.0)]
+    #[arg(long, default_value_t = POSE_TIME)]
     pub sit_time: f64,
     /// Body height of the sitting pose (m).
     #[arg(long, default_value_t = SIT_HEIGHT)]

@@ -46,12 +46,12 @@ mod session;
 pub mod settle;
 
 pub use error::HardwareError;
-pub use plan::{RunPlan, Walk};
+pub use plan::{DEFAULT_CONTROL_RATE, RunPlan, Walk};
 pub use report::{
     FaultyServo, HardwareReport, JointClamps, ResetServoReport, SettleReport, TickTraffic,
 };
 pub use session::{
-    HardwareRun, MAX_CONTROL_RATE, MAX_POSE_TIME, SIT_HEIGHT, run_hardware, run_hardware_with,
-    sitting_pose, stand_up_target,
+    HardwareRun, MAX_CONTROL_RATE, MAX_POSE_TIME, POSE_TIME, SIT_HEIGHT, run_hardware,
+    run_hardware_with, sitting_pose, stand_up_target,
 };
 pub use settle::SETTLE_MARGIN;

@@ -6,7 +6,7 @@ use crate::recorder::{Recorder, RecorderError};
 use crate::runtime::{OdometryDrift, RunParts};
 use crate::scenario::{BuiltScenario, ControllerMode, ControllerSpec, PHANTOMX_URDF, Scenario};
 use hexapod_core::gait::GaitKind;
-use hexapod_core::terrain::TerrainModel;
+use hexapod_core::terrain::{Flat, TerrainModel};
 use hexapod_core::terrain_fit::{FitConfig, FitMode};
 use hexapod_core::{Command, Controller, ControllerConfig, HexapodModel, Twist};
 use std::collections::BTreeMap;
@@ -16,6 +16,9 @@ use std::sync::Arc;
 /// Control ticks a walk stands before walking, so that its first targets show the step from
 /// the safe-start pose into the controller's stance ([`super::HardwareReport::first_step`]).
 const STAND_TICKS: f64 = 2.0;
+
+/// The control rate of a walk unless told otherwise (Hz).
+pub const DEFAULT_CONTROL_RATE: f64 = 50.0;
 
 /// "Until the stop flag": a run length no one reaches (s).
 const FOREVER: f64 = 1e9;
@@ -37,6 +40,22 @@ pub struct Walk {
     pub mode: ControllerMode,
     /// The terrain the controller believes in (the robot starts at the origin on it), as is.
     pub terrain: TerrainModel,
+}
+
+impl Walk {
+    /// The stock tripod at 50 Hz on flat ground at height 0, no terrain fit: `hexapod run`'s
+    /// defaults, walking at `twist` for `duration` (s; `None` = until the stop flag).
+    pub fn tripod(twist: Twist, duration: Option<f64>) -> Walk {
+        Walk {
+            gait: GaitKind::Tripod,
+            twist,
+            duration,
+            control_rate: DEFAULT_CONTROL_RATE,
+            fit: FitMode::Off,
+            mode: ControllerMode::Stock,
+            terrain: TerrainModel::Flat(Flat { height: 0.0 }),
+        }
+    }
 }
 
 /// What a hardware run does.

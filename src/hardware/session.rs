@@ -18,6 +18,9 @@ use std::sync::atomic::AtomicBool;
 /// ground puts the PhantomX body plates on the floor, feet at the stance radius].
 pub const SIT_HEIGHT: f64 = 0.035;
 
+/// Safe-start and safe-stop interpolation time unless told otherwise (s).
+pub const POSE_TIME: f64 = 2.0;
+
 /// The fastest control rate (Hz): one bus exchange of all 18 servos per tick.
 pub const MAX_CONTROL_RATE: f64 = 1000.0;
 
@@ -44,6 +47,24 @@ pub struct HardwareRun {
     pub pacing: Pacing,
     /// MCAP log path.
     pub log: PathBuf,
+}
+
+impl HardwareRun {
+    /// `plan` on the robot of `config`, logged to `log`, with the defaults of `hexapod run`:
+    /// the plan's robot description, [`POSE_TIME`] to stand up and to sit down to
+    /// [`SIT_HEIGHT`], ticks paced by the wall clock.
+    pub fn new(config: RobotConfig, plan: RunPlan, log: PathBuf) -> HardwareRun {
+        HardwareRun {
+            config,
+            plan,
+            urdf: None,
+            stand_time: POSE_TIME,
+            sit_time: POSE_TIME,
+            sit_height: SIT_HEIGHT,
+            pacing: Pacing::RealTime,
+            log,
+        }
+    }
 }
 
 fn setting(field: &'static str, value: f64, expected: impl Into<String>) -> HardwareError {
@@ -304,11 +325,7 @@ pub fn run_hardware_with(
 mod tests {
     use super::*;
     use crate::hardware::Walk;
-    use crate::scenario::ControllerMode;
     use hexapod_core::Twist;
-    use hexapod_core::gait::GaitKind;
-    use hexapod_core::terrain::{Flat, TerrainModel};
-    use hexapod_core::terrain_fit::FitMode;
 
     fn walk(run: &mut HardwareRun) -> &mut Walk {
         match &mut run.plan {
@@ -318,24 +335,11 @@ mod tests {
     }
 
     fn settings() -> HardwareRun {
-        HardwareRun {
-            config: RobotConfig::phantomx("/nonexistent/port"),
-            plan: RunPlan::Walk(Walk {
-                gait: GaitKind::Tripod,
-                twist: Twist::default(),
-                duration: Some(1.0),
-                control_rate: 50.0,
-                fit: FitMode::Off,
-                mode: ControllerMode::Stock,
-                terrain: TerrainModel::Flat(Flat { height: 0.0 }),
-            }),
-            urdf: None,
-            pacing: Pacing::RealTime,
-            stand_time: 2.0,
-            sit_time: 2.0,
-            sit_height: SIT_HEIGHT,
-            log: PathBuf::from("/nonexistent/dir/run.mcap"),
-        }
+        HardwareRun::new(
+            RobotConfig::phantomx("/nonexistent/port"),
+            RunPlan::Walk(Walk::tripod(Twist::default(), Some(1.0))),
+            PathBuf::from("/nonexistent/dir/run.mcap"),
+        )
     }
 
     #[test]
