@@ -309,7 +309,8 @@ impl DxlPlatform {
 
     /// Safe start: reads the present pose (every servo must answer), holds it with torque on,
     /// then moves to `standing` (model joint angles, rad) along a smoothstep in `duration`
-    /// seconds at `rate` Hz. Returns the feedback at the end.
+    /// seconds at `rate` Hz, and waits until the servos have got there ([`SETTLE_TIME`]).
+    /// Returns the feedback at the end.
     ///
     /// # Errors
     /// Missing servos, invalid duration or rate, or a bus failure.
@@ -332,7 +333,7 @@ impl DxlPlatform {
             present.position[k].clamp(j.min, j.max)
         });
         self.interpolate(&from, standing, duration, rate, MAX_WAYPOINT_SPEED)?;
-        self.read()
+        self.settle(standing, rate)
     }
 
     /// Safe stop: moves from the last commanded pose (or the present one) to `sit` (model
@@ -388,8 +389,8 @@ impl DxlPlatform {
         max_speed: f64,
     ) -> Result<StopReport, PlatformError> {
         self.interpolate(from, sit, duration, rate, max_speed)?;
-        // Let the servos catch up with the last waypoint before they go limp.
-        self.advance(SETTLE_TIME)?;
+        // The servos catch up with the last waypoint before they go limp.
+        self.settle(sit, rate)?;
         self.write_torque(&[true; 18], false)?;
         let mut report = StopReport {
             torque_off: 0,
@@ -404,6 +405,28 @@ impl DxlPlatform {
             }
         }
         Ok(report)
+    }
+
+    /// Reads every tick at `rate` Hz until each answering servo is at `goal` (within
+    /// [`GOAL_TOLERANCE`]) or has stopped short of it (|speed| ≤ [`STOPPED_SPEED`]: held
+    /// by a load), for at most [`SETTLE_TIME`] of ticks. Counted in ticks, not by a deadline,
+    /// so a late process still gives a lagging servo the whole time. Returns the last feedback.
+    fn settle(&mut self, goal: &[f64; 18], rate: f64) -> Result<Feedback, PlatformError> {
+        let ticks = (SETTLE_TIME * rate).ceil().max(1.0) as usize;
+        let mut fb = self.read()?;
+        for _ in 0..ticks {
+            let arrived = (0..18).all(|k| {
+                !fb.valid[k]
+                    || (fb.position[k] - goal[k]).abs() <= GOAL_TOLERANCE
+                    || fb.velocity[k].abs() <= STOPPED_SPEED
+            });
+            if arrived {
+                break;
+            }
+            self.advance(1.0 / rate)?;
+            fb = self.read()?;
+        }
+        Ok(fb)
     }
 
     /// Commands `from` → `to` along the smoothstep s ↦ 3s² − 2s³ in ⌈duration·rate⌉ ticks.
@@ -465,8 +488,19 @@ pub fn fault_sit_time(from: &[f64; 18], to: &[f64; 18], speed: f64) -> f64 {
         .fold(0.0, f64::max);
     1.5 * travel / speed
 }
-/// Time the servos get to reach the sitting pose before torque goes off (s).
-pub const SETTLE_TIME: f64 = 0.25;
+/// The longest wait for the servos to reach the standing pose after a safe start, or the
+/// sitting pose before torque goes off (s): a servo lagging 0.15 rad behind its last
+/// waypoint catches up at [`MIN_WAYPOINT_SPEED`] in this time.
+pub const SETTLE_TIME: f64 = 0.5;
+
+/// How close a settled servo is to its goal (rad): two position ticks, the AX-12A's
+/// compliance margin (1 tick) plus one for the reading.
+pub const GOAL_TOLERANCE: f64 = 2.0 * ax12::RAD_PER_TICK;
+
+/// Below this speed a servo short of its goal has stopped (rad/s): held by a load, it will
+/// not get closer by waiting. Well under [`MIN_WAYPOINT_SPEED`], at which a lagging servo
+/// still moves.
+pub const STOPPED_SPEED: f64 = 0.05;
 
 fn check_positive(name: &'static str, value: f64) -> Result<(), PlatformError> {
     if value.is_finite() && value > 0.0 {
