@@ -399,14 +399,15 @@ fn platform_round_trip_start_move_and_stop() {
             standing[k]
         );
     }
-    // The servo itself sits where the offset and direction put it.
+    // The servo itself sits where the offset and direction put it (within the settle
+    // tolerance of two ticks and half a tick of reading).
     let servo_ticks = h
         .lock()
         .servo(config.joints[rf_femur].id)
         .unwrap()
         .position();
     let want = ax12::rad_to_ticks_f64(0.2 - 0.35);
-    assert!((servo_ticks - want).abs() < 1.0, "{servo_ticks} vs {want}");
+    assert!((servo_ticks - want).abs() < 2.5, "{servo_ticks} vs {want}");
     // A move of one joint at a set speed: the reported velocity has the model's sign.
     let mut t = JointTargets {
         position: standing,
