@@ -39,8 +39,10 @@ pub struct TorquesArgs {
     /// exits non-zero if any line failed.
     #[arg(long, conflicts_with = "state")]
     pub batch: bool,
-    /// Stance-force model: `paper` (eq 53, minimum-norm contact forces; the default) or
-    /// `compliant` (servo springs, feet pinned at touchdown, least compliance energy).
+    /// Stance-force model: `paper` (eq 53, minimum-norm contact forces; the default),
+    /// `compliant` (servo springs, feet pinned at touchdown, least compliance energy) or
+    /// `deflection` (each servo's AX-12A torque law at its `commanded` goal, required, and
+    /// its measured angle and speed).
     #[arg(long, value_name = "MODEL", default_value = "paper", value_parser = stance_forces)]
     pub stance_forces: StanceForces,
 }
@@ -97,6 +99,7 @@ pub fn dynamics_error(e: &DynamicsError) -> CliError {
             index,
             value,
         } => json!({"field": field, "index": index, "value": value.to_string()}),
+        DynamicsError::MissingInput { field, model } => json!({"field": field, "model": model}),
         _ => Value::Null,
     };
     CliError::new(e.kind(), e.to_string()).with_details(details)

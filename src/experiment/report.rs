@@ -17,6 +17,8 @@ const STOCK: RGBColor = RGBColor(31, 119, 180);
 const CLOSED: RGBColor = RGBColor(214, 39, 40);
 /// Colour of the compliant stance-force model in Fig. 12.
 const COMPLIANT: RGBColor = RGBColor(44, 160, 44);
+/// Colour of the servo-deflection model in Fig. 12.
+const DEFLECTION: RGBColor = RGBColor(148, 103, 189);
 
 /// The files a report consists of.
 #[derive(Debug, Clone, PartialEq)]
@@ -139,8 +141,9 @@ fn torque_figure(results: &PaperResults) -> Vec<Panel> {
         .enumerate()
         .map(|(j, joint)| Panel {
             title: format!(
-                "flat walk: right-front {joint} torque (RMS error: (53) {:.3}, compliant {:.3} N·m)",
-                c.paper.rms_error[j], c.compliant.rms_error[j]
+                "flat walk: right-front {joint} torque (RMS error: (53) {:.3}, compliant {:.3}, \
+                 deflection {:.3} N·m)",
+                c.paper.rms_error[j], c.compliant.rms_error[j], c.deflection.rms_error[j]
             ),
             x_desc: "t (s)".to_owned(),
             y_desc: "torque (N·m)".to_owned(),
@@ -167,6 +170,16 @@ fn torque_figure(results: &PaperResults) -> Vec<Panel> {
                         .time
                         .iter()
                         .zip(&c.compliant_model)
+                        .map(|(t, m)| (*t, m[j]))
+                        .collect(),
+                },
+                Line {
+                    label: "servo law at the measured deflection".to_owned(),
+                    color: DEFLECTION,
+                    points: c
+                        .time
+                        .iter()
+                        .zip(&c.deflection_model)
                         .map(|(t, m)| (*t, m[j]))
                         .collect(),
                 },
@@ -468,7 +481,7 @@ pub fn markdown(results: &PaperResults, config: &PaperConfig) -> String {
          Flat walk (`{}`, stock controller, seed {}): the dynamic model's torques for the \
          controller's stance set, evaluated each tick for the measured state, against the \
          simulated servos' output torque at the same instant, right-front leg, {} samples from \
-         the walk command on, with two stance-force models \
+         the walk command on, with three stance-force models \
          (`hexapod_core::dynamics::StanceForces`). **(53)**, the paper's: the statically \
          indeterminate stance resolved by minimum-norm contact forces, without friction. \
          **Compliant** (beyond the paper, `dynamics/compliance.rs`): every servo a spring of \
@@ -476,11 +489,19 @@ pub fn markdown(results: &PaperResults, config: &PaperConfig) -> String {
          foot pinned where its goal put it as it landed and deflected by how the goals moved \
          since, the forces of least compliance energy that carry the body; it predicts the \
          friction the springy legs lock into the feet, which loads the tibia most (its lever \
-         arm is the leg's height; `tests/standing_torque.rs`). Both models use the \
+         arm is the leg's height; `tests/standing_torque.rs`). (53) and compliant use the \
          controller's stance set and no joint accelerations, so the swing phases, lift-off and \
-         the landing ticks (a foot that touched before the schedule's stance) are the same \
-         for both and bound the correlation.\n\n\
-         | joint | RMS simulated torque (N·m) | RMS error (53) (N·m) | RMS error compliant (N·m) | correlation (53) | correlation compliant |\n|---|---|---|---|---|---|",
+         the landing ticks (a foot that touched before the schedule's stance) bound their \
+         correlation. **Deflection** (beyond the paper, `dynamics/deflection.rs`): every \
+         servo's own torque law, the AX-12A compliance law (margin 1 tick, slope 32, punch 32: \
+         the factory control table) of its goal minus its measured angle in ticks on the motor's \
+         speed–torque line (1.5 N·m stall, 59 rpm no load: the e-Manual), minus its back-EMF \
+         braking of the measured speed; it follows lift-off and landing as the deflection builds \
+         up and the swing's accelerations the 1 kHz servo loop imposes. It estimates the torque \
+         from the servo's state (the deflection the measured angles show) rather than \
+         predicting it from the dynamics; its residual is the goal's rounding, the speed's \
+         resolution and the 1 ms the servo's drive is held.\n\n\
+         | joint | RMS simulated torque (N·m) | RMS error (53) (N·m) | RMS error compliant (N·m) | RMS error deflection (N·m) | correlation (53) | correlation compliant | correlation deflection |\n|---|---|---|---|---|---|---|---|",
         config.walk.name,
         config.walk.seed,
         t.samples,
@@ -489,12 +510,14 @@ pub fn markdown(results: &PaperResults, config: &PaperConfig) -> String {
     for (j, joint) in ["coxa", "femur", "tibia"].iter().enumerate() {
         let _ = writeln!(
             out,
-            "| RF {joint} | {:.3} | {:.3} | {:.3} | {:.2} | {:.2} |",
+            "| RF {joint} | {:.3} | {:.3} | {:.3} | {:.3} | {:.2} | {:.2} | {:.2} |",
             t.sim_rms[j],
             t.paper.rms_error[j],
             t.compliant.rms_error[j],
+            t.deflection.rms_error[j],
             t.paper.correlation[j],
-            t.compliant.correlation[j]
+            t.compliant.correlation[j],
+            t.deflection.correlation[j]
         );
     }
     out.push('\n');

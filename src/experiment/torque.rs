@@ -1,6 +1,7 @@
 //! Dynamic model validation (paper §III-B, Fig. 12): the model's torques against the
-//! simulated servo torques of the right-front leg during a flat walk, with both stance-force
-//! models: the paper's minimum-norm (53) and the compliant legs with pinned feet
+//! simulated servo torques of the right-front leg during a flat walk, with the three
+//! stance-force models: the paper's minimum-norm (53), the compliant legs with pinned feet
+//! and the servos' torque law at their measured deflection
 //! (`hexapod_core::dynamics::StanceForces`).
 
 use super::RunTrace;
@@ -29,10 +30,13 @@ pub struct TorqueComparison {
     /// The compliant model's torques (N·m).
     #[serde(skip)]
     pub compliant_model: Vec<[f64; 3]>,
+    /// The servo-deflection model's torques (N·m).
+    #[serde(skip)]
+    pub deflection_model: Vec<[f64; 3]>,
     /// Simulated torques (N·m).
     #[serde(skip)]
     pub sim: Vec<[f64; 3]>,
-    /// Samples compared: ticks with both models' and the simulated torques.
+    /// Samples compared: ticks with every model's and the simulated torques.
     pub samples: usize,
     /// RMS of the simulated torque per joint (N·m), the scale of the errors.
     pub sim_rms: [f64; 3],
@@ -40,11 +44,13 @@ pub struct TorqueComparison {
     pub paper: ModelFit,
     /// The compliant legs with pinned feet.
     pub compliant: ModelFit,
+    /// The servos' torque law at their measured deflection.
+    pub deflection: ModelFit,
 }
 
 impl TorqueComparison {
-    /// The comparison over the ticks of `trace` from `start` (s) on that have all three
-    /// torques.
+    /// The comparison over the ticks of `trace` from `start` (s) on that have every model's
+    /// and the simulated torques.
     ///
     /// # Errors
     /// A message if fewer than two ticks have them (the controller computed no model torques).
@@ -52,15 +58,17 @@ impl TorqueComparison {
         let mut c = TorqueComparison::default();
         for (k, &t) in trace.time.iter().enumerate() {
             let get = |v: &Vec<Option<[f64; 3]>>| v.get(k).copied().flatten();
-            if let (true, Some(m), Some(cm), Some(s)) = (
+            if let (true, Some(m), Some(cm), Some(dm), Some(s)) = (
                 t >= start,
                 get(&trace.rf_model_torque),
                 get(&trace.rf_compliant_torque),
+                get(&trace.rf_deflection_torque),
                 get(&trace.rf_sim_torque),
             ) {
                 c.time.push(t);
                 c.model.push(m);
                 c.compliant_model.push(cm);
+                c.deflection_model.push(dm);
                 c.sim.push(s);
             }
         }
@@ -79,6 +87,7 @@ impl TorqueComparison {
             for (fit, model) in [
                 (&mut c.paper, &c.model),
                 (&mut c.compliant, &c.compliant_model),
+                (&mut c.deflection, &c.deflection_model),
             ] {
                 let m: Vec<f64> = model.iter().map(|v| v[j]).collect();
                 let err: f64 = m.iter().zip(&s).map(|(a, b)| (a - b).powi(2)).sum();
@@ -119,23 +128,29 @@ mod tests {
             let t = k as f64 * 0.02;
             let s = (t * 3.0).sin();
             trace.time.push(t);
-            // Paper = sim + 0.1 on every joint, compliant = −sim; the first sample is before
-            // the start.
+            // Paper = sim + 0.1 on every joint, compliant = −sim, deflection = 3 sim; the
+            // first sample is before the start.
             trace.rf_sim_torque.push(Some([s, 2.0 * s, -s]));
             trace
                 .rf_model_torque
                 .push(Some([s + 0.1, 2.0 * s + 0.1, -s + 0.1]));
             trace.rf_compliant_torque.push(Some([-s, -2.0 * s, s]));
+            trace
+                .rf_deflection_torque
+                .push(Some([3.0 * s, 6.0 * s, -3.0 * s]));
         }
         trace.rf_model_torque[5] = None;
         trace.rf_compliant_torque[7] = None;
+        trace.rf_deflection_torque[9] = None;
         let c = TorqueComparison::from_trace(&trace, 0.01).unwrap();
-        assert_eq!(c.samples, n - 3);
+        assert_eq!(c.samples, n - 4);
         for j in 0..3 {
             assert!((c.paper.rms_error[j] - 0.1).abs() < 1e-12);
             assert!((c.paper.correlation[j] - 1.0).abs() < 1e-12);
             assert!((c.compliant.rms_error[j] - 2.0 * c.sim_rms[j]).abs() < 1e-12);
             assert!((c.compliant.correlation[j] + 1.0).abs() < 1e-12);
+            assert!((c.deflection.rms_error[j] - 2.0 * c.sim_rms[j]).abs() < 1e-12);
+            assert!((c.deflection.correlation[j] - 1.0).abs() < 1e-12);
         }
         assert!(c.sim_rms[1] > 1.9 * c.sim_rms[0]);
     }
@@ -147,6 +162,7 @@ mod tests {
             rf_sim_torque: vec![Some([0.0; 3]); 3],
             rf_model_torque: vec![None; 3],
             rf_compliant_torque: vec![Some([0.0; 3]); 3],
+            rf_deflection_torque: vec![Some([0.0; 3]); 3],
             ..RunTrace::default()
         };
         let e = TorqueComparison::from_trace(&trace, 0.0).unwrap_err();

@@ -27,6 +27,9 @@ pub struct RunTrace {
     /// The compliant stance-force model's torques of the same joints and state
     /// (`hexapod_core::ControllerData::compliant_torques`), if computed.
     pub rf_compliant_torque: Vec<Option<[f64; 3]>>,
+    /// The servo-deflection model's torques of the same joints and state
+    /// (`hexapod_core::ControllerData::deflection_torques`), if computed.
+    pub rf_deflection_torque: Vec<Option<[f64; 3]>>,
     /// The simulated servo torques of the same joints at the same instant (N·m, platform
     /// truth), if known.
     pub rf_sim_torque: Vec<Option<[f64; 3]>>,
@@ -89,6 +92,8 @@ impl TraceRecorder {
         tr.rf_model_torque.push(model_torque_rf(v));
         tr.rf_compliant_torque
             .push(v.data.compliant_torques().map(|t| rf(&t.tau.into())));
+        tr.rf_deflection_torque
+            .push(v.data.deflection_torques().map(|t| rf(&t.tau.into())));
         tr.rf_sim_torque.push(self.last_torque);
         self.last_torque = Some(rf(&t.motor_torque));
         if let Some(contact) = self.last_contact {

@@ -60,11 +60,16 @@ fn stance(obj: &Bound<'_, PyAny>) -> PyResult<PerLeg<bool>> {
     Ok(ip)
 }
 
-/// The stance-force model named `name` (`paper`, `compliant`).
+/// The stance-force model named `name` (`paper`, `compliant`, `deflection`).
 fn stance_forces(name: &str) -> PyResult<StanceForces> {
     StanceForces::from_name(name).ok_or_else(|| {
+        let names: Vec<String> = StanceForces::ALL
+            .iter()
+            .map(|m| format!("{:?}", m.name()))
+            .collect();
         value_error(format!(
-            "stance_forces: unknown model {name:?}, expected \"paper\" or \"compliant\""
+            "stance_forces: unknown model {name:?}, expected one of {}",
+            names.join(", ")
         ))
     })
 }
@@ -221,7 +226,11 @@ impl Robot {
     /// `touchdown` point (6 entries, (3,) world m or None) and deflected from where its
     /// `commanded` joint angles ((18,) or (6, 3), rad) would put it; the forces of least
     /// compliance energy that carry the body). Without pins or commands the springs only
-    /// share the load.
+    /// share the load. "deflection": every joint's torque by the AX-12A's own torque law
+    /// (factory compliance margin, slope and punch on the motor's speed–torque line) at its
+    /// `commanded` goal (required) and its measured angle `q` and speed `qd`; the contact
+    /// forces are those the stance legs' torques show. With `touchdown` (the method), the
+    /// touched leg carries what the other stance legs leave of the body's load.
     ///
     /// Returns a dict: "tau" (18,) the constrained torques (N·m), "tau_a" (18,) and "tau_b"
     /// (6,) of (56)-(57), "contact_forces" (6, 3) the model's ground force on each stance

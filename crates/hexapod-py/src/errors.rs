@@ -471,6 +471,9 @@ pub fn dynamics_error(py: Python<'_>, e: &DynamicsError) -> PyErr {
                 vec![("leg", s(leg.name())?), ("det", f(det)?)]
             }
             DynamicsError::GimbalLock { rot_y } => vec![("rot_y", f(rot_y)?)],
+            DynamicsError::MissingInput { field, model } => {
+                vec![("field", s(field)?), ("model", s(model)?)]
+            }
             _ => vec![],
         };
         extra.insert(0, ("kind", s(e.kind())?));

@@ -162,6 +162,18 @@ impl ControllerData {
             .ok()
     }
 
+    /// The torques of the servo-deflection model
+    /// ([`crate::dynamics::DynamicsData::deflection_torques`]) at the last estimated state:
+    /// each servo's torque law at the goal it tracked (the last commanded angles) and its
+    /// measured angle and speed, with the forces it shows for [`Self::stance_set`]. `None`
+    /// when the feedback was invalid or the model failed.
+    pub fn deflection_torques(&self) -> Option<ConstrainedTorques> {
+        self.model_torques?;
+        self.dynamics
+            .deflection_torques(&self.stance, &self.compliance)
+            .ok()
+    }
+
     /// The terrain fit of the last tick (eqs 19-34): Q_ter = `pose.q_ter()` at the gait
     /// frame T_tr of that tick on the believed ground ([`Self::believed_ground`]), with its
     /// iterations and status. A fit that did not converge left the last good pose in use.

@@ -22,8 +22,8 @@
 //! data (a vertical sag of a leg with a non-diagonal K_l pushes sideways too).
 
 use super::DynamicsError;
-use crate::leg::{LegId, PerLeg};
-use crate::servo::ax12;
+use crate::leg::{JointAngles, LegId, PerLeg};
+use crate::servo::ax12::{self, ServoLaw};
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
 /// Which model resolves the statically indeterminate stance forces of (53).
@@ -36,17 +36,27 @@ pub enum StanceForces {
     Paper,
     /// Compliant legs with pinned feet ([`Compliance`]): the compliance-energy solution.
     Compliant,
+    /// Every servo's own torque law at its measured deflection: the AX-12A compliance law of
+    /// goal − measured angle on the motor's speed–torque line ([`crate::servo::ax12::ServoLaw`],
+    /// `dynamics/deflection.rs`), and the stance forces those torques imply.
+    Deflection,
 }
 
 impl StanceForces {
     /// Every model, the default first.
-    pub const ALL: [StanceForces; 2] = [StanceForces::Paper, StanceForces::Compliant];
+    pub const ALL: [StanceForces; 3] = [
+        StanceForces::Paper,
+        StanceForces::Compliant,
+        StanceForces::Deflection,
+    ];
 
-    /// The model's name in files and on the command line: `paper` or `compliant`.
+    /// The model's name in files and on the command line: `paper`, `compliant` or
+    /// `deflection`.
     pub const fn name(self) -> &'static str {
         match self {
             StanceForces::Paper => "paper",
             StanceForces::Compliant => "compliant",
+            StanceForces::Deflection => "deflection",
         }
     }
 
@@ -62,8 +72,9 @@ impl core::fmt::Display for StanceForces {
     }
 }
 
-/// The inputs of the compliant stance-force model beyond the state: the servos' stiffness
-/// and each stance leg's spring deflection.
+/// The inputs of the stance-force models beyond the state: for [`StanceForces::Compliant`]
+/// the servos' stiffness and each stance leg's spring deflection, for
+/// [`StanceForces::Deflection`] the goals the servos track and their torque law.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Compliance {
     /// Joint stiffness k of the coxa, femur and tibia servos (N·m/rad, > 0), the same on
@@ -75,6 +86,12 @@ pub struct Compliance {
     /// touchdown point or the command is unknown: the spring then only shares the load.
     /// Ignored for legs not in stance.
     pub deflection: PerLeg<Vector3<f64>>,
+    /// The goal angles the servos track (rad), `None` if unknown: [`StanceForces::Deflection`]
+    /// needs them.
+    pub commanded: Option<PerLeg<JointAngles>>,
+    /// The servos' torque law (the AX-12A factory control table by default), for
+    /// [`StanceForces::Deflection`].
+    pub servo: ServoLaw,
 }
 
 impl Default for Compliance {
@@ -90,14 +107,16 @@ impl Compliance {
         Compliance {
             stiffness: Vector3::repeat(k),
             deflection: PerLeg([Vector3::zeros(); 6]),
+            commanded: None,
+            servo: ServoLaw::FACTORY,
         }
     }
 
-    /// Checks the stiffness (finite, positive) and the deflections (finite).
+    /// Checks the stiffness (finite, positive), the deflections and the goals (finite).
     ///
     /// # Errors
-    /// [`DynamicsError::InvalidCompliance`] naming the field (`stiffness`, or
-    /// `deflection.<leg>`) and the component.
+    /// [`DynamicsError::InvalidCompliance`] naming the field (`stiffness`,
+    /// `deflection.<leg>` or `commanded`) and the component.
     pub fn validate(&self) -> Result<(), DynamicsError> {
         for (index, &value) in self.stiffness.iter().enumerate() {
             if !(value.is_finite() && value > 0.0) {
@@ -120,6 +139,17 @@ impl Compliance {
                     value,
                 });
             }
+        }
+        if let Some(q) = &self.commanded
+            && let Some((index, value)) = (0..18)
+                .map(|k| (k, q[LegId::ALL[k / 3]].to_array()[k % 3]))
+                .find(|(_, v)| !v.is_finite())
+        {
+            return Err(DynamicsError::InvalidCompliance {
+                field: "commanded",
+                index,
+                value,
+            });
         }
         Ok(())
     }
@@ -146,6 +176,19 @@ pub fn cartesian_stiffness(
     jacobian: &Matrix3<f64>,
     k: &Vector3<f64>,
 ) -> Result<Matrix3<f64>, DynamicsError> {
+    let inv = regular_inverse(leg, jacobian)?;
+    Ok(inv.transpose() * Matrix3::from_diagonal(k) * inv)
+}
+
+/// J⁻¹ of the foot Jacobian `jacobian` of `leg` (rad/m).
+///
+/// # Errors
+/// [`DynamicsError::SingularLeg`] when |det J| is below [`super::SINGULAR_LEG_TOLERANCE`]
+/// ‖J‖³ (a stretched or folded leg), or NaN.
+pub(super) fn regular_inverse(
+    leg: LegId,
+    jacobian: &Matrix3<f64>,
+) -> Result<Matrix3<f64>, DynamicsError> {
     let det = jacobian.determinant();
     let norm = jacobian.norm();
     let singular = DynamicsError::SingularLeg { leg, det };
@@ -154,8 +197,7 @@ pub fn cartesian_stiffness(
     if !regular {
         return Err(singular);
     }
-    let inv = jacobian.try_inverse().ok_or(singular)?;
-    Ok(inv.transpose() * Matrix3::from_diagonal(k) * inv)
+    jacobian.try_inverse().ok_or(singular)
 }
 
 /// Leg l's term Ā_lᵀ K_l Ā_l of Σ Ā_lᵀ K_l Ā_l for a body-frame foot at `r` (m) with Cartesian

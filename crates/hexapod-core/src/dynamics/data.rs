@@ -41,6 +41,8 @@ pub struct DynamicsData {
     feet: PerLeg<Vector3<f64>>,
     jacobians: PerLeg<Matrix3<f64>>,
     gram: PerLeg<Matrix6<f64>>,
+    joint_angles: SVector<f64, 18>,
+    joint_rates: SVector<f64, 18>,
 }
 
 impl DynamicsData {
@@ -56,6 +58,8 @@ impl DynamicsData {
             feet: PerLeg([Vector3::zeros(); 6]),
             jacobians: PerLeg([Matrix3::zeros(); 6]),
             gram: PerLeg([Matrix6::zeros(); 6]),
+            joint_angles: SVector::zeros(),
+            joint_rates: SVector::zeros(),
         };
         // The zero state of a validated model with finite gravity cannot overflow.
         let _ = data.evaluate(model, &State::default());
@@ -90,6 +94,8 @@ impl DynamicsData {
         self.wrench = Vector6::new(w.lin.x, w.lin.y, w.lin.z, w.ang.x, w.ang.y, w.ang.z);
         self.rotation = euler.rotation;
         self.position = state.body.q.fixed_rows::<3>(0).into_owned();
+        self.joint_angles = state.joints.q;
+        self.joint_rates = state.joints.qd;
         for leg in LegId::ALL {
             let (foot, jacobian) = foot_and_jacobian(&chains[leg], model.leg(leg).tibia_length);
             self.feet[leg] = foot;
@@ -127,6 +133,24 @@ impl DynamicsData {
         &self.feet
     }
 
+    /// The joint angles X_a of the evaluated state (rad, leg-major).
+    #[inline]
+    pub fn joint_angles(&self) -> &SVector<f64, 18> {
+        &self.joint_angles
+    }
+
+    /// The joint rates Ẋ_a of the evaluated state (rad/s, leg-major).
+    #[inline]
+    pub fn joint_rates(&self) -> &SVector<f64, 18> {
+        &self.joint_rates
+    }
+
+    /// The body's orientation R (body to world) of the evaluated state.
+    #[inline]
+    pub fn rotation(&self) -> &Matrix3<f64> {
+        &self.rotation
+    }
+
     /// Body-frame foot Jacobians ∂p/∂[θ, φ, ψ] of the evaluated state (m/rad).
     #[inline]
     pub fn jacobians(&self) -> &PerLeg<Matrix3<f64>> {
@@ -152,7 +176,8 @@ impl DynamicsData {
     /// The compliant model's inputs for feet pinned at `pins` (world, m; `None`: unknown)
     /// with the servos commanded to `commanded` (rad; `None`: unknown) and joint stiffness
     /// `stiffness` (N·m/rad): each leg with both a pin and a command gets its
-    /// [`DynamicsData::pin_deflection`], the others none.
+    /// [`DynamicsData::pin_deflection`], the others none; the commands are kept for
+    /// [`StanceForces::Deflection`].
     pub fn pinned_compliance(
         &self,
         model: &DynamicsModel,
@@ -162,7 +187,8 @@ impl DynamicsData {
     ) -> Compliance {
         let mut c = Compliance {
             stiffness,
-            deflection: PerLeg([Vector3::zeros(); 6]),
+            commanded: commanded.copied(),
+            ..Compliance::default()
         };
         if let Some(q) = commanded {
             for leg in LegId::ALL {
@@ -207,7 +233,8 @@ impl DynamicsData {
 
     /// The actuator torques for stance flags `ip` with the stance-force model `forces`:
     /// [`DynamicsData::torques`] for [`StanceForces::Paper`] (`compliance` unused),
-    /// [`DynamicsData::compliant_torques`] for [`StanceForces::Compliant`].
+    /// [`DynamicsData::compliant_torques`] for [`StanceForces::Compliant`],
+    /// [`DynamicsData::deflection_torques`] for [`StanceForces::Deflection`].
     ///
     /// # Errors
     /// Those of the chosen model.
@@ -220,6 +247,7 @@ impl DynamicsData {
         match forces {
             StanceForces::Paper => self.torques(ip),
             StanceForces::Compliant => self.compliant_torques(ip, compliance),
+            StanceForces::Deflection => self.deflection_torques(ip, compliance),
         }
     }
 
@@ -281,7 +309,7 @@ impl DynamicsData {
 
     /// τ_a with the stance legs of `ip` loaded by the body-frame foot forces `forces` (ground
     /// on foot, N): the leg rows τ_a,l − J_lᵀ f_l.
-    fn loaded(
+    pub(super) fn loaded(
         &self,
         ip: &PerLeg<bool>,
         forces: &PerLeg<Vector3<f64>>,

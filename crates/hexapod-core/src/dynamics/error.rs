@@ -65,6 +65,15 @@ pub enum DynamicsError {
         /// The offending value.
         value: f64,
     },
+    /// A stance-force model needs an input the caller did not give: the servos' goal angles
+    /// (`commanded`) for [`super::StanceForces::Deflection`].
+    #[error("{field} is required by the stance-force model `{model}`")]
+    MissingInput {
+        /// The missing input's name.
+        field: &'static str,
+        /// The model that needs it.
+        model: &'static str,
+    },
     /// The Euler-angle map Ψ of (48) is singular (rot_y = ±π/2, gimbal lock).
     #[error("rot_y = {rot_y} rad: the Euler-rate map Psi of (48) is singular (cos rot_y = 0)")]
     GimbalLock {
@@ -76,7 +85,8 @@ pub enum DynamicsError {
 impl DynamicsError {
     /// The failure's snake_case name, the `kind` of the command line's JSON error and of
     /// the Python `DynamicsError`: `non_finite`, `overflow`, `too_few_stance_legs`,
-    /// `degenerate_support`, `singular_leg`, `invalid_compliance`, `gimbal_lock`.
+    /// `degenerate_support`, `singular_leg`, `invalid_compliance`, `missing_input`,
+    /// `gimbal_lock`.
     pub const fn kind(&self) -> &'static str {
         match self {
             DynamicsError::NonFinite { .. } => "non_finite",
@@ -85,6 +95,7 @@ impl DynamicsError {
             DynamicsError::DegenerateSupport { .. } => "degenerate_support",
             DynamicsError::SingularLeg { .. } => "singular_leg",
             DynamicsError::InvalidCompliance { .. } => "invalid_compliance",
+            DynamicsError::MissingInput { .. } => "missing_input",
             DynamicsError::GimbalLock { .. } => "gimbal_lock",
         }
     }

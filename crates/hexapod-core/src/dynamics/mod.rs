@@ -16,7 +16,10 @@
 //! - Beyond the paper, a second stance-force model ([`StanceForces::Compliant`],
 //!   [`DynamicsData::compliant_torques`]): the legs as the springs their position-controlled
 //!   servos make, feet pinned where they touched down, forces of least compliance energy
-//!   (`dynamics/compliance.rs`). (53) stays the default ([`StanceForces::Paper`]).
+//!   (`dynamics/compliance.rs`), and a third ([`StanceForces::Deflection`],
+//!   [`DynamicsData::deflection_torques`]): every servo's own torque law at its measured
+//!   deflection, the torque it applies and senses (`dynamics/deflection.rs`). (53) stays the
+//!   default ([`StanceForces::Paper`]).
 //!
 //! # Conventions
 //! - τ_b is the generalised force conjugate to the plain time derivatives of X_b: its first
@@ -52,6 +55,7 @@
 mod compliance;
 mod constraint;
 mod data;
+mod deflection;
 mod error;
 mod euler;
 mod model;
@@ -75,6 +79,7 @@ pub use constraint::{
     constraint_matrices, hat,
 };
 pub use data::{ConstrainedTorques, DynamicsData};
+pub use deflection::{closest_foot_force, servo_torques};
 pub use error::DynamicsError;
 pub use euler::EulerMap;
 pub use model::{DynamicsModel, STANDARD_GRAVITY};

@@ -377,7 +377,9 @@ impl ClosedLoopData {
 /// Algorithm 1, lines 5-7: the torques if `leg` touched down now, with the stance-force
 /// model `forces`. The compliant model shares the load by the AX-12A springs alone: the
 /// tested foot has just touched, so the stance feet's pins say nothing about the share it
-/// will take (with them, a foot that touched a tick ago carries nothing yet).
+/// will take (with them, a foot that touched a tick ago carries nothing yet). The deflection
+/// model gives the leg what the other stance legs' servos, tracking the last goals, leave of
+/// the body's load.
 fn hypothesis(
     tick: &Tick<'_>,
     leg: LegId,
@@ -390,6 +392,13 @@ fn hypothesis(
             with[leg] = true;
             tick.dynamics
                 .compliant_torques(&with, &Compliance::default())
+        }
+        StanceForces::Deflection => {
+            let servos = Compliance {
+                commanded: Some(*tick.joints),
+                ..Compliance::default()
+            };
+            tick.dynamics.deflection_touchdown(tick.ip, leg, &servos)
         }
     }
 }

@@ -50,8 +50,9 @@ pub struct TouchdownConfig {
     /// contact by then is stalled against something and is taken as in contact.
     pub step_timeout: f64,
     /// The stance-force model of the "touched down" hypothesis (Algorithm 1, lines 5-7):
-    /// `paper`, (53)'s minimum norm, or `compliant`, the share of the load the leg's servo
-    /// springs would give it ([`crate::dynamics::StanceForces`]).
+    /// `paper`, (53)'s minimum norm, `compliant`, the share of the load the leg's servo
+    /// springs would give it, or `deflection`, what the other stance legs' servo deflections
+    /// leave of the body's load ([`crate::dynamics::StanceForces`]).
     pub stance_forces: crate::dynamics::StanceForces,
     /// The CUSUM threshold while a foot waits at its planned touchdown (the gait waiting for
     /// it, searching at depth 0), where contact is expected: one tick of evidence may then

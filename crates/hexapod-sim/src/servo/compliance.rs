@@ -3,41 +3,13 @@
 
 use hexapod_core::servo::ax12;
 
+// The law itself lives with the AX-12A's other constants, where the torque model reads it too.
+pub use ax12::{ComplianceSide, compliance_duty};
+
 /// The "representative value" (ticks) the firmware uses for a Compliance Slope register
 /// value ([`ax12::compliance_slope_steps`]: quantised to 7 steps, AX-12A e-Manual).
 pub fn slope_steps(register: u8) -> f64 {
     ax12::compliance_slope_steps(register)
-}
-
-/// One side (CW or CCW) of the compliance law.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ComplianceSide {
-    /// Dead band half-width (ticks).
-    pub margin: f64,
-    /// Ramp length from the margin edge to full drive (ticks, the representative value).
-    pub slope: f64,
-}
-
-/// Drive duty (fraction of full drive, signed) for a position error `error` (ticks,
-/// goal − present; positive means the goal lies CCW): the saturated P-law of the e-Manual,
-///
-/// d = 0 for |e| ≤ margin, else d = sign(e) · min(limit, punch + (|e| − margin)/slope),
-///
-/// with the CCW side's margin and slope for e > 0 and the CW side's for e < 0, `punch` and
-/// `limit` as fractions of full drive (register/1023).
-pub fn compliance_duty(
-    error: f64,
-    cw: ComplianceSide,
-    ccw: ComplianceSide,
-    punch: f64,
-    limit: f64,
-) -> f64 {
-    let side = if error >= 0.0 { ccw } else { cw };
-    let excess = error.abs() - side.margin;
-    if excess <= 0.0 {
-        return 0.0;
-    }
-    (punch + excess / side.slope).min(limit).copysign(error)
 }
 
 #[cfg(test)]

@@ -227,3 +227,29 @@ fn compliance_written_at_run_time_changes_the_sag() {
     assert!(e.to_string().contains("cw_compliance_slope"), "{e}");
     assert_eq!(s.params().cw_compliance_slope, 32);
 }
+
+/// The torque model's servo law (`hexapod_core::servo::ax12::ServoLaw`, which the
+/// `deflection` stance-force model evaluates) is this servo's output torque: for goals and
+/// angles on and off the tick grid, inside the dead band, on the slope and saturated, at
+/// rest and moving either way.
+#[test]
+fn core_servo_law_is_the_output_torque() {
+    let law = ax12::ServoLaw::FACTORY;
+    let dt = 1e-3;
+    for goal_ticks in [512.0, 513.0, 515.4, 530.0, 498.0, 700.0, 300.0] {
+        for (angle_ticks, velocity) in [(512.0, 0.0), (511.6, 1.5), (520.2, -2.0), (505.0, 4.0)] {
+            let angle = ax12::ticks_to_rad(0) + angle_ticks * RAD_PER_TICK;
+            let goal = ax12::ticks_to_rad(0) + goal_ticks * RAD_PER_TICK;
+            let mut s = Ax12::new(quiet(), angle).unwrap();
+            s.set_goal_position(ax12::rad_to_ticks(goal).unwrap());
+            s.control(dt, angle, velocity);
+            s.observe(dt, angle, velocity);
+            let model = law.torque(goal, angle, velocity);
+            assert!(
+                (s.output_torque() - model).abs() < 1e-12,
+                "goal {goal_ticks}, angle {angle_ticks}, speed {velocity}: sim {} model {model}",
+                s.output_torque()
+            );
+        }
+    }
+}

@@ -2,6 +2,7 @@
 //! wrong formula would change.
 
 mod compliance;
+mod deflection;
 mod constraints;
 mod degenerate;
 mod fixed_base;

@@ -1,18 +1,20 @@
 //! The Dynamixel AX-12A (ROBOTIS e-Manual, AX-12A,
 //! <https://emanual.robotis.com/docs/en/dxl/ax/ax-12a/>): its control table, declared once
 //! with each register's address, size, access, range and unit ([`register`]), the
-//! conversions between raw values and SI ([`units`]), the Baud Rate table ([`baud`]) and the
-//! motor's datasheet constants.
+//! conversions between raw values and SI ([`units`]), the Baud Rate table ([`baud`]), the
+//! motor's datasheet constants and the servo's torque law ([`compliance`]).
 //!
 //! Sign convention (a project choice): counter-clockwise (CCW, increasing position ticks) is
 //! positive for position, speed and load; bit 10 of Present Speed and Present Load set means
 //! clockwise (CW), i.e. negative.
 
 pub mod baud;
+pub mod compliance;
 pub mod register;
 pub mod stiffness;
 pub mod units;
 
+pub use compliance::{ComplianceSide, ServoLaw, compliance_duty};
 pub use baud::{STANDARD_BAUDS, baud_of_register, register_of_baud};
 pub use register::*;
 pub use stiffness::*;
