@@ -46,14 +46,15 @@ fn the_control_tick_does_not_allocate() {
         ..CommandLimits::default()
     };
     // Stock, and closed loop (Algorithm 1) with feedback whose loads never show contact:
-    // every lowering leg searches to the depth limit; with either stance-force model.
-    let compliant = TouchdownConfig {
-        stance_forces: hexapod_core::dynamics::StanceForces::Compliant,
-        ..TouchdownConfig::default()
-    };
-    for touchdown in [None, Some(TouchdownConfig::default()), Some(compliant)] {
-        run_without_allocating(limits, touchdown);
+    // every lowering leg searches to the depth limit; with every stance-force model.
+    for forces in hexapod_core::dynamics::StanceForces::ALL {
+        let touchdown = TouchdownConfig {
+            stance_forces: forces,
+            ..TouchdownConfig::default()
+        };
+        run_without_allocating(limits, Some(touchdown));
     }
+    run_without_allocating(limits, None);
 }
 
 fn run_without_allocating(limits: CommandLimits, touchdown: Option<TouchdownConfig>) {
@@ -82,6 +83,7 @@ fn run_without_allocating(limits: CommandLimits, touchdown: Option<TouchdownConf
     let mut ik_failures = 0;
     let mut fit_iterations = 0;
     let mut compliant_ticks = 0;
+    let mut deflection_ticks = 0;
     let before = ALLOCATIONS.load(Ordering::SeqCst);
     COUNTING.with(|c| c.set(true));
     for (gait, twist, z) in commands {
@@ -102,6 +104,7 @@ fn run_without_allocating(limits: CommandLimits, touchdown: Option<TouchdownConf
             fit_iterations += u64::from(data.fit_report().iterations);
             // The compliant model beside (53) (what Fig. 12 evaluates each tick).
             compliant_ticks += usize::from(data.compliant_torques().is_some());
+            deflection_ticks += usize::from(data.deflection_torques().is_some());
             feedback.position = data.targets().position;
             ik_failures += usize::from(data.any_ik_error());
             if ticked.is_err() {
@@ -117,6 +120,10 @@ fn run_without_allocating(limits: CommandLimits, touchdown: Option<TouchdownConf
     assert!(
         compliant_ticks > 1000,
         "the compliant model ran: {compliant_ticks}"
+    );
+    assert!(
+        deflection_ticks > 1000,
+        "the deflection model ran: {deflection_ticks}"
     );
     assert!(
         fit_iterations > 3000,

@@ -180,7 +180,8 @@ fn result<'py>(
 }
 
 impl Robot {
-    /// Evaluates (56)-(57) for the state and then `f` (eq (53) for some stance set).
+    /// Evaluates (56)-(57) for the state, then the stance-force model `forces` for the stance
+    /// set `ip`, or its touchdown hypothesis for the leg `touched`.
     #[allow(clippy::too_many_arguments)]
     fn dynamics<'py>(
         &self,
@@ -194,6 +195,7 @@ impl Robot {
         forces: StanceForces,
         pins: &Pins,
         ip: &PerLeg<bool>,
+        touched: Option<LegId>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let state = state(body_q, body_qd, body_qdd, q, qd, qdd)?;
         let model = DynamicsModel::new(&self.model);
@@ -206,9 +208,11 @@ impl Robot {
             pins.commanded.as_ref(),
             &pins.touchdown,
         );
-        let out = data
-            .stance_torques(ip, forces, &compliance)
-            .map_err(|e| dynamics_error(py, &e))?;
+        let out = match touched {
+            Some(leg) => data.stance_touchdown(ip, leg, forces, &compliance),
+            None => data.stance_torques(ip, forces, &compliance),
+        }
+        .map_err(|e| dynamics_error(py, &e))?;
         result(py, &data, &out)
     }
 }
@@ -230,7 +234,7 @@ impl Robot {
     /// (factory compliance margin, slope and punch on the motor's speed–torque line) at its
     /// `commanded` goal (required) and its measured angle `q` and speed `qd`; the contact
     /// forces are those the stance legs' torques show. With `touchdown` (the method), the
-    /// touched leg carries what the other stance legs leave of the body's load.
+    /// touched leg carries what the other legs leave of the body's load.
     ///
     /// Returns a dict: "tau" (18,) the constrained torques (N·m), "tau_a" (18,) and "tau_b"
     /// (6,) of (56)-(57), "contact_forces" (6, 3) the model's ground force on each stance
@@ -261,14 +265,15 @@ impl Robot {
             let forces = self::stance_forces(stance_forces)?;
             let pins = Pins::read(commanded, touchdown, stiffness)?;
             self.dynamics(
-                py, body_q, body_qd, body_qdd, q, qd, qdd, forces, &pins, &ip,
+                py, body_q, body_qd, body_qdd, q, qd, qdd, forces, &pins, &ip, None,
             )
         })
     }
 
     /// Algorithm 1, lines 5-7: the torques of eq (53) if `leg` (a name or index) touched
-    /// down now, i.e. with its stance flag set on top of `stance`. Arguments, result and
-    /// errors as `torques`.
+    /// down now, i.e. with its stance flag set on top of `stance` ("paper", "compliant");
+    /// with "deflection", the leg carries what the other legs' servo torques leave
+    /// of the body's load. Arguments, result and errors as `torques`.
     #[allow(clippy::too_many_arguments)]
     #[pyo3(signature = (body_q, body_qd, body_qdd, q, qd, qdd, stance, leg, *, stance_forces = "paper", commanded = None, touchdown = None, stiffness = None))]
     fn touchdown<'py>(
@@ -288,12 +293,21 @@ impl Robot {
         stiffness: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyDict>> {
         guard(py, || {
-            let mut ip = self::stance(stance)?;
-            ip[leg] = true;
+            let ip = self::stance(stance)?;
             let forces = self::stance_forces(stance_forces)?;
             let pins = Pins::read(commanded, touchdown, stiffness)?;
             self.dynamics(
-                py, body_q, body_qd, body_qdd, q, qd, qdd, forces, &pins, &ip,
+                py,
+                body_q,
+                body_qd,
+                body_qdd,
+                q,
+                qd,
+                qdd,
+                forces,
+                &pins,
+                &ip,
+                Some(leg),
             )
         })
     }

@@ -126,3 +126,40 @@ def test_compliant_errors(robot: hexapod.Robot) -> None:
     with pytest.raises(hexapod.DynamicsError) as e:
         robot.torques(*a, [True] * 6, stance_forces="compliant", stiffness=[9.0, -1.0, 9.0])
     assert e.value.kind == "invalid_compliance" and e.value.field == "stiffness" and e.value.index == 1
+
+
+def test_deflection_is_the_servo_law_and_agrees_with_the_cli(robot: hexapod.Robot, cli: CliRunner) -> None:
+    """Hand-solved AX-12A law: every servo on its goal brakes its 0.3 rad/s by 1.5/ω₀ N·m·s/rad;
+    one goal 11 ticks ahead of its joint adds 1.5 (punch 32/1023 + 10 ticks / slope 32)."""
+    tick = math.radians(300 / 1024)
+    w0 = 59 * 2 * math.pi / 60
+    tripod = [True, False, True, False, True, False]
+    # On the tick grid, as the servos read them.
+    q = np.round(robot.neutral_joints() / tick) * tick
+    commanded = q.copy()
+    commanded[3, 1] += 11 * tick  # rf femur
+    a = (BODY_Q, BODY_QD, BODY_QDD, q, np.full(18, 0.3), np.full((6, 3), -1.0))
+    out = robot.torques(*a, tripod, stance_forces="deflection", commanded=commanded)
+    expected = np.full(18, -1.5 / w0 * 0.3)
+    expected[10] += 1.5 * (32 / 1023 + 10 / 32)
+    np.testing.assert_allclose(out["tau"], expected, rtol=0, atol=1e-12)
+    assert not out["contact_forces"][[1, 3, 5]].any() and out["contact_forces"][[0, 2, 4]].any()
+    doc = document(robot, tripod)
+    doc["joints"]["q"] = q.ravel().tolist()
+    doc["commanded"] = commanded.ravel().tolist()
+    [cli_out] = cli("dynamics", "torques", "--batch", "--stance-forces", "deflection", stdin=[doc])
+    assert cli_out["stance_forces"] == "deflection"
+    np.testing.assert_allclose(out["tau"], cli_out["tau"], rtol=0, atol=1e-13)
+    np.testing.assert_allclose(out["contact_forces"], cli_out["contact_forces"], rtol=1e-12, atol=1e-12)
+    # The what-if: rf carries what the tripod's servos leave of the body's load, its own
+    # torques are tau_a − Jᵀ f of that force, not its servo's.
+    what_if = robot.touchdown(*a, tripod, "rf", stance_forces="deflection", commanded=commanded)
+    np.testing.assert_array_equal(what_if["tau"][[0, 1, 2, 6, 7, 8]], out["tau"][[0, 1, 2, 6, 7, 8]])
+    assert what_if["contact_forces"][3].any()
+    assert np.abs(what_if["tau"][9:12] - out["tau"][9:12]).max() > 1e-3
+
+
+def test_deflection_needs_the_goals(robot: hexapod.Robot) -> None:
+    with pytest.raises(hexapod.DynamicsError, match="commanded is required") as e:
+        robot.torques(*args(robot), [True] * 6, stance_forces="deflection")
+    assert e.value.kind == "missing_input" and e.value.field == "commanded" and e.value.model == "deflection"

@@ -251,6 +251,30 @@ impl DynamicsData {
         }
     }
 
+    /// Algorithm 1, lines 5-7, with the stance-force model `forces`: the torques if `leg`
+    /// touched down now. [`DynamicsData::touchdown`] for [`StanceForces::Paper`],
+    /// [`DynamicsData::compliant_torques`] with `leg` added to `ip` for
+    /// [`StanceForces::Compliant`], [`DynamicsData::deflection_touchdown`] for
+    /// [`StanceForces::Deflection`].
+    ///
+    /// # Errors
+    /// Those of the chosen model.
+    pub fn stance_touchdown(
+        &self,
+        ip: &PerLeg<bool>,
+        leg: LegId,
+        forces: StanceForces,
+        compliance: &Compliance,
+    ) -> Result<ConstrainedTorques, DynamicsError> {
+        let mut with = *ip;
+        with[leg] = true;
+        match forces {
+            StanceForces::Paper => self.touchdown(ip, leg),
+            StanceForces::Compliant => self.compliant_torques(&with, compliance),
+            StanceForces::Deflection => self.deflection_touchdown(ip, leg, compliance),
+        }
+    }
+
     /// The constrained actuator torques of (53) for stance flags `ip` (49)-(50).
     ///
     /// With no leg in stance the body is free and τ = τ_a.

@@ -15,8 +15,8 @@
 //! torques from the deflection rather than predicting them from the dynamics alone.
 //!
 //! In Algorithm 1 (lines 5-7, [`DynamicsData::deflection_touchdown`]) the hypothesis "leg i
-//! touched down" takes the other stance legs' forces from their deflections and gives leg i
-//! what they leave of the body wrench W: f_i minimises ‖Ā_iᵀ f_i − (W − Σ_{l≠i} Ā_lᵀ f_l)‖²,
+//! touched down" takes the other legs' forces from their deflections and gives leg i what
+//! they leave of the body wrench W: f_i minimises ‖Ā_iᵀ f_i − (W − Σ_{l≠i} Ā_lᵀ f_l)‖²,
 //! (1 − r̂_i²) f_i = F_r − r_i × M_r for the residual wrench [F_r; M_r] (Ā_i = [1 | −r̂_i] as
 //! in `dynamics/support.rs`).
 
@@ -83,9 +83,10 @@ impl DynamicsData {
     }
 
     /// Algorithm 1, lines 5-7, with [`StanceForces::Deflection`]: the torques if `leg`
-    /// touched down now. The other legs of `ip` carry the forces their deflections show;
-    /// `leg` carries the rest of the body wrench (the module's least-squares force) and gets
-    /// the torques τ_a − Jᵀ f of that force. Rows of the other legs: their servo torques.
+    /// touched down now. Every other leg carries the force its servos show (in the air:
+    /// about none); `leg` carries the rest of the body wrench (the module's least-squares
+    /// force) and gets the torques τ_a − Jᵀ f of that force. Rows of the other legs: their
+    /// servo torques; contact forces: those of `ip` and `leg`.
     ///
     /// # Errors
     /// As [`DynamicsData::deflection_torques`].
@@ -98,10 +99,12 @@ impl DynamicsData {
         let servo = self.servo_torques(compliance)?;
         let mut residual = *self.body_wrench();
         let mut forces = PerLeg([Vector3::zeros(); 6]);
-        for (other, &s) in ip.iter() {
-            if s && other != leg {
-                let f = self.shown_force(other, &servo)?;
-                residual -= foot_wrench(&self.feet()[other], &f);
+        for other in LegId::ALL.into_iter().filter(|&l| l != leg) {
+            // Every other leg, grounded or not: a leg in the air shows (about) no force, and
+            // one that landed with `leg` in the same tick (a tripod's three) shows its share.
+            let f = self.shown_force(other, &servo)?;
+            residual -= foot_wrench(&self.feet()[other], &f);
+            if ip[other] {
                 forces[other] = f;
             }
         }

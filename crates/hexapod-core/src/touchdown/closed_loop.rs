@@ -378,7 +378,7 @@ impl ClosedLoopData {
 /// model `forces`. The compliant model shares the load by the AX-12A springs alone: the
 /// tested foot has just touched, so the stance feet's pins say nothing about the share it
 /// will take (with them, a foot that touched a tick ago carries nothing yet). The deflection
-/// model gives the leg what the other stance legs' servos, tracking the last goals, leave of
+/// model gives the leg what the other legs' servos, tracking the last goals, leave of
 /// the body's load.
 fn hypothesis(
     tick: &Tick<'_>,

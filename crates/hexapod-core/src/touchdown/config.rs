@@ -51,7 +51,7 @@ pub struct TouchdownConfig {
     pub step_timeout: f64,
     /// The stance-force model of the "touched down" hypothesis (Algorithm 1, lines 5-7):
     /// `paper`, (53)'s minimum norm, `compliant`, the share of the load the leg's servo
-    /// springs would give it, or `deflection`, what the other stance legs' servo deflections
+    /// springs would give it, or `deflection`, what the other legs' servo deflections
     /// leave of the body's load ([`crate::dynamics::StanceForces`]).
     pub stance_forces: crate::dynamics::StanceForces,
     /// The CUSUM threshold while a foot waits at its planned touchdown (the gait waiting for

@@ -93,8 +93,8 @@ fn shown_forces_reproduce_the_servo_torques() {
 }
 
 /// Algorithm 1's hypothesis: the touched leg's force is the least-squares force of the body
-/// wrench minus what the other stance legs show (their forces from `deflection_torques`),
-/// and its torques are τ_a − Jᵀ f; the other legs keep their servo torques.
+/// wrench minus what every other leg shows (their forces from `deflection_torques`), and its
+/// torques are τ_a − Jᵀ f; the other legs keep their servo torques.
 #[test]
 fn touchdown_leg_carries_what_the_others_leave() {
     let model = robot();
@@ -113,9 +113,16 @@ fn touchdown_leg_carries_what_the_others_leave() {
             continue;
         };
         let mut residual = *data.body_wrench();
-        for leg in [LegId::LF, LegId::LR, LegId::RM] {
-            let f = r.transpose() * shown.contact_forces[leg];
+        // The legs in the air show their forces too (all legs in stance for `deflection_torques`).
+        let Ok(all) = data.deflection_torques(&stance([1; 6]), &compliance) else {
+            continue;
+        };
+        for leg in [LegId::LF, LegId::LM, LegId::LR, LegId::RM, LegId::RR] {
+            let f = r.transpose() * all.contact_forces[leg];
             residual -= foot_wrench(&data.feet()[leg], &f);
+        }
+        assert_eq!(hyp.contact_forces[LegId::LM], Vector3::zeros());
+        for leg in [LegId::LF, LegId::LR, LegId::RM] {
             assert!((hyp.contact_forces[leg] - shown.contact_forces[leg]).norm() < 1e-9);
             let i = 3 * leg.index();
             assert_eq!(
