@@ -21,7 +21,9 @@ fn main() {
     let mut last_sim: Option<[f64; 18]> = None;
     let mut last_contact = [false; 6];
     let mut goals_prev: Option<[f64; 18]> = None;
-    println!("t,swing,progress,contact,sim0,sim1,sim2,pap0,pap1,pap2,com0,com1,com2,def0,def1,def2,ta0,ta1,ta2,goal0,goal1,goal2,q0,q1,q2,qd0,qd1,qd2,load0,load1,load2");
+    println!(
+        "t,swing,progress,contact,sim0,sim1,sim2,pap0,pap1,pap2,com0,com1,com2,def0,def1,def2,ta0,ta1,ta2,goal0,goal1,goal2,q0,q1,q2,qd0,qd1,qd2,load0,load1,load2"
+    );
     simulate(&built, &log, &stop, |v| {
         let Some(t) = v.truth else { return };
         let phase = v.data.leg_phase(LegId::RF);
@@ -33,14 +35,22 @@ fn main() {
         let com = v.data.compliant_torques().map(|m| m.tau);
         let def = v.data.deflection_torques().map(|m| m.tau);
         let ta = v.data.dynamics().tau_a();
-        if let (Some(s), Some(p), Some(c), Some(d), Some(g)) = (last_sim, pap, com, def, goals_prev) {
+        if let (Some(s), Some(p), Some(c), Some(d), Some(g)) = (last_sim, pap, com, def, goals_prev)
+        {
             let mut row = vec![
                 format!("{:.3}", v.time),
                 format!("{}", u8::from(phase.is_swing())),
                 format!("{progress:.3}"),
                 format!("{}", u8::from(last_contact[LegId::RF.index()])),
             ];
-            for arr in [&s[..], p.as_slice(), c.as_slice(), d.as_slice(), ta.as_slice(), &g[..]] {
+            for arr in [
+                &s[..],
+                p.as_slice(),
+                c.as_slice(),
+                d.as_slice(),
+                ta.as_slice(),
+                &g[..],
+            ] {
                 for j in 0..3 {
                     row.push(format!("{:.6}", arr[i + j]));
                 }

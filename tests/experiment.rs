@@ -267,6 +267,7 @@ fn reduced_experiment_writes_finite_tables_and_plots_deterministically() {
     for j in 0..3 {
         assert!(t.paper.rms_error[j].is_finite() && t.paper.rms_error[j] > 0.0);
         assert!(t.compliant.rms_error[j].is_finite() && t.compliant.rms_error[j] > 0.0);
+        assert!(t.deflection.rms_error[j].is_finite() && t.deflection.rms_error[j] > 0.0);
         assert!(t.sim_rms[j].is_finite() && t.sim_rms[j] > 0.0);
     }
     let dir = std::env::temp_dir().join(format!("hexapod-experiment-{}", std::process::id()));
@@ -282,6 +283,7 @@ fn reduced_experiment_writes_finite_tables_and_plots_deterministically() {
         "## Touchdown detection against the simulator's truth",
         "| obstacle | closed_loop |",
         "RMS error compliant",
+        "RMS error deflection",
         "closed_loop",
         "results/fig16_femur.svg",
     ] {

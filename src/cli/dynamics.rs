@@ -389,7 +389,7 @@ mod tests {
         assert!(
             stance_forces("min-norm")
                 .unwrap_err()
-                .contains("paper, compliant")
+                .contains("paper, compliant, deflection")
         );
     }
 
@@ -417,5 +417,12 @@ mod tests {
         let e = torques_json(&model, &mut data, StanceForces::Paper, &doc).expect_err("two legs");
         assert_eq!(e.kind, "too_few_stance_legs");
         assert_eq!(e.to_json()["error"]["stance_legs"], json!(2));
+        // The deflection model needs the servos' goals.
+        let doc = document([true, false, true, false, true, false]);
+        let e =
+            torques_json(&model, &mut data, StanceForces::Deflection, &doc).expect_err("no goals");
+        assert_eq!(e.kind, "missing_input");
+        assert_eq!(e.to_json()["error"]["field"], json!("commanded"));
+        assert_eq!(e.to_json()["error"]["model"], json!("deflection"));
     }
 }

@@ -18,7 +18,11 @@
 //! touched down" takes the other legs' forces from their deflections and gives leg i what
 //! they leave of the body wrench W: f_i minimises ‖Ā_iᵀ f_i − (W − Σ_{l≠i} Ā_lᵀ f_l)‖²,
 //! (1 − r̂_i²) f_i = F_r − r_i × M_r for the residual wrench [F_r; M_r] (Ā_i = [1 | −r̂_i] as
-//! in `dynamics/support.rs`).
+//! in `dynamics/support.rs`). It predicts the load the leg carries now, where (53) predicts
+//! the share it will carry, so a lightly touching foot gives less evidence: measured over
+//! the paper's experiments (`hexapod experiment paper`, 10 seeds) it detects later than (53)
+//! (obstacle: accuracy 77 % against 82 %, mean latency 2.6 against 1.9 ticks), and (53)
+//! stays the default of [`crate::touchdown::TouchdownConfig::stance_forces`].
 
 use super::compliance::{foot_wrench, regular_inverse};
 use super::{Compliance, ConstrainedTorques, DynamicsData, DynamicsError, StanceForces};
@@ -143,7 +147,11 @@ impl DynamicsData {
 
     /// The body-frame foot force J⁻ᵀ (τ_a − τ) that leg `leg`'s torques `tau` (its rows of
     /// the 18) show.
-    fn shown_force(&self, leg: LegId, tau: &SVector<f64, 18>) -> Result<Vector3<f64>, DynamicsError> {
+    fn shown_force(
+        &self,
+        leg: LegId,
+        tau: &SVector<f64, 18>,
+    ) -> Result<Vector3<f64>, DynamicsError> {
         let i = 3 * leg.index();
         let inv = regular_inverse(leg, &self.jacobians()[leg])?;
         let residual = self.tau_a().fixed_rows::<3>(i) - tau.fixed_rows::<3>(i);

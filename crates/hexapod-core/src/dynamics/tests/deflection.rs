@@ -48,11 +48,19 @@ fn one_joint_by_hand() {
     let data = evaluate(&model, &state);
     let mut goals = PerLeg::from_fn(|leg| {
         let i = 3 * leg.index();
-        JointAngles::new(state.joints.q[i], state.joints.q[i + 1], state.joints.q[i + 2])
+        JointAngles::new(
+            state.joints.q[i],
+            state.joints.q[i + 1],
+            state.joints.q[i + 2],
+        )
     });
     goals[LegId::RM].psi = ticks_to_rad(611);
     let out = data
-        .stance_torques(&stance([0; 6]), StanceForces::Deflection, &with_goals(goals))
+        .stance_torques(
+            &stance([0; 6]),
+            StanceForces::Deflection,
+            &with_goals(goals),
+        )
         .expect("goals given");
     let expected = 1.5 * (32.0 / 1023.0 + 10.0 / 32.0) - 1.5 / NO_LOAD_SPEED * 0.5;
     assert!((out.tau[14] - expected).abs() < 1e-12, "{}", out.tau[14]);
@@ -150,7 +158,10 @@ fn closest_foot_force_is_the_least_squares_force() {
         let r: Vector3<f64> = rng.vector(0.3);
         let f0: Vector3<f64> = rng.vector(10.0);
         let exact = closest_foot_force(&r, &foot_wrench(&r, &f0));
-        assert!((exact - f0).norm() < 1e-10 * (1.0 + f0.norm()), "{exact} vs {f0}");
+        assert!(
+            (exact - f0).norm() < 1e-10 * (1.0 + f0.norm()),
+            "{exact} vs {f0}"
+        );
         let w: Vector6<f64> = rng.vector(5.0);
         let f = closest_foot_force(&r, &w);
         let cost = |f: &Vector3<f64>| (foot_wrench(&r, f) - w).norm_squared();
@@ -195,5 +206,8 @@ fn missing_and_bad_goals_are_errors() {
         }
         other => panic!("{other:?}"),
     }
-    assert_eq!(StanceForces::from_name("deflection"), Some(StanceForces::Deflection));
+    assert_eq!(
+        StanceForces::from_name("deflection"),
+        Some(StanceForces::Deflection)
+    );
 }

@@ -2,8 +2,8 @@
 //! wrong formula would change.
 
 mod compliance;
-mod deflection;
 mod constraints;
+mod deflection;
 mod degenerate;
 mod fixed_base;
 mod identities;

@@ -14,8 +14,8 @@ pub mod register;
 pub mod stiffness;
 pub mod units;
 
-pub use compliance::{ComplianceSide, ServoLaw, compliance_duty};
 pub use baud::{STANDARD_BAUDS, baud_of_register, register_of_baud};
+pub use compliance::{ComplianceSide, ServoLaw, compliance_duty};
 pub use register::*;
 pub use stiffness::*;
 pub use units::*;
