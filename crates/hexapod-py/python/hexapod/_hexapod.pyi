@@ -127,7 +127,8 @@ class DynamicsError(HexapodError, ValueError):
     """As in the CLI's JSON: "non_finite", "too_few_stance_legs", "degenerate_support", ..."""
     # The numbers of the failure, present for the kinds named.
     field: str
-    """non_finite, overflow: the state field ("joints.qd", ...)."""
+    """non_finite, overflow: the state field ("joints.qd", ...); invalid_compliance: the input
+    ("stiffness", "deflection.<leg>", "commanded"); missing_input: the missing input."""
     index: int
     """non_finite: the index in that field."""
     value: float
@@ -142,6 +143,8 @@ class DynamicsError(HexapodError, ValueError):
     """singular_leg: the leg."""
     det: float
     """singular_leg: |det B_c,l| (m^3)."""
+    model: str
+    """missing_input: the stance-force model that needs the input ("deflection")."""
     rot_y: float
     """gimbal_lock: the body pitch (rad)."""
 
