@@ -21,7 +21,8 @@ pub enum DynamicsCommand {
     /// "qd": [18], "qdd": [18]}, "stance": [6 booleans]}`: body [x, y, z, rot_x, rot_y, rot_z]
     /// (m, rad; R = Rz·Ry·Rx) and their plain time derivatives, joints leg-major
     /// [θ, φ, ψ] in the order lf, lm, lr, rf, rm, rr, stance ip_i in the same leg order.
-    /// Prints `{"tau": [18], "tau_a": [18], "tau_b": [6]}` (τ_b: N along world x, y, z and
+    /// Optional: `commanded` [18] (the servos' goal angles, rad; required by `deflection`),
+    /// `touchdown` [6 points or null] and `stiffness` [3] (the compliant model's). Prints `{"tau": [18], "tau_a": [18], "tau_b": [6]}` (τ_b: N along world x, y, z and
     /// N·m conjugate to the Euler-angle rates).
     Torques(TorquesArgs),
 }
@@ -39,8 +40,10 @@ pub struct TorquesArgs {
     /// exits non-zero if any line failed.
     #[arg(long, conflicts_with = "state")]
     pub batch: bool,
-    /// Stance-force model: `paper` (eq 53, minimum-norm contact forces; the default) or
-    /// `compliant` (servo springs, feet pinned at touchdown, least compliance energy).
+    /// Stance-force model: `paper` (eq 53, minimum-norm contact forces; the default),
+    /// `compliant` (servo springs, feet pinned at touchdown, least compliance energy) or
+    /// `deflection` (each servo's AX-12A torque law at its `commanded` goal, required, and
+    /// its measured angle and speed).
     #[arg(long, value_name = "MODEL", default_value = "paper", value_parser = stance_forces)]
     pub stance_forces: StanceForces,
 }
@@ -97,6 +100,7 @@ pub fn dynamics_error(e: &DynamicsError) -> CliError {
             index,
             value,
         } => json!({"field": field, "index": index, "value": value.to_string()}),
+        DynamicsError::MissingInput { field, model } => json!({"field": field, "model": model}),
         _ => Value::Null,
     };
     CliError::new(e.kind(), e.to_string()).with_details(details)
@@ -386,7 +390,7 @@ mod tests {
         assert!(
             stance_forces("min-norm")
                 .unwrap_err()
-                .contains("paper, compliant")
+                .contains("paper, compliant, deflection")
         );
     }
 
@@ -414,5 +418,12 @@ mod tests {
         let e = torques_json(&model, &mut data, StanceForces::Paper, &doc).expect_err("two legs");
         assert_eq!(e.kind, "too_few_stance_legs");
         assert_eq!(e.to_json()["error"]["stance_legs"], json!(2));
+        // The deflection model needs the servos' goals.
+        let doc = document([true, false, true, false, true, false]);
+        let e =
+            torques_json(&model, &mut data, StanceForces::Deflection, &doc).expect_err("no goals");
+        assert_eq!(e.kind, "missing_input");
+        assert_eq!(e.to_json()["error"]["field"], json!("commanded"));
+        assert_eq!(e.to_json()["error"]["model"], json!("deflection"));
     }
 }

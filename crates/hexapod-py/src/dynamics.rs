@@ -60,11 +60,16 @@ fn stance(obj: &Bound<'_, PyAny>) -> PyResult<PerLeg<bool>> {
     Ok(ip)
 }
 
-/// The stance-force model named `name` (`paper`, `compliant`).
+/// The stance-force model named `name` (`paper`, `compliant`, `deflection`).
 fn stance_forces(name: &str) -> PyResult<StanceForces> {
     StanceForces::from_name(name).ok_or_else(|| {
+        let names: Vec<String> = StanceForces::ALL
+            .iter()
+            .map(|m| format!("{:?}", m.name()))
+            .collect();
         value_error(format!(
-            "stance_forces: unknown model {name:?}, expected \"paper\" or \"compliant\""
+            "stance_forces: unknown model {name:?}, expected one of {}",
+            names.join(", ")
         ))
     })
 }
@@ -175,7 +180,8 @@ fn result<'py>(
 }
 
 impl Robot {
-    /// Evaluates (56)-(57) for the state and then `f` (eq (53) for some stance set).
+    /// Evaluates (56)-(57) for the state, then the stance-force model `forces` for the stance
+    /// set `ip`, or its touchdown hypothesis for the leg `touched`.
     #[allow(clippy::too_many_arguments)]
     fn dynamics<'py>(
         &self,
@@ -189,6 +195,7 @@ impl Robot {
         forces: StanceForces,
         pins: &Pins,
         ip: &PerLeg<bool>,
+        touched: Option<LegId>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let state = state(body_q, body_qd, body_qdd, q, qd, qdd)?;
         let model = DynamicsModel::new(&self.model);
@@ -201,9 +208,11 @@ impl Robot {
             pins.commanded.as_ref(),
             &pins.touchdown,
         );
-        let out = data
-            .stance_torques(ip, forces, &compliance)
-            .map_err(|e| dynamics_error(py, &e))?;
+        let out = match touched {
+            Some(leg) => data.stance_touchdown(ip, leg, forces, &compliance),
+            None => data.stance_torques(ip, forces, &compliance),
+        }
+        .map_err(|e| dynamics_error(py, &e))?;
         result(py, &data, &out)
     }
 }
@@ -221,7 +230,11 @@ impl Robot {
     /// `touchdown` point (6 entries, (3,) world m or None) and deflected from where its
     /// `commanded` joint angles ((18,) or (6, 3), rad) would put it; the forces of least
     /// compliance energy that carry the body). Without pins or commands the springs only
-    /// share the load.
+    /// share the load. "deflection": every joint's torque by the AX-12A's own torque law
+    /// (factory compliance margin, slope and punch on the motor's speed–torque line) at its
+    /// `commanded` goal (required) and its measured angle `q` and speed `qd`; the contact
+    /// forces are those the stance legs' torques show. With `touchdown` (the method), the
+    /// touched leg carries what the other legs leave of the body's load.
     ///
     /// Returns a dict: "tau" (18,) the constrained torques (N·m), "tau_a" (18,) and "tau_b"
     /// (6,) of (56)-(57), "contact_forces" (6, 3) the model's ground force on each stance
@@ -252,14 +265,15 @@ impl Robot {
             let forces = self::stance_forces(stance_forces)?;
             let pins = Pins::read(commanded, touchdown, stiffness)?;
             self.dynamics(
-                py, body_q, body_qd, body_qdd, q, qd, qdd, forces, &pins, &ip,
+                py, body_q, body_qd, body_qdd, q, qd, qdd, forces, &pins, &ip, None,
             )
         })
     }
 
     /// Algorithm 1, lines 5-7: the torques of eq (53) if `leg` (a name or index) touched
-    /// down now, i.e. with its stance flag set on top of `stance`. Arguments, result and
-    /// errors as `torques`.
+    /// down now, i.e. with its stance flag set on top of `stance` ("paper", "compliant");
+    /// with "deflection", the leg carries what the other legs' servo torques leave
+    /// of the body's load. Arguments, result and errors as `torques`.
     #[allow(clippy::too_many_arguments)]
     #[pyo3(signature = (body_q, body_qd, body_qdd, q, qd, qdd, stance, leg, *, stance_forces = "paper", commanded = None, touchdown = None, stiffness = None))]
     fn touchdown<'py>(
@@ -279,12 +293,21 @@ impl Robot {
         stiffness: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyDict>> {
         guard(py, || {
-            let mut ip = self::stance(stance)?;
-            ip[leg] = true;
+            let ip = self::stance(stance)?;
             let forces = self::stance_forces(stance_forces)?;
             let pins = Pins::read(commanded, touchdown, stiffness)?;
             self.dynamics(
-                py, body_q, body_qd, body_qdd, q, qd, qdd, forces, &pins, &ip,
+                py,
+                body_q,
+                body_qd,
+                body_qdd,
+                q,
+                qd,
+                qdd,
+                forces,
+                &pins,
+                &ip,
+                Some(leg),
             )
         })
     }

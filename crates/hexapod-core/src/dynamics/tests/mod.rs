@@ -3,6 +3,7 @@
 
 mod compliance;
 mod constraints;
+mod deflection;
 mod degenerate;
 mod fixed_base;
 mod identities;
