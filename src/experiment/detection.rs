@@ -10,8 +10,14 @@
 //! landing on; the stock controller only from the landing on (it senses nothing: its
 //! touchdown is the schedule's).
 //!
-//! **Truth.** The simulator's foot contact (`runtime::Truth::contact`) at the instant of the
-//! measurement the tick decided on: the state after the previous tick's physics step.
+//! **Truth.** Whether the ground carries the foot at the instant of the measurement the tick
+//! decided on (the state after the previous tick's physics step): the simulator's foot
+//! contact (`runtime::Truth::contact`) with a positive normal force
+//! (`runtime::Truth::normal_force`). The contact flag alone is geometric: it is set as soon as
+//! the foot sphere comes within 1 mm of a surface, before the surface pushes on it, so a foot
+//! hovering that close (a lagging servo creeping onto its goal covers that millimetre in up to
+//! a tick) would count as touched down although no sensor on the robot, load or position,
+//! can tell it from a foot in the air. Touchdown is the ground starting to carry the foot.
 //!
 //! Per tick: accuracy = (TP + TN) / samples, false-contact rate = FP / (FP + TN) (ticks
 //! declared grounded while the foot is free, over the free ticks), missed-contact rate =

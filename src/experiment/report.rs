@@ -524,8 +524,9 @@ fn detection_table(out: &mut String, results: &PaperResults) {
          happen there too) and the tick it lands. The prediction is whether the controller \
          treats the foot as grounded after the tick (closed loop: once it sensed contact and \
          holds the leg, or from the landing; stock: from the scheduled landing on, it senses \
-         nothing). The truth is the simulator's foot contact at the instant of the measurement \
-         the tick decided on. Accuracy = correct samples / samples; false-contact rate = free \
+         nothing). The truth is whether the ground carries the foot (the simulator's foot \
+         contact with a positive normal force; within 1 mm of a surface but unloaded is not \
+         touched down) at the instant of the measurement the tick decided on. Accuracy = correct samples / samples; false-contact rate = free \
          samples declared grounded / free samples; missed-contact rate = contact samples not \
          yet declared / contact samples. Per touchdown (one window): latency = first tick \
          declared grounded − first tick of true contact (ticks at the control rate; negative: \

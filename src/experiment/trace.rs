@@ -61,7 +61,7 @@ pub struct TraceRecorder {
     trace: RunTrace,
     /// The simulated RF torques after the previous tick: the state the next tick measures.
     last_torque: Option<[f64; 3]>,
-    /// The simulated foot contacts after the previous tick, likewise.
+    /// Whether the ground carried each foot after the previous tick, likewise.
     last_contact: Option<[bool; 6]>,
     /// Which legs swung after the previous tick.
     last_swing: [bool; 6],
@@ -94,7 +94,7 @@ impl TraceRecorder {
         if let Some(contact) = self.last_contact {
             tr.detection.push(detection(v, &contact, &self.last_swing));
         }
-        self.last_contact = Some(t.contact);
+        self.last_contact = Some(std::array::from_fn(|k| loaded(t, k)));
         self.last_swing = std::array::from_fn(|k| v.data.leg_phase(LegId::ALL[k]).is_swing());
     }
 
@@ -125,6 +125,12 @@ fn detection(v: &TickView<'_>, contact: &[bool; 6], swung: &[bool; 6]) -> [Detec
             contact: contact[k],
         }
     })
+}
+
+/// Whether the ground carries foot `k`: it is in contact and the contact pushes on it
+/// ([`super::detection`]'s truth).
+fn loaded(t: &crate::runtime::Truth, k: usize) -> bool {
+    t.contact[k] && t.normal_force[k] > 0.0
 }
 
 /// The model's RF torques of the tick.

@@ -12,8 +12,12 @@ pub struct Truth {
     pub body: Isometry3<f64>,
     /// Foot positions (m).
     pub feet: [Vector3<f64>; 6],
-    /// Whether each foot touches the ground or an obstacle.
+    /// Whether each foot touches the ground or an obstacle (a contact point within 1 mm,
+    /// `hexapod_sim` `FootState::in_contact`).
     pub contact: [bool; 6],
+    /// The normal force the ground or an obstacle exerts on each foot (N): 0 for a foot
+    /// that only comes within the contact distance.
+    pub normal_force: [f64; 6],
     /// Whether the body itself touches the ground or an obstacle.
     pub body_contact: bool,
     /// Torque each servo applies (N·m), leg-major.
@@ -51,6 +55,7 @@ impl Truth {
             body: w.body_pose().isometry,
             feet: feet.0.map(|f| f.position),
             contact: feet.0.map(|f| f.in_contact),
+            normal_force: feet.0.map(|f| f.normal_force),
             body_contact: w.body_in_contact(),
             motor_torque: sim.motor_torques(),
             joints: w.joint_positions(),

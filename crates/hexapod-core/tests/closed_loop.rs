@@ -466,3 +466,127 @@ fn a_misplaced_ramp_is_found_where_the_feet_meet_it() {
         (0.0, nalgebra::Vector2::zeros(), 0.0)
     );
 }
+
+/// What a walk on `ground` (believed flat) did while the gait waited for a leg.
+struct WaitWalk {
+    /// Ticks in which the gait waited.
+    waiting: u32,
+    /// How far the planned body moved (m, world x) in them, in all.
+    walked: f64,
+    /// The most it moved in one wait (m).
+    longest: f64,
+    /// How far it moved while a leg searched below its planned touchdown (m).
+    walked_searching_below: f64,
+    /// How far a foot lowered from its planned touchdown moved horizontally between ticks
+    /// at most (m, world).
+    lowered_foot_moved: f64,
+}
+
+fn wait_walk(wait: f64, ground: &dyn Terrain) -> WaitWalk {
+    let model = HexapodModel::phantomx();
+    let touchdown = TouchdownConfig {
+        wait_walk: wait,
+        ..TouchdownConfig::default()
+    };
+    let controller = Controller::new(
+        &model,
+        ControllerConfig {
+            touchdown: Some(touchdown),
+            ..ControllerConfig::default()
+        },
+    )
+    .unwrap();
+    let cmd = Command {
+        twist: Twist::new(0.04, 0.0, 0.0),
+        gait: GaitKind::Tripod.gait(),
+        ..Command::default()
+    };
+    let flat = Flat::default();
+    let mut data = controller.init(&cmd, &flat).unwrap();
+    let mut w = WaitWalk {
+        waiting: 0,
+        walked: 0.0,
+        longest: 0.0,
+        walked_searching_below: 0.0,
+        lowered_foot_moved: 0.0,
+    };
+    let mut this_wait = 0.0;
+    let mut lowered: PerLeg<Option<Point3<f64>>> = PerLeg([None; 6]);
+    for _ in 0..150 {
+        let feedback = plant(&model, &data, ground);
+        let x = data.locomotion().t_tr().translation.vector.x;
+        controller
+            .tick(
+                &mut data,
+                &TickInput {
+                    command: &cmd,
+                    feedback: &feedback,
+                    terrain: &flat,
+                    dt: DT,
+                },
+            )
+            .unwrap();
+        let dx = data.locomotion().t_tr().translation.vector.x - x;
+        let below = LegId::ALL.into_iter().any(|leg| {
+            matches!(contact(&data, leg), FootContact::Searching { depth, .. } if depth > 0.005)
+        });
+        if data.waiting() {
+            w.waiting += 1;
+            w.walked += dx;
+            this_wait += dx;
+            w.longest = w.longest.max(this_wait);
+            if below {
+                w.walked_searching_below += dx.abs();
+            }
+        } else {
+            this_wait = 0.0;
+        }
+        for leg in LegId::ALL {
+            let p = data.locomotion().foot_world(leg);
+            let searching = matches!(contact(&data, leg), FootContact::Searching { .. });
+            if let (true, Some(q)) = (searching, lowered[leg]) {
+                w.lowered_foot_moved = w.lowered_foot_moved.max((p.xy() - q.xy()).norm());
+            }
+            lowered[leg] = searching.then_some(p);
+        }
+    }
+    w
+}
+
+/// With `wait_walk` the body walks on while the gait waits at the planned touchdowns (on
+/// flat ground the decision takes a tick or two), for at most `wait_walk` per wait, and the
+/// waiting feet stay where they were to land; without it the body stands still.
+#[test]
+fn the_body_walks_on_through_a_short_wait_at_the_planned_touchdown() {
+    let still = wait_walk(0.0, &Flat::default());
+    assert!(still.waiting > 0, "the gait never waited");
+    assert_eq!(still.walked, 0.0);
+    let wait = 0.1;
+    let run = wait_walk(wait, &Flat::default());
+    assert!(run.waiting > 0, "the gait never waited");
+    // Every waiting tick within the budget walks a tick at 0.04 m/s.
+    assert!(run.walked > 0.5 * 0.04 * DT * f64::from(run.waiting), "{}", run.walked);
+    assert!(run.longest <= 0.04 * (wait + DT) + 1e-9, "{}", run.longest);
+    assert!(run.lowered_foot_moved < 1e-9, "{}", run.lowered_foot_moved);
+}
+
+/// A search more than half a step below the planned touchdown (the ground lower than
+/// believed) stops the body, as in the paper, whatever `wait_walk` allows; the lowered foot
+/// stays over its planned touchdown point.
+#[test]
+fn a_search_below_the_planned_touchdown_stops_the_body() {
+    let lower = Boxes::new(
+        -0.02,
+        vec![Block {
+            center: [5.0, 5.0],
+            size: [0.1, 0.1],
+            yaw: 0.0,
+            top: -0.02,
+        }],
+    )
+    .unwrap();
+    let run = wait_walk(10.0, &lower);
+    assert!(run.waiting > 0, "the gait never waited");
+    assert_eq!(run.walked_searching_below, 0.0);
+    assert!(run.lowered_foot_moved < 1e-9, "{}", run.lowered_foot_moved);
+}

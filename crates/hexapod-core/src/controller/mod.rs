@@ -358,11 +358,17 @@ impl Controller {
             ),
             _ => false,
         };
-        // While a leg searches for the ground below its planned touchdown, the gait and the
-        // body wait (Algorithm 1: legs "reach ground and stop right on before moving to the
-        // push phase").
+        // While a leg searches for the ground below its planned touchdown, the gait waits
+        // (Algorithm 1: legs "reach ground and stop right on before moving to the push
+        // phase"); the body walks on for the first `wait_walk` seconds of a wait, the stance
+        // legs pushing on, so that a short wait costs no speed.
         let (events, increment) = if waiting {
-            (LegEvents::default(), gait_increment(&Twist::default(), dt))
+            let walking = match (&self.closed_loop, &data.closed_loop) {
+                (Some(algorithm), Some(state)) => state.walking(algorithm.config()),
+                _ => false,
+            };
+            let twist = if walking { twist } else { Twist::default() };
+            (LegEvents::default(), gait_increment(&twist, dt))
         } else {
             let events = data.gait.advance(
                 dt,

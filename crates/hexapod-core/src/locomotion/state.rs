@@ -41,7 +41,8 @@ pub enum FootMode {
     /// the foot stays there, as a pushing foot does, until the gait lands it.
     Held(Point3<f64>),
     /// At the planned touchdown point lowered by this much (m, ≥ 0) along world −z
-    /// (Algorithm 1, line 14).
+    /// (Algorithm 1, line 14). The point is taken when the mode is first set and stays fixed
+    /// in the world: the body may walk on while the gait waits for the leg.
     Lowered(f64),
 }
 
@@ -59,6 +60,9 @@ pub struct Locomotion {
     neutral: PerLeg<Vector3<f64>>,
     /// Closed-loop overrides of the swing trajectory; reset at lift-off and touchdown.
     modes: PerLeg<FootMode>,
+    /// The world point a [`FootMode::Lowered`] leg is lowered from (m): its planned
+    /// touchdown when the mode was set; `None` in the other modes.
+    lowered_from: PerLeg<Option<Point3<f64>>>,
 }
 
 impl Locomotion {
@@ -88,6 +92,7 @@ impl Locomotion {
             push_time: PerLeg([0.0; 6]),
             neutral: model.neutral_feet(),
             modes: PerLeg([FootMode::Planned; 6]),
+            lowered_from: PerLeg([None; 6]),
         }
     }
 
@@ -165,10 +170,18 @@ impl Locomotion {
             let overridden = match self.modes[leg] {
                 FootMode::Held(p) if swinging || landing => Some(p),
                 FootMode::Lowered(depth) if swinging || landing => {
-                    Some(self.planned_touchdown(leg, input) - Vector3::z() * depth)
+                    let origin = match self.lowered_from[leg] {
+                        Some(p) => p,
+                        None => self.planned_touchdown(leg, input),
+                    };
+                    self.lowered_from[leg] = Some(origin);
+                    Some(origin - Vector3::z() * depth)
                 }
                 _ => None,
             };
+            if !matches!(self.modes[leg], FootMode::Lowered(_)) || landing || !swinging {
+                self.lowered_from[leg] = None;
+            }
             if landing || !swinging {
                 self.modes[leg] = FootMode::Planned;
             }

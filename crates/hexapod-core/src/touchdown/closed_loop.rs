@@ -32,6 +32,9 @@ pub struct ClosedLoopData {
     legs: PerLeg<LegTouchdown>,
     counts: TouchdownCounts,
     waiting: bool,
+    /// How long the gait has waited in the current wait (s; 0 when not waiting, infinite
+    /// once a leg is lowered more than half a step below its planned touchdown in it).
+    waited: f64,
     ground_offset: f64,
     ground_shift: Vector2<f64>,
     ground_yaw: f64,
@@ -95,6 +98,19 @@ impl ClosedLoop {
     ) -> bool {
         let believed = data.believed_ground(terrain);
         data.waiting = self.sense(data, tick, &believed);
+        // The body walks on only through a wait at the planned touchdowns (the servo lag and
+        // the decision), not through a search below them (deeper than the half step within
+        // which a contact counts as on the believed ground): there the ground is not where
+        // it was believed, and the body stops as in the paper.
+        let tolerance = 0.5 * self.config.step;
+        let below = data.legs.0.iter().any(
+            |l| matches!(l.contact, FootContact::Searching { depth, .. } if depth > tolerance),
+        );
+        data.waited = match (data.waiting, below) {
+            (false, _) => 0.0,
+            (true, false) => data.waited + tick.dt,
+            (true, true) => f64::INFINITY,
+        };
         // Follow the sensed ground at the body's speed limit, first where it is (the
         // believed terrain's misplacement), then how high: the body keeps SP_z above the
         // ground the feet stand on, and swings plan their touchdowns on it.
@@ -333,6 +349,14 @@ impl ClosedLoopData {
     /// touchdown (Algorithm 1, line 14).
     pub fn waiting(&self) -> bool {
         self.waiting
+    }
+
+    /// True if in the last tick the gait waited ([`Self::waiting`]) but the body kept
+    /// walking: no waiting leg has been lowered more than half a [`TouchdownConfig::step`]
+    /// below its planned touchdown in this wait and the wait is not yet
+    /// [`TouchdownConfig::wait_walk`] long.
+    pub fn walking(&self, config: &TouchdownConfig) -> bool {
+        self.waiting && self.waited <= config.wait_walk + 1e-9
     }
 
     /// Which legs the closed loop holds on the ground before the gait lands them: they

@@ -58,6 +58,12 @@ pub struct TouchdownConfig {
     /// declare it (dimensionless, > 0). `None` (the default): [`Self::threshold`] and
     /// [`Self::min_ticks`] there too.
     pub ground_threshold: Option<f64>,
+    /// How long the body keeps walking while the gait waits for a leg at or below its
+    /// planned touchdown (s, ≥ 0), per wait: the gait's clock stands still (the waiting
+    /// swing does not end and no other leg lifts off) but the stance legs push on, so a
+    /// stride grows by at most the body speed times this. 0 stops the body as the gait waits
+    /// (the paper's legs "reach ground and stop right on before moving to the push phase").
+    pub wait_walk: f64,
 }
 
 impl Default for TouchdownConfig {
@@ -86,6 +92,10 @@ impl Default for TouchdownConfig {
             // The paper's model until the compliant one is proven in Algorithm 1.
             stance_forces: crate::dynamics::StanceForces::Paper,
             ground_threshold: None,
+            // Off: on the paper's obstacle course 0.1 s raises travelled / commanded from
+            // 0.74 to 0.86, but on the ramp it lets the body sink ~12 mm below its plan
+            // (oversteps 0 → 23, max tilt 0.6° → 1.6°; 3 seeds).
+            wait_walk: 0.0,
         }
     }
 }
@@ -158,6 +168,12 @@ impl TouchdownConfig {
             self.stop_error,
             self.stop_error > 0.0,
             "> 0 rad",
+        )?;
+        check(
+            "wait_walk",
+            self.wait_walk,
+            self.wait_walk >= 0.0,
+            "≥ 0 s",
         )?;
         check(
             "step_timeout",
