@@ -137,3 +137,31 @@ fn loaded(t: &crate::runtime::Truth, k: usize) -> bool {
 fn model_torque_rf(v: &TickView<'_>) -> Option<[f64; 3]> {
     v.data.model_torques().map(|t| rf(&t.tau.into()))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::runtime::Truth;
+    use hexapod_core::Isometry3;
+
+    fn truth(contact: bool, normal_force: f64) -> Truth {
+        Truth {
+            body: Isometry3::identity(),
+            feet: [Vector3::zeros(); 6],
+            contact: [contact; 6],
+            normal_force: [normal_force; 6],
+            body_contact: false,
+            motor_torque: [0.0; 18],
+            joints: [0.0; 18],
+        }
+    }
+
+    #[test]
+    fn a_foot_is_touched_down_only_when_the_ground_pushes_on_it() {
+        // Within the simulator's contact distance but unloaded: still in the air.
+        assert!(!loaded(&truth(true, 0.0), 0));
+        assert!(loaded(&truth(true, 0.3), 5));
+        // No contact point, no contact (a force without one does not occur).
+        assert!(!loaded(&truth(false, 0.3), 2));
+    }
+}

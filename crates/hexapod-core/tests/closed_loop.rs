@@ -565,7 +565,11 @@ fn the_body_walks_on_through_a_short_wait_at_the_planned_touchdown() {
     let run = wait_walk(wait, &Flat::default());
     assert!(run.waiting > 0, "the gait never waited");
     // Every waiting tick within the budget walks a tick at 0.04 m/s.
-    assert!(run.walked > 0.5 * 0.04 * DT * f64::from(run.waiting), "{}", run.walked);
+    assert!(
+        run.walked > 0.5 * 0.04 * DT * f64::from(run.waiting),
+        "{}",
+        run.walked
+    );
     assert!(run.longest <= 0.04 * (wait + DT) + 1e-9, "{}", run.longest);
     assert!(run.lowered_foot_moved < 1e-9, "{}", run.lowered_foot_moved);
 }

@@ -169,12 +169,7 @@ impl TouchdownConfig {
             self.stop_error > 0.0,
             "> 0 rad",
         )?;
-        check(
-            "wait_walk",
-            self.wait_walk,
-            self.wait_walk >= 0.0,
-            "≥ 0 s",
-        )?;
+        check("wait_walk", self.wait_walk, self.wait_walk >= 0.0, "≥ 0 s")?;
         check(
             "step_timeout",
             self.step_timeout,
