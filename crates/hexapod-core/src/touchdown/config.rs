@@ -221,3 +221,26 @@ mod tests {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_negative_or_non_finite_wait_walk_is_refused_by_name() {
+        for bad in [-0.01, f64::NAN, f64::INFINITY] {
+            let c = TouchdownConfig {
+                wait_walk: bad,
+                ..TouchdownConfig::default()
+            };
+            let e = c.validate().unwrap_err();
+            assert_eq!(e.field, "wait_walk");
+            assert!(e.to_string().starts_with("touchdown.wait_walk = "), "{e}");
+        }
+        let off = TouchdownConfig {
+            wait_walk: 0.0,
+            ..TouchdownConfig::default()
+        };
+        assert_eq!(off.validate(), Ok(()));
+    }
+}

@@ -25,7 +25,9 @@
 //!    documents why). This is the
 //!    overstepping case: the foot stops on the unmodelled obstacle.
 //! 4. **Lower** (lines 13-14): a leg whose swing is over without contact does not land.
-//!    The gait waits (its clock and the body stand still) while the foot is lowered below
+//!    The gait waits (its clock and the body stand still; with
+//!    [`TouchdownConfig::wait_walk`] the body walks on through the first part of a wait
+//!    at the planned touchdowns) while the foot is lowered below
 //!    its planned touchdown by [`TouchdownConfig::step`] (a ramp at
 //!    [`TouchdownConfig::search_speed`]) each time the leg has stopped
 //!    (joint speeds under [`TouchdownConfig::stop_speed`], position errors under
