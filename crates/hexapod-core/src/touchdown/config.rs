@@ -220,11 +220,6 @@ mod tests {
             assert_eq!(c.validate().unwrap_err().field, f);
         }
     }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
 
     #[test]
     fn a_negative_or_non_finite_wait_walk_is_refused_by_name() {
@@ -235,7 +230,7 @@ mod tests {
             };
             let e = c.validate().unwrap_err();
             assert_eq!(e.field, "wait_walk");
-            assert!(e.to_string().starts_with("touchdown.wait_walk = "), "{e}");
+            assert_eq!(e.expected, "≥ 0 s");
         }
         let off = TouchdownConfig {
             wait_walk: 0.0,
