@@ -1,7 +1,8 @@
 //! Prints, per control tick of a scenario, one leg's closed-loop state (Algorithm 1): swing
 //! progress, contact state, evidence, sensed and model torques, and the simulator's contact
 //! truth; then the metrics and the closed loop's event counts. A tool to tune
-//! `TouchdownConfig`.
+//! `TouchdownConfig`; it starts from the scenario's `[controller.touchdown]` when the scenario's
+//! mode is `closed_loop`, else from the defaults.
 //! `cargo run --release --example touchdown_probe -- scenarios/flat_walk.toml rf closed`
 //! With `TD_ALL` set it prints every leg's state, the body tilt and the sensed ground
 //! offset instead; with `TD_HOLDS`, each stance or held foot's body-relative height error
@@ -31,6 +32,7 @@ fn main() {
         .expect("scenario");
     let platform = SimPlatform::new(&built.model, &built.sim, &built.scene).expect("sim");
     let mut parts = built.run_parts(platform, None).expect("parts");
+    let scenario_touchdown = parts.controller.config().touchdown;
     parts.controller = Controller::new(
         &built.model,
         ControllerConfig {
@@ -42,7 +44,8 @@ fn main() {
                         .and_then(|v| v.parse().ok())
                         .unwrap_or(d)
                 };
-                let d = TouchdownConfig::default();
+                // The scenario's settings (`[controller.touchdown]`), else the defaults.
+                let d = scenario_touchdown.unwrap_or_default();
                 TouchdownConfig {
                     threshold: env("TD_THRESHOLD", d.threshold),
                     load_noise: env("TD_LOAD_NOISE", d.load_noise),
