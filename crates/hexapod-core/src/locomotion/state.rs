@@ -41,8 +41,9 @@ pub enum FootMode {
     /// the foot stays there, as a pushing foot does, until the gait lands it.
     Held(Point3<f64>),
     /// At the planned touchdown point lowered by this much (m, ≥ 0) along world −z
-    /// (Algorithm 1, line 14). The point is taken when the mode is first set and stays fixed
-    /// in the world: the body may walk on while the gait waits for the leg.
+    /// (Algorithm 1, line 14). Its horizontal position is taken when the mode is first set
+    /// and stays fixed in the world (the body may walk on while the gait waits for the leg);
+    /// its height follows the terrain there.
     Lowered(f64),
 }
 
@@ -60,7 +61,7 @@ pub struct Locomotion {
     neutral: PerLeg<Vector3<f64>>,
     /// Closed-loop overrides of the swing trajectory; reset at lift-off and touchdown.
     modes: PerLeg<FootMode>,
-    /// The world point a [`FootMode::Lowered`] leg is lowered from (m): its planned
+    /// The world point over which a [`FootMode::Lowered`] leg is lowered (m): its planned
     /// touchdown when the mode was set; `None` in the other modes.
     lowered_from: PerLeg<Option<Point3<f64>>>,
 }
@@ -175,7 +176,8 @@ impl Locomotion {
                         None => self.planned_touchdown(leg, input),
                     };
                     self.lowered_from[leg] = Some(origin);
-                    Some(origin - Vector3::z() * depth)
+                    let ground = chain::terrain_correction(&origin, 0.0, input.terrain);
+                    Some(ground - Vector3::z() * depth)
                 }
                 _ => None,
             };

@@ -92,9 +92,10 @@ impl Default for TouchdownConfig {
             // The paper's model until the compliant one is proven in Algorithm 1.
             stance_forces: crate::dynamics::StanceForces::Paper,
             ground_threshold: None,
-            // Off: on the paper's obstacle course 0.1 s raises travelled / commanded from
-            // 0.74 to 0.86, but on the ramp it lets the body sink ~12 mm below its plan
-            // (oversteps 0 → 23, max tilt 0.6° → 1.6°; 3 seeds).
+            // Off: at 0.1 s (`hexapod experiment paper`, 10 seeds) travelled / commanded on
+            // the obstacle course rises from 0.72 to 0.84 (oversteps 19.1 → 16.1), but on the
+            // ramp the planned body climbs away from the true one (up to 13 mm): oversteps
+            // 1.6 → 22.3, max tilt 0.80° → 1.60°.
             wait_walk: 0.0,
         }
     }
