@@ -64,7 +64,7 @@ pub struct TraceRecorder {
     trace: RunTrace,
     /// The simulated RF torques after the previous tick: the state the next tick measures.
     last_torque: Option<[f64; 3]>,
-    /// The simulated foot contacts after the previous tick, likewise.
+    /// Whether the ground carried each foot after the previous tick, likewise.
     last_contact: Option<[bool; 6]>,
     /// Which legs swung after the previous tick.
     last_swing: [bool; 6],
@@ -99,7 +99,7 @@ impl TraceRecorder {
         if let Some(contact) = self.last_contact {
             tr.detection.push(detection(v, &contact, &self.last_swing));
         }
-        self.last_contact = Some(t.contact);
+        self.last_contact = Some(std::array::from_fn(|k| loaded(t, k)));
         self.last_swing = std::array::from_fn(|k| v.data.leg_phase(LegId::ALL[k]).is_swing());
     }
 
@@ -132,7 +132,41 @@ fn detection(v: &TickView<'_>, contact: &[bool; 6], swung: &[bool; 6]) -> [Detec
     })
 }
 
+/// Whether the ground carries foot `k`: it is in contact and the contact pushes on it
+/// ([`super::detection`]'s truth).
+fn loaded(t: &crate::runtime::Truth, k: usize) -> bool {
+    t.contact[k] && t.normal_force[k] > 0.0
+}
+
 /// The model's RF torques of the tick.
 fn model_torque_rf(v: &TickView<'_>) -> Option<[f64; 3]> {
     v.data.model_torques().map(|t| rf(&t.tau.into()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::runtime::Truth;
+    use hexapod_core::Isometry3;
+
+    fn truth(contact: bool, normal_force: f64) -> Truth {
+        Truth {
+            body: Isometry3::identity(),
+            feet: [Vector3::zeros(); 6],
+            contact: [contact; 6],
+            normal_force: [normal_force; 6],
+            body_contact: false,
+            motor_torque: [0.0; 18],
+            joints: [0.0; 18],
+        }
+    }
+
+    #[test]
+    fn a_foot_is_touched_down_only_when_the_ground_pushes_on_it() {
+        // Within the simulator's contact distance but unloaded: still in the air.
+        assert!(!loaded(&truth(true, 0.0), 0));
+        assert!(loaded(&truth(true, 0.3), 5));
+        // No contact point, no contact (a force without one does not occur).
+        assert!(!loaded(&truth(false, 0.3), 2));
+    }
 }

@@ -59,6 +59,12 @@ pub struct TouchdownConfig {
     /// declare it (dimensionless, > 0). `None` (the default): [`Self::threshold`] and
     /// [`Self::min_ticks`] there too.
     pub ground_threshold: Option<f64>,
+    /// How long the body keeps walking while the gait waits for a leg at or below its
+    /// planned touchdown (s, ≥ 0), per wait: the gait's clock stands still (the waiting
+    /// swing does not end and no other leg lifts off) but the stance legs push on, so a
+    /// stride grows by at most the body speed times this. 0 stops the body as the gait waits
+    /// (the paper's legs "reach ground and stop right on before moving to the push phase").
+    pub wait_walk: f64,
 }
 
 impl Default for TouchdownConfig {
@@ -87,6 +93,11 @@ impl Default for TouchdownConfig {
             // The paper's model until the compliant one is proven in Algorithm 1.
             stance_forces: crate::dynamics::StanceForces::Paper,
             ground_threshold: None,
+            // Off: at 0.1 s (`hexapod experiment paper`, 10 seeds) travelled / commanded on
+            // the obstacle course rises from 0.72 to 0.84 (oversteps 19.1 → 16.1), but on the
+            // ramp the planned body climbs away from the true one (up to 13 mm): oversteps
+            // 1.6 → 22.3, max tilt 0.80° → 1.60°.
+            wait_walk: 0.0,
         }
     }
 }
@@ -160,6 +171,7 @@ impl TouchdownConfig {
             self.stop_error > 0.0,
             "> 0 rad",
         )?;
+        check("wait_walk", self.wait_walk, self.wait_walk >= 0.0, "≥ 0 s")?;
         check(
             "step_timeout",
             self.step_timeout,
@@ -209,5 +221,23 @@ mod tests {
         for (c, f) in bad.iter().zip(fields) {
             assert_eq!(c.validate().unwrap_err().field, f);
         }
+    }
+
+    #[test]
+    fn a_negative_or_non_finite_wait_walk_is_refused_by_name() {
+        for bad in [-0.01, f64::NAN, f64::INFINITY] {
+            let c = TouchdownConfig {
+                wait_walk: bad,
+                ..TouchdownConfig::default()
+            };
+            let e = c.validate().unwrap_err();
+            assert_eq!(e.field, "wait_walk");
+            assert_eq!(e.expected, "≥ 0 s");
+        }
+        let off = TouchdownConfig {
+            wait_walk: 0.0,
+            ..TouchdownConfig::default()
+        };
+        assert_eq!(off.validate(), Ok(()));
     }
 }
