@@ -174,7 +174,9 @@ fn hardware_log_over_the_physics_bus_draws_the_robot_on_its_ground() {
     })
     .unwrap();
     let end = bus.state();
-    let (_, world_log) = bus.finish().unwrap();
+    let (world_metrics, world_log) = bus.finish().unwrap();
+    // The session sat the robot down on its body: that is not a fall.
+    assert_eq!(world_metrics.falls, 0, "{world_metrics:?}");
 
     let log = scene_log::read(&report.log);
     assert_eq!(log.ticks.len() as u64, report.ticks);

@@ -149,6 +149,54 @@ fn lock_step_reaches_the_goal_reports_the_motor_torque_and_counts_periods() {
     let _ = std::fs::remove_file(&log);
 }
 
+/// In real time the world goes on after the client switches every servo off: the unpowered
+/// robot slumps onto its body. The metrics cover the client's drive only, so that is not a
+/// fall (it was one before, in every `hexapod dxl emulate` run's metrics.json).
+#[test]
+fn a_released_robot_slumping_onto_its_body_is_not_a_fall() {
+    let _g = serial();
+    let built = Scenario::open("flat_walk").unwrap().build().unwrap();
+    let bus = PhysicsBus::spawn(&built, PhysicsBusOptions::default()).unwrap();
+    let mut config = RobotConfig::phantomx(bus.port_name());
+    config.bus.timeout_margin = Duration::from_secs(10);
+    let mut platform = DxlPlatform::open(config).unwrap();
+    let start = platform.read().unwrap();
+    let mut hold = JointTargets {
+        position: start.position,
+        ..JointTargets::default()
+    };
+    for _ in 0..10 {
+        platform.write(&hold).unwrap();
+        platform.read().unwrap();
+    }
+    assert!(!bus.state().truth.body_contact, "held up while driven");
+    hold.enabled = [false; 18];
+    platform.write(&hold).unwrap();
+    platform.read().unwrap();
+    assert!(bus.released());
+    // Wait (simulated time, however slow the machine) until the body has lain on the ground
+    // for a few control periods.
+    let released_at = bus.state().time;
+    let mut landed = None;
+    while landed.is_none_or(|t| bus.state().time < t + 0.1) {
+        let now = bus.state();
+        assert!(
+            now.time < released_at + 5.0,
+            "the unpowered robot never slumped"
+        );
+        if now.truth.body_contact && landed.is_none() {
+            landed = Some(now.time);
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let (metrics, _) = bus.finish().unwrap();
+    assert_eq!(metrics.falls, 0, "{metrics:?}");
+    assert!(
+        metrics.duration > 0.0 && metrics.duration <= released_at + 1e-9,
+        "the metrics end at the release (t = {released_at:.3} s): {metrics:?}"
+    );
+}
+
 /// `hexapod dxl emulate --scenario flat_walk --lock-step` end to end: it prints its port,
 /// serves a client's goal writes, and when the client switches every servo off it writes
 /// metrics.json (the simulated time of the writes) and the MCAP log, and exits 0.

@@ -33,6 +33,10 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
+#[path = "support/log_events.rs"]
+mod log_events;
+use log_events::log_messages;
+
 static PTY: Mutex<()> = Mutex::new(());
 
 fn serial() -> std::sync::MutexGuard<'static, ()> {
@@ -354,17 +358,6 @@ fn the_stop_flag_ends_the_walk_and_sits() {
         ))),
         "{logs:?}"
     );
-}
-
-/// The text of every MCAP `/log` message of the log at `path`.
-fn log_messages(path: &Path) -> Vec<String> {
-    let bytes = std::fs::read(path).expect("log");
-    mcap::MessageStream::new(&bytes)
-        .unwrap()
-        .map(Result::unwrap)
-        .filter(|m| m.channel.topic == "/log")
-        .map(|m| String::from_utf8_lossy(&m.data).into_owned())
-        .collect()
 }
 
 /// The `run` metadata of the log at `path`.

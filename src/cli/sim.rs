@@ -217,7 +217,15 @@ pub fn run(args: SimArgs) -> Result<(), CliError> {
         "log": log.display().to_string(),
         "plot": plot.display().to_string(),
         "interrupted": outcome.interrupted,
+        "saturated": outcome.saturated.names().collect::<Vec<_>>(),
     });
+    if outcome.saturated.any() {
+        eprintln!(
+            "warning: the controller saturated the scenario's command at its limits ({}); \
+             the log's /log says when and by how much",
+            outcome.saturated.names().collect::<Vec<_>>().join(", ")
+        );
+    }
     let metrics_file = out.join("metrics.json");
     super::files::write(&metrics_file, format!("{report:#}\n"))?;
     if args.json {

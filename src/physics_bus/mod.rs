@@ -25,7 +25,9 @@
 //! (a robot set down powered off), and it is observed once per control period: the truth
 //! metrics ([`crate::runtime::Metrics::update_world`]) and, if asked for, an MCAP log of
 //! the simulated world. [`PhysicsBus::released`] tells when the client has switched every
-//! servo off again (the end of a `hexapod run`); [`PhysicsBus::finish`] reports.
+//! servo off again (the end of a `hexapod run`); from then on the metrics stand still (the
+//! unpowered robot slumping onto its body is not a fall) while the log goes on.
+//! [`PhysicsBus::finish`] reports.
 
 mod clock;
 mod world;

@@ -186,7 +186,11 @@ impl World {
     fn observe(&mut self) {
         let t = Truth::of_sim(&self.sim);
         let dt = self.clock.period_steps() as f64 * self.sim.world().physics_dt();
-        self.metrics.update_world(&t, dt);
+        // The metrics cover the client's drive: a released robot slumps unpowered (the
+        // world goes on, the log shows it), which is not a fall.
+        if !self.released {
+            self.metrics.update_world(&t, dt);
+        }
         let Some(rec) = self.recorder.as_mut() else {
             return;
         };

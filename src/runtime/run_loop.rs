@@ -3,6 +3,7 @@
 use super::teleop::Teleop;
 use super::{DriftedTerrain, Metrics, MetricsReport, Observe, OdometryDrift};
 use crate::recorder::{Recorder, RecorderError, Snapshot};
+use hexapod_core::command::Saturation;
 use hexapod_core::gait::{LegPhase, SwingPart};
 use hexapod_core::{
     Command, Controller, ControllerData, ControllerError, Feedback, LegId, Platform, Terrain,
@@ -125,6 +126,46 @@ pub struct RunOutcome<P> {
     pub fault: Option<String>,
     /// Control ticks run.
     pub ticks: u64,
+    /// The command parts the controller saturated at its limits in any tick (the gait's
+    /// speed, yaw rate and stride per push; pose and lift height): the robot executed less
+    /// than it was commanded. Each part's first saturation is also a `/log` warning.
+    pub saturated: Saturation,
+}
+
+/// Adds the tick's saturated command parts to `saturated`; a part saturated for the first
+/// time in the run is a `/log` warning with the commanded and the executed twist.
+fn report_saturation(
+    saturated: &mut Saturation,
+    data: &ControllerData,
+    command: &Command,
+    time: f64,
+    recorder: Option<&mut Recorder>,
+) {
+    let now = *data.saturation();
+    let all = saturated.union(&now);
+    if all == *saturated {
+        return;
+    }
+    if let Some(rec) = recorder {
+        let parts: Vec<&str> = now
+            .names()
+            .filter(|n| !saturated.names().any(|m| m == *n))
+            .collect();
+        let (c, e) = (&command.twist, data.twist());
+        let message = format!(
+            "command saturated at the controller's limits ({}): commanded vx {:.3} m/s, vy \
+             {:.3} m/s, yaw rate {:.3} rad/s; executing vx {:.3}, vy {:.3}, yaw rate {:.3}",
+            parts.join(", "),
+            c.vx,
+            c.vy,
+            c.yaw_rate,
+            e.vx,
+            e.vy,
+            e.yaw_rate
+        );
+        rec.event(time, foxglove::messages::log::Level::Warning, &message);
+    }
+    *saturated = all;
 }
 
 fn leg_telemetry(data: &ControllerData) -> ([f64; 6], [bool; 6], [bool; 6]) {
@@ -185,6 +226,8 @@ pub struct Run<P> {
     model_torque: Option<[f64; 18]>,
     /// The live command replacing the schedule, if any.
     teleop: Option<Teleop>,
+    /// The command parts saturated so far.
+    saturated: Saturation,
 }
 
 impl<P> Run<P>
@@ -238,6 +281,7 @@ where
             truth: None,
             model_torque: None,
             teleop: None,
+            saturated: Saturation::default(),
         })
     }
 
@@ -289,6 +333,12 @@ where
     /// until [`Run::stop_walking`]; zero while no fresh message is there (the deadman).
     pub fn set_teleop(&mut self, teleop: Teleop) {
         self.teleop = Some(teleop);
+    }
+
+    /// The command parts the controller saturated at its limits so far
+    /// ([`RunOutcome::saturated`]).
+    pub fn saturated(&self) -> Saturation {
+        self.saturated
     }
 
     /// Logs `message` (MCAP `/log`) at the present run time, if the run keeps a log.
@@ -379,6 +429,7 @@ where
             over,
             done,
             teleop,
+            saturated,
             ..
         } = self;
         let (believed, dt, k) = (believed.as_ref(), *dt, *done);
@@ -427,6 +478,7 @@ where
                 },
             )
             .map_err(|source| RunError::Controller { time, source })?;
+        report_saturation(saturated, data, command, time, recorder.as_mut());
         if !data.fit_report().converged() {
             metrics.fit_failed();
         }
@@ -494,6 +546,7 @@ where
             interrupted: self.interrupted,
             fault: self.fault,
             ticks: self.done,
+            saturated: self.saturated,
         })
     }
 }

@@ -265,6 +265,33 @@ impl Saturation {
             || self.lift_height
             || self.stride
     }
+
+    /// The saturated parts, by the names of their fields (`speed`, `yaw_rate`,
+    /// `body_offset`, `body_angles`, `lift_height`, `stride`), in that order.
+    pub fn names(&self) -> impl Iterator<Item = &'static str> {
+        [
+            (self.speed, "speed"),
+            (self.yaw_rate, "yaw_rate"),
+            (self.body_offset, "body_offset"),
+            (self.body_angles, "body_angles"),
+            (self.lift_height, "lift_height"),
+            (self.stride, "stride"),
+        ]
+        .into_iter()
+        .filter_map(|(on, name)| on.then_some(name))
+    }
+
+    /// The parts saturated in `self` or in `other`.
+    pub fn union(&self, other: &Saturation) -> Saturation {
+        Saturation {
+            speed: self.speed || other.speed,
+            yaw_rate: self.yaw_rate || other.yaw_rate,
+            body_offset: self.body_offset || other.body_offset,
+            body_angles: self.body_angles || other.body_angles,
+            lift_height: self.lift_height || other.lift_height,
+            stride: self.stride || other.stride,
+        }
+    }
 }
 
 /// The rate-limited command state: what the controller actually executes.
@@ -453,6 +480,24 @@ mod tests {
         assert_eq!(s.lift_height, 0.06);
         let f = s.saturation;
         assert!(f.speed && f.yaw_rate && f.body_offset && f.body_angles && f.lift_height);
+    }
+
+    #[test]
+    fn saturated_parts_are_named_in_field_order_and_joined_by_union() {
+        let a = Saturation {
+            stride: true,
+            yaw_rate: true,
+            ..Saturation::default()
+        };
+        let b = Saturation {
+            speed: true,
+            ..Saturation::default()
+        };
+        let names = |s: &Saturation| s.names().collect::<alloc::vec::Vec<_>>();
+        assert_eq!(names(&a), ["yaw_rate", "stride"]);
+        assert_eq!(names(&a.union(&b)), ["speed", "yaw_rate", "stride"]);
+        assert_eq!(Saturation::default().names().count(), 0);
+        assert_eq!(a.union(&Saturation::default()), a);
     }
 
     #[test]

@@ -405,6 +405,7 @@ pub struct Simulation {
     over: bool,
     state: Option<TickState>,
     metrics: MetricsReport,
+    saturated: Vec<&'static str>,
     log: Option<PathBuf>,
     closed: bool,
 }
@@ -419,6 +420,7 @@ impl Simulation {
             return Ok(0);
         };
         let stepped = py.detach(|| step_run(run, n));
+        self.saturated = run.saturated().names().collect();
         self.ticks += stepped.ran;
         if let Some(s) = stepped.state {
             self.state = Some(s);
@@ -447,6 +449,7 @@ impl Simulation {
             .detach(|| run.finish())
             .map_err(|e| Failure::from(e).into_py(py))?;
         self.metrics = outcome.metrics;
+        self.saturated = outcome.saturated.names().collect();
         if outcome.log.is_some() {
             self.log = outcome.log;
         }
@@ -494,6 +497,7 @@ impl Simulation {
                 over: total == 0,
                 state: None,
                 metrics: MetricsReport::default(),
+                saturated: Vec::new(),
                 log,
                 closed: false,
             })
@@ -599,6 +603,15 @@ impl Simulation {
     #[getter]
     fn metrics(&self) -> Metrics {
         Metrics::from(&self.metrics)
+    }
+
+    /// The command parts the controller saturated at its limits so far, by name (`speed`,
+    /// `yaw_rate`, `body_offset`, `body_angles`, `lift_height`, `stride`): the robot
+    /// executed less than the scenario commanded. Each part's first saturation is also a
+    /// warning in the log's `/log`.
+    #[getter]
+    fn saturated(&self) -> Vec<&'static str> {
+        self.saturated.clone()
     }
 
     /// The MCAP log path (complete once closed), or None.

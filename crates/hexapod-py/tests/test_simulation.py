@@ -334,6 +334,19 @@ def test_properties_before_and_after_the_run() -> None:
     assert m.real_time_factor > 0
 
 
+def test_a_command_beyond_the_limits_is_reported_as_saturated() -> None:
+    sim = hexapod.Simulation.from_scenario(scenario(command={"gait": "tripod", "vx": 0.5, "start": 0.5}))
+    sim.step(20)  # standing until 0.5 s: nothing saturated yet
+    assert sim.saturated == []
+    sim.run()
+    assert sim.saturated == ["speed"]
+    # Executed at the 0.12 m/s limit (after the acceleration ramp), not at 0.5 m/s.
+    assert 0.1 < sim.metrics.commanded_distance < 0.12 * 1.5
+    within = hexapod.Simulation.from_scenario(SCENARIO)
+    within.run()
+    assert within.saturated == []
+
+
 def test_a_failing_run_raises_simulation_error_and_finishes_the_log(cli: CliRunner, tmp_path: Path) -> None:
     # 2 Hz control: a 0.5 s tick is longer than the gait's shortest push, refused on tick 1.
     s = scenario(controller={"control_rate": 2.0})
