@@ -1,6 +1,7 @@
 //! `hexapod sim`: JSON metrics, the artifacts it promises, and clear errors for bad scenarios.
 
 use serde_json::Value;
+use std::path::PathBuf;
 use std::process::Command;
 
 #[path = "support/log_events.rs"]
@@ -20,16 +21,13 @@ fn hexapod(args: &[&str]) -> (bool, Value, String) {
     )
 }
 
-#[test]
-fn short_walk_reports_metrics_and_writes_log_plot_and_json() {
-    let dir = std::env::temp_dir().join(format!("hexapod-cli-sim-{}", std::process::id()));
+/// `hexapod sim --json` of the scenario `toml` in a fresh directory named after `tag`: the
+/// directory, the output directory, the report and stderr (the run must succeed).
+fn sim_json(tag: &str, toml: &str) -> (PathBuf, PathBuf, Value, String) {
+    let dir = std::env::temp_dir().join(format!("hexapod-cli-{tag}-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let scenario = dir.join("short.toml");
-    std::fs::write(
-        &scenario,
-        "name = \"short\"\nduration = 2.0\n[command]\nvx = 0.05\nstart = 0.5\n",
-    )
-    .unwrap();
+    let scenario = dir.join("scenario.toml");
+    std::fs::write(&scenario, toml).unwrap();
     let out = dir.join("out");
     let (ok, v, err) = hexapod(&[
         "sim",
@@ -39,6 +37,15 @@ fn short_walk_reports_metrics_and_writes_log_plot_and_json() {
         out.to_str().unwrap(),
     ]);
     assert!(ok, "{err}");
+    (dir, out, v, err)
+}
+
+#[test]
+fn short_walk_reports_metrics_and_writes_log_plot_and_json() {
+    let (dir, out, v, err) = sim_json(
+        "sim",
+        "name = \"short\"\nduration = 2.0\n[command]\nvx = 0.05\nstart = 0.5\n",
+    );
     let m = &v["metrics"];
     assert!((m["duration"].as_f64().unwrap() - 2.0).abs() < 1e-9);
     assert_eq!(m["falls"], 0);
@@ -61,29 +68,17 @@ fn short_walk_reports_metrics_and_writes_log_plot_and_json() {
     }
     let svg = std::fs::read_to_string(out.join("body.svg")).unwrap();
     assert!(svg.contains("<svg") && svg.contains("roll"));
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// A command beyond the gait's limits is executed saturated, and said so: on stderr, in the
 /// report and in the log's `/log`, with the commanded and the executed twist.
 #[test]
 fn a_command_beyond_the_limits_is_reported_as_saturated() {
-    let dir = std::env::temp_dir().join(format!("hexapod-cli-sat-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let scenario = dir.join("fast.toml");
-    std::fs::write(
-        &scenario,
+    let (dir, out, v, err) = sim_json(
+        "sat",
         "name = \"fast\"\nduration = 1.5\n[command]\nvx = 0.5\nstart = 0.5\n",
-    )
-    .unwrap();
-    let out = dir.join("out");
-    let (ok, v, err) = hexapod(&[
-        "sim",
-        scenario.to_str().unwrap(),
-        "--json",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(ok, "{err}");
+    );
     assert_eq!(v["saturated"], serde_json::json!(["speed"]), "{v}");
     assert!(
         err.contains(

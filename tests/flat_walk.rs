@@ -5,19 +5,13 @@ use hexapod::core::Vector3;
 use hexapod::runtime::run;
 use hexapod::scenario::Scenario;
 use hexapod_sim::SimPlatform;
-use std::path::Path;
 use std::sync::atomic::AtomicBool;
 
 /// The reference flat walk (tripod, 50 mm/s), shortened to 1 s of standing and 4 s of walking.
 fn short_flat_walk() -> Scenario {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/flat_walk.toml");
-    let text = std::fs::read_to_string(&path).expect("flat_walk.toml");
-    let text = text.replace("duration = 10.0", "duration = 5.0");
-    assert!(
-        text.contains("duration = 5.0"),
-        "flat_walk.toml changed shape"
-    );
-    Scenario::from_toml(&text, &path).expect("scenario")
+    let mut s = Scenario::open("flat_walk").expect("flat_walk");
+    s.duration = 5.0;
+    s
 }
 
 #[test]

@@ -7,23 +7,14 @@ use hexapod::experiment::{TorqueComparison, TraceRecorder};
 use hexapod::runtime::run;
 use hexapod::scenario::Scenario;
 use hexapod_sim::SimPlatform;
-use std::path::Path;
 use std::sync::atomic::AtomicBool;
 
 #[test]
 fn deflection_model_follows_the_walking_servos() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/flat_walk.toml");
-    let text = std::fs::read_to_string(&path).expect("flat_walk.toml");
     // 1 s of standing and 4 s of walking (ten tripod cycles).
-    let text = text.replace("duration = 10.0", "duration = 5.0");
-    assert!(
-        text.contains("duration = 5.0"),
-        "flat_walk.toml changed shape"
-    );
-    let built = Scenario::from_toml(&text, &path)
-        .expect("scenario")
-        .build()
-        .expect("builds");
+    let mut s = Scenario::open("flat_walk").expect("flat_walk");
+    s.duration = 5.0;
+    let built = s.build().expect("builds");
     let platform = SimPlatform::new(&built.model, &built.sim, &built.scene).expect("sim");
     let mut rec = TraceRecorder::default();
     let stop = AtomicBool::new(false);
