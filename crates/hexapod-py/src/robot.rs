@@ -5,7 +5,7 @@
 
 use crate::convert::{self, to_numpy};
 use crate::errors::{self, guard};
-use hexapod_core::{HexapodModel, Joint, LegId, Stance};
+use hexapod_core::{HexapodModel, Joint, LegId, Stance, UrdfLimits};
 use numpy::PyArrayDyn;
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
@@ -38,32 +38,51 @@ impl Robot {
         }
     }
 
-    /// Reads, parses and validates the URDF file at `path`.
+    /// Reads, parses and validates the URDF file at `path`. `max_bytes` (default 16 MiB) and
+    /// `max_depth` (element nesting, default 64) bound what is read and parsed
+    /// (`UrdfLimits`).
     ///
-    /// Raises OSError (FileNotFoundError, ...) if the file cannot be read, ModelError if the
-    /// description is not a valid hexapod.
+    /// Raises OSError (FileNotFoundError, ...) if the file cannot be read or is larger than
+    /// `max_bytes`, ModelError if the description is not a valid hexapod or nests deeper
+    /// than `max_depth`.
     #[staticmethod]
-    fn from_urdf(py: Python<'_>, path: PathBuf) -> PyResult<Robot> {
+    #[pyo3(signature = (path, *, max_bytes = None, max_depth = None))]
+    fn from_urdf(
+        py: Python<'_>,
+        path: PathBuf,
+        max_bytes: Option<usize>,
+        max_depth: Option<usize>,
+    ) -> PyResult<Robot> {
+        let limits = urdf_limits(max_bytes, max_depth);
         guard(py, || {
             let shown = path.display().to_string();
-            let text = hexapod_core::input_file::read_text(&path).map_err(|e| {
-                pyo3::exceptions::PyOSError::new_err((
-                    e.raw_os_error().unwrap_or(0),
-                    e.to_string(),
-                    shown.clone(),
-                ))
-            })?;
-            HexapodModel::from_urdf_str(&text)
+            let text = hexapod_core::input_file::read_text_limited(&path, limits.max_bytes as u64)
+                .map_err(|e| {
+                    pyo3::exceptions::PyOSError::new_err((
+                        e.raw_os_error().unwrap_or(0),
+                        e.to_string(),
+                        shown.clone(),
+                    ))
+                })?;
+            HexapodModel::from_urdf_str_with(&text, &limits)
                 .map(|model| Robot { model })
                 .map_err(|e| errors::model_error(py, &e, Some(&shown)))
         })
     }
 
-    /// Parses and validates a URDF document. Raises ModelError if it is not a valid hexapod.
+    /// Parses and validates a URDF document, within `max_bytes` and `max_depth` as
+    /// `from_urdf`. Raises ModelError if it is not a valid hexapod or exceeds a limit.
     #[staticmethod]
-    fn from_urdf_string(py: Python<'_>, text: &str) -> PyResult<Robot> {
+    #[pyo3(signature = (text, *, max_bytes = None, max_depth = None))]
+    fn from_urdf_string(
+        py: Python<'_>,
+        text: &str,
+        max_bytes: Option<usize>,
+        max_depth: Option<usize>,
+    ) -> PyResult<Robot> {
+        let limits = urdf_limits(max_bytes, max_depth);
         guard(py, || {
-            HexapodModel::from_urdf_str(text)
+            HexapodModel::from_urdf_str_with(text, &limits)
                 .map(|model| Robot { model })
                 .map_err(|e| errors::model_error(py, &e, None))
         })
@@ -284,4 +303,13 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("LEGS", PyTuple::new(m.py(), LegId::ALL.map(LegId::name))?)?;
     m.add("JOINTS", PyTuple::new(m.py(), Joint::ALL.map(Joint::name))?)?;
     Ok(())
+}
+
+/// The URDF limits with the given overrides (`None`: the default).
+fn urdf_limits(max_bytes: Option<usize>, max_depth: Option<usize>) -> UrdfLimits {
+    let d = UrdfLimits::default();
+    UrdfLimits {
+        max_bytes: max_bytes.unwrap_or(d.max_bytes),
+        max_depth: max_depth.unwrap_or(d.max_depth),
+    }
 }

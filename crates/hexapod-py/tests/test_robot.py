@@ -154,6 +154,23 @@ def test_invalid_urdf_is_a_model_error_naming_the_element(tmp_path: Path, edit, 
         hexapod.Robot.from_urdf(path)
 
 
+def test_urdf_limits_can_be_set_and_name_themselves(tmp_path: Path) -> None:
+    text = URDF.read_text()
+    size = len(text.encode())
+    # The shipped URDF nests 4 levels (robot/link/visual/geometry; <box/> closes itself).
+    assert hexapod.Robot.from_urdf_string(text, max_depth=4, max_bytes=size) == hexapod.Robot()
+    with pytest.raises(hexapod.ModelError, match=r"nested deeper than the limit of 3 levels \(UrdfLimits::max_depth\)"):
+        hexapod.Robot.from_urdf_string(text, max_depth=3)
+    with pytest.raises(hexapod.ModelError, match=rf"URDF is {size} bytes, over the limit of {size - 1} bytes"):
+        hexapod.Robot.from_urdf_string(text, max_bytes=size - 1)
+    with pytest.raises(OSError, match=rf"larger than {size - 1} bytes"):
+        hexapod.Robot.from_urdf(URDF, max_bytes=size - 1)
+    with pytest.raises(hexapod.ModelError, match=rf"^{URDF}: URDF line \d+: elements nested deeper"):
+        hexapod.Robot.from_urdf(URDF, max_depth=3)
+    with pytest.raises(OverflowError):
+        hexapod.Robot.from_urdf_string(text, max_depth=-1)
+
+
 def test_robot_is_immutable_and_comparable(robot: hexapod.Robot) -> None:
     with pytest.raises(AttributeError):
         robot.total_mass = 3.0  # type: ignore[misc]
