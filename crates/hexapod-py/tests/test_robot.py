@@ -158,7 +158,7 @@ def test_urdf_limits_can_be_set_and_name_themselves(tmp_path: Path) -> None:
     text = URDF.read_text()
     size = len(text.encode())
     # The shipped URDF nests 4 levels (robot/link/visual/geometry; <box/> closes itself).
-    assert hexapod.Robot.from_urdf_string(text, max_depth=4, max_bytes=size) == hexapod.Robot()
+    assert hexapod.Robot.from_urdf_string(text, max_depth=4, max_bytes=size) == hexapod.Robot.from_urdf(URDF)
     with pytest.raises(hexapod.ModelError, match=r"nested deeper than the limit of 3 levels \(UrdfLimits::max_depth\)"):
         hexapod.Robot.from_urdf_string(text, max_depth=3)
     with pytest.raises(hexapod.ModelError, match=rf"URDF is {size} bytes, over the limit of {size - 1} bytes"):
