@@ -594,3 +594,79 @@ fn a_search_below_the_planned_touchdown_stops_the_body() {
     assert_eq!(run.walked_searching_below, 0.0);
     assert!(run.lowered_foot_moved < 1e-9, "{}", run.lowered_foot_moved);
 }
+
+/// How far the believed ground is from the true one under the stance feet at the end of a
+/// walk on a 10° slope that is `low` m lower than believed everywhere (the map misplaced
+/// along the slope), and the counts of the closed loop with `slope_snap`.
+fn walk_on_a_low_slope(low: f64, slope_snap: Option<f64>) -> (f64, TouchdownCounts) {
+    let angle = 10f64.to_radians();
+    let truth = Ramp::new(angle, [-0.5, 0.0], 0.0, 0.0).unwrap();
+    let believed = Ramp::new(angle, [-0.5 - low / angle.tan(), 0.0], 0.0, 0.0).unwrap();
+    let config = TouchdownConfig {
+        slope_snap,
+        ..TouchdownConfig::default()
+    };
+    let run = walk_believing(
+        Some(config),
+        &believed,
+        &|m, d| plant(m, d, &truth),
+        LegId::RF,
+        -1.0,
+    );
+    let ground = run.data.believed_ground(&believed);
+    let mut worst: f64 = 0.0;
+    for leg in LegId::ALL {
+        if let LegPhase::Stance = run.data.leg_phase(leg) {
+            let p = run.data.locomotion().foot_world(leg);
+            worst = worst.max((ground.height(p.x, p.y) - truth.height(p.x, p.y)).abs());
+        }
+    }
+    (worst, counts_of(&run))
+}
+
+/// On a slope, a touchdown sensed 3 mm below the believed ground is held where it was
+/// sensed with `slope_snap` = 1 mm: the belief learns the misplacement and the later
+/// touchdowns are on time. Held on the believed ground (within half a step, the level-ground
+/// rule), the belief never learns it and every touchdown searches.
+#[test]
+fn on_a_slope_a_small_height_error_is_learnt_from_the_sensed_touchdowns() {
+    let (error, counts) = walk_on_a_low_slope(0.003, Some(0.001));
+    // Measured: 0 mm off, 3 searches (the first touchdowns on the slope) of 36.
+    assert!(error < 1e-4, "believed ground off by {error}");
+    assert!(counts.late <= 3, "{counts:?}");
+    // Measured: 3.0 mm off, every one of the 27 touchdowns searched.
+    let (error, snapped) = walk_on_a_low_slope(0.003, None);
+    assert!(
+        (error - 0.003).abs() < 1e-4,
+        "believed ground off by {error}"
+    );
+    assert!(snapped.late >= 20 && snapped.on_time == 0, "{snapped:?}");
+}
+
+/// With a leash the goal of a foot stopped by ground higher than believed never leads it
+/// down by more than the leash; without one it plunges below the slab's top while the test
+/// decides (the overstepping that `oversteps` counts in the simulator).
+#[test]
+fn a_leash_keeps_a_stopped_foot_from_being_pushed_past_the_ground() {
+    let (slab, from) = strip_under_rf(0.02, -0.01);
+    let leash = 0.004;
+    let config = TouchdownConfig {
+        leash: Some(leash),
+        ..TouchdownConfig::default()
+    };
+    let run = walk(Some(config), &slab, LegId::RF, from);
+    let free = walk(Some(TouchdownConfig::default()), &slab, LegId::RF, from);
+    // Measured: lowest goal 16.0 mm with the leash, 1.7 mm without.
+    assert!(
+        run.lowest_goal >= 0.02 - leash - 1e-9,
+        "{}",
+        run.lowest_goal
+    );
+    assert!(free.lowest_goal < 0.005, "{}", free.lowest_goal);
+    // Still stopped on the slab.
+    let [lo, hi] = run.held;
+    assert!(
+        (lo - 0.02).abs() < 1e-6 && (hi - 0.02).abs() < 1e-6,
+        "held at {lo}..{hi}"
+    );
+}

@@ -64,6 +64,9 @@ pub struct Locomotion {
     /// The world point over which a [`FootMode::Lowered`] leg is lowered (m): its planned
     /// touchdown when the mode was set; `None` in the other modes.
     lowered_from: PerLeg<Option<Point3<f64>>>,
+    /// The lowest world z (m) a swinging foot's goal may take in the next
+    /// [`Locomotion::step`] (the closed loop's leash); cleared by it.
+    floor: PerLeg<Option<f64>>,
 }
 
 impl Locomotion {
@@ -94,6 +97,7 @@ impl Locomotion {
             neutral: model.neutral_feet(),
             modes: PerLeg([FootMode::Planned; 6]),
             lowered_from: PerLeg([None; 6]),
+            floor: PerLeg([None; 6]),
         }
     }
 
@@ -138,6 +142,14 @@ impl Locomotion {
     /// lifts off or lands (closed loop, Algorithm 1). A stance leg ignores it.
     pub fn set_foot_mode(&mut self, leg: LegId, mode: FootMode) {
         self.modes[leg] = mode;
+    }
+
+    /// Keeps the goal of swinging `leg` at or above world height `z` (m) in the next
+    /// [`Locomotion::step`] only (a held foot ignores it): the closed loop's leash
+    /// (`TouchdownConfig::leash`), which lets a lowering goal lead the measured foot down
+    /// by a bounded distance.
+    pub fn set_foot_floor(&mut self, leg: LegId, z: f64) {
+        self.floor[leg] = Some(z);
     }
 
     /// The world point where the planned swing of `leg` ends (m): the touchdown target of
@@ -187,7 +199,15 @@ impl Locomotion {
             if landing || !swinging {
                 self.modes[leg] = FootMode::Planned;
             }
-            if let Some(p) = overridden {
+            let floor = match self.modes[leg] {
+                FootMode::Held(_) => None,
+                _ => self.floor[leg].filter(|_| swinging),
+            };
+            self.floor[leg] = None;
+            if let Some(mut p) = overridden {
+                if let Some(z) = floor {
+                    p.z = p.z.max(z);
+                }
                 self.feet[leg] = chain::world_to_body(&self.t_gb, &p);
                 continue;
             }
@@ -198,8 +218,11 @@ impl Locomotion {
                 }
                 (LegPhase::Stance, None) => chain::push_endpoint(&q_body, &self.feet[leg]),
                 (LegPhase::Swing(s), _) => {
-                    let p =
+                    let mut p =
                         self.swing_point(leg, input, s.progress(), s.remaining(), s.lift_height);
+                    if let Some(z) = floor {
+                        p.z = p.z.max(z);
+                    }
                     chain::world_to_body(&self.t_gb, &p)
                 }
             };

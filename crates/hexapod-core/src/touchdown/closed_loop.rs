@@ -270,6 +270,19 @@ impl ClosedLoop {
             state.dwell = 0.0;
             data.counts.steps += 1;
         }
+        if let Some(leash) = config.leash {
+            for leg in LegId::ALL {
+                let lowering = matches!(
+                    data.legs[leg].contact,
+                    FootContact::Lowering | FootContact::Searching { .. }
+                );
+                if lowering && leg_valid(tick.feedback, leg) {
+                    let foot = tick.model.leg_fk(leg, &measured_angles(tick.feedback, leg));
+                    let z = (tick.chain.t_gb() * Point3::from(foot)).z;
+                    tick.chain.set_foot_floor(leg, z - leash);
+                }
+            }
+        }
         waiting
     }
 
@@ -281,7 +294,8 @@ impl ClosedLoop {
     /// measured height would unload the leg, and since every touchdown re-bases a foot the
     /// body would sink by that deflection step after step. So the sensed ground height is the
     /// measured height lowered by the sag the stance legs show ([`stance_sag`]). If that is
-    /// within half a lowering step (`step / 2`) of the believed ground `terrain` (the planned
+    /// within half a lowering step (`step / 2`; where `terrain` slopes,
+    /// [`TouchdownConfig::slope_snap`]) of the believed ground `terrain` (the planned
     /// touchdown height at that point), the model was right and the foot is held on the
     /// believed ground, which re-anchors the belief to the plan at every such touchdown (as the
     /// stock controller does); otherwise it is held on the sensed ground. The test is on
@@ -307,8 +321,8 @@ impl ClosedLoop {
         let z = match stance_sag(tick) {
             Some(sag) => {
                 let contact = measured.z - sag;
-                let planned = terrain.height(measured.x, measured.y);
-                if (contact - planned).abs() <= 0.5 * self.config.step {
+                let (planned, slope) = terrain.height_gradient(measured.x, measured.y);
+                if (contact - planned).abs() <= self.config.snap_tolerance(slope.norm()) {
                     planned
                 } else {
                     contact

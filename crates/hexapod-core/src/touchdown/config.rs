@@ -1,5 +1,9 @@
 //! The settings of the touchdown detector and of the extended lowering of Algorithm 1.
 
+/// The gradient norm of the believed ground (dimensionless, rise over run: about 1.1°)
+/// above which [`TouchdownConfig::slope_snap`] applies.
+pub const SLOPE_SNAP_GRADIENT: f64 = 0.02;
+
 /// Settings of the closed loop of paper §IV (Algorithm 1). `ControllerConfig::touchdown =
 /// Some(..)` switches it on; `None` is the stock open-loop (NUKE-like) controller.
 ///
@@ -65,6 +69,19 @@ pub struct TouchdownConfig {
     /// stride grows by at most the body speed times this. 0 stops the body as the gait waits
     /// (the paper's legs "reach ground and stop right on before moving to the push phase").
     pub wait_walk: f64,
+    /// How far a tested foot's goal may lead the measured foot downwards (m, > 0, world z):
+    /// while a leg lowers or searches, its goal is kept at or above the foot's measured
+    /// height (FK of the measured angles) minus this, so that a foot stopped by ground it
+    /// was not expected to meet is not pushed past it while the test decides. `None` (the
+    /// default): no leash.
+    pub leash: Option<f64>,
+    /// How close to the believed ground (m, ≥ 0) a touchdown sensed where the believed
+    /// ground slopes (gradient over [`SLOPE_SNAP_GRADIENT`]) must be to be held on the
+    /// believed ground rather than where it was sensed. On a slope a height error is a
+    /// misplaced terrain (drifting odometry, a misplaced map, the body slipping behind its
+    /// plan), which the terrain-aided odometry learns only from feet held where they were
+    /// sensed. `None`: half a [`Self::step`], as on level ground.
+    pub slope_snap: Option<f64>,
 }
 
 impl Default for TouchdownConfig {
@@ -93,11 +110,31 @@ impl Default for TouchdownConfig {
             // The paper's model until the compliant one is proven in Algorithm 1.
             stance_forces: crate::dynamics::StanceForces::Paper,
             ground_threshold: None,
-            // Off: at 0.1 s (`hexapod experiment paper`, 10 seeds) travelled / commanded on
-            // the obstacle course rises from 0.72 to 0.84 (oversteps 19.1 → 16.1), but on the
-            // ramp the planned body climbs away from the true one (up to 13 mm): oversteps
-            // 1.6 → 22.3, max tilt 0.80° → 1.60°.
+            // Off: the obstacle course tilts more. Measured with slope_snap 1 mm
+            // (`hexapod experiment paper`, 10 seeds) at 0.2 s: travelled / commanded
+            // 0.718 → 0.816 (obstacle) and 0.741 → 0.890 (ramp), oversteps 19.1 → 14.4 and
+            // 0.0 → 0.0, hanging legs 2.4 → 2.1 and 0 → 0, but the obstacle's max tilt
+            // mean / worst 1.53° / 2.19° → 2.11° / 3.83° (ramp 0.32° / 0.40° → 0.56° /
+            // 0.61°), mean latency 1.46 → 1.6 ticks. Without slope_snap the ramp's planned
+            // body climbs away from the true one, which slips behind its plan (0.1 s:
+            // oversteps 1.6 → 23.3, max tilt 0.80° → 1.61°).
             wait_walk: 0.0,
+            // Off: its only use is the overstep count, at the cost of speed. At 4 mm
+            // (`hexapod experiment paper`, 10 seeds, with slope_snap) oversteps fall to
+            // 0.1 (obstacle) and 0.0 (ramp), but a lowering goal may no longer lead its
+            // lagging servos, so travelled / commanded drops to 0.40 and 0.38 and the
+            // obstacle's max tilt rises to 3.45° / 6.05° (mean / worst); at 8 mm the
+            // oversteps stay (19.3 obstacle) and the ratio still drops (0.58, 0.59).
+            leash: None,
+            // 1 mm (`hexapod experiment paper`, 10 seeds): on the ramp travelled /
+            // commanded 0.704 → 0.741, oversteps 1.6 → 0.0, max tilt mean / worst
+            // 0.80° / 1.13° → 0.32° / 0.40°, detection accuracy 86.0 % → 86.6 %, mean
+            // latency 1.52 → 1.36 ticks, hanging legs 0 and falls 0 unchanged; the
+            // obstacle course is believed level, so nothing changes there. 0 mm: ramp
+            // tilt 0.62° / 0.70°, oversteps 0.1; 2 mm: see the commit history. Without it
+            // (half a step, 5 mm) feet up to 5 mm off the believed slope are held on it,
+            // so the terrain-aided odometry never sees the misplacement until a search.
+            slope_snap: Some(0.001),
         }
     }
 }
@@ -115,6 +152,16 @@ pub struct TouchdownConfigError {
 }
 
 impl TouchdownConfig {
+    /// How close to the believed ground (m) a touchdown sensed where the believed ground's
+    /// gradient has norm `slope` must be to be held on it: [`Self::slope_snap`] where it
+    /// slopes, else half a [`Self::step`].
+    pub fn snap_tolerance(&self, slope: f64) -> f64 {
+        match self.slope_snap {
+            Some(t) if slope > SLOPE_SNAP_GRADIENT => t,
+            _ => 0.5 * self.step,
+        }
+    }
+
     /// Checks every field.
     ///
     /// # Errors
@@ -172,6 +219,12 @@ impl TouchdownConfig {
             "> 0 rad",
         )?;
         check("wait_walk", self.wait_walk, self.wait_walk >= 0.0, "≥ 0 s")?;
+        if let Some(t) = self.slope_snap {
+            check("slope_snap", t, t >= 0.0, "≥ 0 m")?;
+        }
+        if let Some(l) = self.leash {
+            check("leash", l, l > 0.0, "> 0 m")?;
+        }
         check(
             "step_timeout",
             self.step_timeout,
@@ -239,5 +292,45 @@ mod tests {
             ..TouchdownConfig::default()
         };
         assert_eq!(off.validate(), Ok(()));
+    }
+
+    #[test]
+    fn leash_and_slope_snap_are_checked_and_the_snap_applies_on_slopes_only() {
+        for (c, field) in [
+            (
+                TouchdownConfig {
+                    leash: Some(0.0),
+                    ..TouchdownConfig::default()
+                },
+                "leash",
+            ),
+            (
+                TouchdownConfig {
+                    slope_snap: Some(-0.001),
+                    ..TouchdownConfig::default()
+                },
+                "slope_snap",
+            ),
+            (
+                TouchdownConfig {
+                    slope_snap: Some(f64::NAN),
+                    ..TouchdownConfig::default()
+                },
+                "slope_snap",
+            ),
+        ] {
+            assert_eq!(c.validate().unwrap_err().field, field);
+        }
+        let d = TouchdownConfig::default();
+        assert_eq!(d.slope_snap, Some(0.001));
+        // Level believed ground: half a step; a 10° slope (gradient 0.176): the snap.
+        assert_eq!(d.snap_tolerance(0.0), 0.005);
+        assert_eq!(d.snap_tolerance(SLOPE_SNAP_GRADIENT), 0.005);
+        assert_eq!(d.snap_tolerance(0.176), 0.001);
+        let none = TouchdownConfig {
+            slope_snap: None,
+            ..d
+        };
+        assert_eq!(none.snap_tolerance(0.176), 0.005);
     }
 }

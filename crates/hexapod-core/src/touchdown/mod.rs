@@ -22,8 +22,12 @@
 //!    height is the contact point's lowered by the compliance sag the stance legs show; a
 //!    contact within half a [`TouchdownConfig::step`] of the believed ground is held on the
 //!    believed ground (judged by height, not time: the servos lag; the controller's `hold`
-//!    documents why). This is the
-//!    overstepping case: the foot stops on the unmodelled obstacle.
+//!    documents why); where the believed ground slopes, only one within
+//!    [`TouchdownConfig::slope_snap`] (there a small height error is a misplaced terrain,
+//!    which step 6 learns only from feet held where they were sensed). This is the
+//!    overstepping case: the foot stops on the unmodelled obstacle. With
+//!    [`TouchdownConfig::leash`] a lowering goal may lead the measured foot down by at most
+//!    the leash, so that a foot stopped early is not pushed past the ground meanwhile.
 //! 4. **Lower** (lines 13-14): a leg whose swing is over without contact does not land.
 //!    The gait waits (its clock and the body stand still; with
 //!    [`TouchdownConfig::wait_walk`] the body walks on through the first part of a wait
