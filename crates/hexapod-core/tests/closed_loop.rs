@@ -92,15 +92,9 @@ fn walk_with(
     walk_believing(touchdown, &Flat::default(), sense, watch, from)
 }
 
-/// [`walk_with`] believing the ground is `believed`.
-fn walk_believing(
-    touchdown: Option<TouchdownConfig>,
-    believed: &dyn Terrain,
-    sense: &dyn Fn(&HexapodModel, &ControllerData) -> Feedback,
-    watch: LegId,
-    from: f64,
-) -> Run {
-    let seconds = 3.0;
+/// The PhantomX, its controller with `touchdown` (None: stock), and the walk command: tripod
+/// at 40 mm/s forward.
+fn tripod_walker(touchdown: Option<TouchdownConfig>) -> (HexapodModel, Controller, Command) {
     let model = HexapodModel::phantomx();
     let controller = Controller::new(
         &model,
@@ -115,6 +109,19 @@ fn walk_believing(
         gait: GaitKind::Tripod.gait(),
         ..Command::default()
     };
+    (model, controller, cmd)
+}
+
+/// [`walk_with`] believing the ground is `believed`.
+fn walk_believing(
+    touchdown: Option<TouchdownConfig>,
+    believed: &dyn Terrain,
+    sense: &dyn Fn(&HexapodModel, &ControllerData) -> Feedback,
+    watch: LegId,
+    from: f64,
+) -> Run {
+    let seconds = 3.0;
+    let (model, controller, cmd) = tripod_walker(touchdown);
     let mut data = controller.init(&cmd, believed).unwrap();
     let mut lowest_goal = f64::INFINITY;
     let mut waiting = 0;
@@ -360,21 +367,27 @@ fn invalid_feedback_lands_open_loop() {
     assert!(run.lowest_goal > -1e-9);
 }
 
+/// The whole ground `depth` (m) lower than the believed flat ground (a mismodelled height;
+/// the one block, far away, is level with it).
+fn lower_everywhere(depth: f64) -> Boxes {
+    Boxes::new(
+        -depth,
+        vec![Block {
+            center: [5.0, 5.0],
+            size: [0.1, 0.1],
+            yaw: 0.0,
+            top: -depth,
+        }],
+    )
+    .unwrap()
+}
+
 #[test]
 fn ground_lower_everywhere_is_followed_by_the_body() {
     // The whole ground is 20 mm lower than believed (a mismodelled height). The first
     // touchdowns are found by lowering; the sensed offset then carries the body down and the
     // later touchdowns land where planned.
-    let ground = Boxes::new(
-        -0.02,
-        vec![Block {
-            center: [5.0, 5.0],
-            size: [0.1, 0.1],
-            yaw: 0.0,
-            top: -0.02,
-        }],
-    )
-    .unwrap();
+    let ground = lower_everywhere(0.02);
     let early = walk(Some(TouchdownConfig::default()), &ground, LegId::RF, -1.0);
     let offset = closed(&early).ground_offset();
     assert!((offset + 0.02).abs() < 2e-3, "ground offset {offset}");
@@ -483,24 +496,10 @@ struct WaitWalk {
 }
 
 fn wait_walk(wait: f64, ground: &dyn Terrain) -> WaitWalk {
-    let model = HexapodModel::phantomx();
-    let touchdown = TouchdownConfig {
+    let (model, controller, cmd) = tripod_walker(Some(TouchdownConfig {
         wait_walk: wait,
         ..TouchdownConfig::default()
-    };
-    let controller = Controller::new(
-        &model,
-        ControllerConfig {
-            touchdown: Some(touchdown),
-            ..ControllerConfig::default()
-        },
-    )
-    .unwrap();
-    let cmd = Command {
-        twist: Twist::new(0.04, 0.0, 0.0),
-        gait: GaitKind::Tripod.gait(),
-        ..Command::default()
-    };
+    }));
     let flat = Flat::default();
     let mut data = controller.init(&cmd, &flat).unwrap();
     let mut w = WaitWalk {
@@ -579,16 +578,7 @@ fn the_body_walks_on_through_a_short_wait_at_the_planned_touchdown() {
 /// stays over its planned touchdown point.
 #[test]
 fn a_search_below_the_planned_touchdown_stops_the_body() {
-    let lower = Boxes::new(
-        -0.02,
-        vec![Block {
-            center: [5.0, 5.0],
-            size: [0.1, 0.1],
-            yaw: 0.0,
-            top: -0.02,
-        }],
-    )
-    .unwrap();
+    let lower = lower_everywhere(0.02);
     let run = wait_walk(10.0, &lower);
     assert!(run.waiting > 0, "the gait never waited");
     assert_eq!(run.walked_searching_below, 0.0);
