@@ -21,6 +21,12 @@ pub struct SimConfig {
     /// Projected Gauss–Seidel sweeps per solver iteration: cheap, they tighten the contact
     /// and coxa-joint constraints (friction holding on slopes).
     pub pgs_iterations: usize,
+    /// Physics steps for which each leg's multibody mass matrix and its factorisation are
+    /// reused (1: rebuilt every step, as stock rapier does). The matrix follows the leg's
+    /// configuration, which moves by ~1 mrad per step; a change of a servo's damping rebuilds
+    /// it at once. 8 (8 ms at 1 kHz) cuts the flat walk's CPU by a third with every scenario's
+    /// metrics within the spread of floating-point rounding (see `docs/simulator-speed.md`).
+    pub mass_matrix_refresh: usize,
     /// Robot-environment contact model.
     pub contact: ContactParams,
     /// Collision shapes of the robot.
@@ -39,6 +45,7 @@ impl Default for SimConfig {
             physics_rate: 1000.0,
             solver_iterations: 1,
             pgs_iterations: 4,
+            mass_matrix_refresh: 8,
             contact: ContactParams::default(),
             geometry: CollisionGeometry::default(),
             spawn: Spawn::default(),
@@ -194,6 +201,12 @@ impl SimConfig {
             self.pgs_iterations as f64,
             "must be 1..=100",
         )?;
+        check(
+            (1..=100).contains(&self.mass_matrix_refresh),
+            "mass_matrix_refresh",
+            self.mass_matrix_refresh as f64,
+            "must be 1..=100 steps",
+        )?;
         let c = &self.contact;
         check(
             nonneg(c.friction),
@@ -300,6 +313,15 @@ mod tests {
             c.validate(),
             Err(SimError::InvalidParameter {
                 name: "contact.natural_frequency",
+                ..
+            })
+        ));
+        let mut c = SimConfig::default();
+        c.mass_matrix_refresh = 0;
+        assert!(matches!(
+            c.validate(),
+            Err(SimError::InvalidParameter {
+                name: "mass_matrix_refresh",
                 ..
             })
         ));

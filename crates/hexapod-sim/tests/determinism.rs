@@ -9,10 +9,16 @@ use hexapod_sim::{Scene, SimConfig, SimError, SimPlatform};
 /// A short scripted run: stand, then swing every coxa 10° at a limited speed; returns all
 /// feedback and the final body pose bits.
 fn script(seed: u64, control_dt: f64) -> (Vec<u64>, Vec<u64>) {
-    let config = SimConfig {
-        seed,
-        ..SimConfig::default()
-    };
+    script_with(
+        SimConfig {
+            seed,
+            ..SimConfig::default()
+        },
+        control_dt,
+    )
+}
+
+fn script_with(config: SimConfig, control_dt: f64) -> (Vec<u64>, Vec<u64>) {
     let (model, mut sim) = standing(&config, &Scene::flat());
     let mut targets = JointTargets {
         position: model.neutral_joints().to_array(),
@@ -45,6 +51,47 @@ fn same_seed_gives_bit_identical_runs() {
     let c = script(8, 0.02);
     assert_ne!(a.0, c.0);
     assert_eq!(a.1, c.1);
+}
+
+#[test]
+fn reused_mass_matrices_follow_the_exact_physics() {
+    let run = |mass_matrix_refresh| {
+        let config = SimConfig {
+            mass_matrix_refresh,
+            ..SimConfig::default()
+        };
+        let (feedback, pose) = script_with(config, 0.02);
+        let f = |bits: &[u64]| bits.iter().map(|b| f64::from_bits(*b)).collect::<Vec<_>>();
+        (f(&feedback), f(&pose))
+    };
+    let exact = run(1);
+    for refresh in [8, 32] {
+        let reused = run(refresh);
+        assert_ne!(
+            reused.1, exact.1,
+            "refresh {refresh} must change the arithmetic"
+        );
+        // Body pose after 0.6 s, the coxa swing having yawed the body by 91 mrad: within
+        // 0.05 mm and 0.1 mrad (measured: 12 µm, 52 µrad).
+        for (k, (a, b)) in reused.1.iter().zip(&exact.1).enumerate() {
+            let bound = if k < 3 { 5e-5 } else { 1e-4 };
+            assert!(
+                (a - b).abs() < bound,
+                "refresh {refresh}, X_b[{k}]: {a} vs {b}"
+            );
+        }
+        // Sensed angles within one AX-12A tick (5.1 mrad) at every control tick.
+        let worst = reused
+            .0
+            .chunks(36)
+            .zip(exact.0.chunks(36))
+            .flat_map(|(a, b)| a[..18].iter().zip(&b[..18]).map(|(x, y)| (x - y).abs()))
+            .fold(0.0, f64::max);
+        assert!(
+            worst <= 0.0052,
+            "refresh {refresh}: sensed angles {worst} rad apart"
+        );
+    }
 }
 
 #[test]

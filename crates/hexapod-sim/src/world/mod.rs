@@ -176,6 +176,9 @@ impl SimWorld {
                 leg_links[leg][k] = link_id;
                 leg_dofs[leg][k] = mb.link(link_id).map_or(0, |l| l.assembly_id());
             }
+            if let Some(mb) = physics.multibody_joints.get_multibody_mut(index) {
+                mb.set_mass_matrix_refresh(config.mass_matrix_refresh as u32);
+            }
             leg_multibodies.push(index);
         }
         let mut world = SimWorld {
