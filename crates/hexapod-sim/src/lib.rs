@@ -104,12 +104,14 @@
 //! limits given a solver row only within 0.05 rad of them (an inactive limit row applies
 //! nothing), and (the `fast` profile) a build with fat LTO; the physics rate stays at the AX-12A's 1 kHz
 //! and at 1 substep (500 Hz halves the cost but changes foot slip by +60 % and height
-//! errors by +20 %). Rapier itself is vendored with its multibody mass matrix summed on the
-//! non-zero blocks and columns only (`vendor/rapier3d/README.md`; bit-identical results,
-//! −7.6 % instructions). The remaining cost is rapier's dense multibody algebra, fixed per
-//! leg and step: flat walk at ~20× real time on one core (release profile). The
-//! measurements behind each choice, and the alternatives measured and not kept, are in
-//! `docs/simulator-speed.md`.
+//! errors by +20 %). Rapier itself is vendored (`vendor/rapier3d/README.md`): its multibody
+//! mass matrix summed on the non-zero blocks and columns only (bit-identical, −7.6 %
+//! instructions), the step's repeated forward kinematics skipped (bit-identical, −5 %), and each
+//! leg's mass matrix and factorisation reused for [`SimConfig::mass_matrix_refresh`] = 8
+//! steps, with its explicit inverse for the constraint rows (−35 %; every scenario's metrics
+//! stay within the spread that floating-point rounding alone gives them). Flat walk at ~26×
+//! real time on one core (release profile). The measurements behind each choice, and the
+//! alternatives measured and not kept, are in `docs/simulator-speed.md`.
 pub mod config;
 pub mod error;
 pub mod ground;

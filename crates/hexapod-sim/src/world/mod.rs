@@ -52,8 +52,8 @@ pub struct SimWorld {
     leg_links: PerLeg<[usize; 2]>,
     /// Generalised-coordinate indices of the femur and tibia joints in their multibody.
     leg_dofs: PerLeg<[usize; 2]>,
-    /// Mount yaw ε of each coxa (rad).
-    epsilon: PerLeg<f64>,
+    /// Each coxa's mount, Rz(ε) (ε: its mount yaw, rad).
+    mount: PerLeg<hexapod_core::UnitQuaternion<f64>>,
     body_collider: ColliderHandle,
     link_colliders: PerLeg<[ColliderHandle; 3]>,
     foot_colliders: PerLeg<ColliderHandle>,
@@ -194,7 +194,9 @@ impl SimWorld {
             leg_multibodies: PerLeg::from_fn(|l| leg_multibodies[l.index()]),
             leg_links,
             leg_dofs,
-            epsilon: model.legs().map(|l| l.epsilon),
+            mount: model.legs().map(|l| {
+                hexapod_core::UnitQuaternion::from_axis_angle(&Vector3::z_axis(), l.epsilon)
+            }),
             body_collider,
             link_colliders,
             foot_colliders,
@@ -299,9 +301,7 @@ impl SimWorld {
     /// R_coxa (eq 38).
     fn coxa_angle(&self, body: &hexapod_core::UnitQuaternion<f64>, leg: LegId) -> f64 {
         let coxa = convert::rot_to_na(*self.physics.bodies[self.links[leg][0]].rotation());
-        let mount =
-            hexapod_core::UnitQuaternion::from_axis_angle(&Vector3::z_axis(), self.epsilon[leg]);
-        let rel = ((body * mount).inverse() * coxa) * Vector3::x();
+        let rel = ((body * self.mount[leg]).inverse() * coxa) * Vector3::x();
         rel.y.atan2(rel.x)
     }
 
