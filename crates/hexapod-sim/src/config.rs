@@ -316,8 +316,10 @@ mod tests {
                 ..
             })
         ));
-        let mut c = SimConfig::default();
-        c.mass_matrix_refresh = 0;
+        let c = SimConfig {
+            mass_matrix_refresh: 0,
+            ..SimConfig::default()
+        };
         assert!(matches!(
             c.validate(),
             Err(SimError::InvalidParameter {

@@ -95,6 +95,37 @@ fn reused_mass_matrices_follow_the_exact_physics() {
 }
 
 #[test]
+fn a_servo_released_between_mass_matrix_rebuilds_goes_slack_at_once() {
+    // Torque off zeroes the servos' implicit back-EMF damping, part of the mass matrix: the
+    // change must rebuild it at once, not at the next scheduled rebuild.
+    let slump = |mass_matrix_refresh| {
+        let config = SimConfig {
+            mass_matrix_refresh,
+            ..SimConfig::default()
+        };
+        let (model, mut sim) = standing(&config, &Scene::flat());
+        sim.advance(0.305).unwrap();
+        let released = JointTargets {
+            position: model.neutral_joints().to_array(),
+            enabled: [false; 18],
+            ..JointTargets::default()
+        };
+        sim.write(&released).unwrap();
+        let start = sim.world().body_pose().x_b[2];
+        sim.advance(0.06).unwrap();
+        start - sim.world().body_pose().x_b[2]
+    };
+    let exact = slump(1);
+    let reused = slump(100);
+    assert!(exact > 0.01, "the released robot sags: {exact} m");
+    // Measured: 17.2 mm exact, 17.4 mm reused (12.7 mm if the stale damping were kept).
+    assert!(
+        (reused - exact).abs() < 1e-3,
+        "sag in 60 ms: {reused} m with reused mass matrices, {exact} m exact"
+    );
+}
+
+#[test]
 fn physics_does_not_depend_on_how_time_is_chunked() {
     let config = SimConfig::default();
     let (_, mut a) = standing(&config, &Scene::flat());
