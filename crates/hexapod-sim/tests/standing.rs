@@ -66,14 +66,13 @@ fn neutral_stance_settles_level_at_the_expected_height() {
     assert!(pose.yaw().abs() < 1e-3, "yaw {}", pose.yaw());
 
     // The simulated chain is the model's: feet at body · FK(q) for the true joint angles.
-    // Femur and tibia joints are exact (reduced coordinates); the coxa impulse joint holds
-    // its anchor to about 0.1 mm under the standing load.
+    // Every joint is exact (reduced coordinates): measured within 0.1 µm, f32 rounding.
     let q = hexapod_core::PerLeg::from_array(&w.joint_positions());
     let feet = w.feet();
     for leg in LegId::ALL {
         let fk = pose.isometry * nalgebra::Point3::from(model.leg_fk(leg, &q[leg]));
         let err = (feet[leg].position - fk.coords).norm();
-        assert!(err < 1.5e-4, "{leg}: {err}");
+        assert!(err < 1e-6, "{leg}: {err}");
         assert!(feet[leg].in_contact, "{leg} not in contact");
         // Sphere centre one radius above the ground, up to 0.5 mm of (soft-contact) penetration.
         let pen = config.geometry.foot_radius - feet[leg].position.z;
@@ -144,10 +143,10 @@ fn feedback_is_what_the_servos_report() {
     // The femurs hold the body up: positive φ turns the leg down, so the servo pushes
     // the femur down (positive torque) against the ground reaction. (Its size depends on the
     // friction the feet lock in while settling: six feet on the ground are statically
-    // indeterminate.)
+    // indeterminate. Measured 0.017-0.091 N·m, the middle and rear left legs lightest.)
     for leg in LegId::ALL {
         let femur = sim.servo(3 * leg.index() + 1).unwrap().output_torque();
-        assert!(femur > 0.03 && femur < 0.5, "{leg} femur torque {femur}");
+        assert!(femur > 0.01 && femur < 0.5, "{leg} femur torque {femur}");
     }
 }
 

@@ -80,20 +80,18 @@ pub fn link_body(
     world.bodies.insert(rb)
 }
 
-/// Where a link's rigid body frame sits in the link frame (m): at the centre of mass for the
-/// coxa, the root of its leg's multibody, at the link frame for the others.
+/// Where the body's rigid-body frame sits in `base_link` (m): at its centre of mass, since
+/// the body is the root of the robot's multibody.
 ///
 /// Rapier 0.36.1 integrates a multibody's free root by adding its generalised linear
 /// velocity, which its dynamics treat as the velocity of the root's centre of mass, to the
-/// root's frame origin (`MultibodyJoint::integrate`, no `shift23` on the root). With the
-/// coxa's CoM 40 mm out, every step moved the whole leg by ω × r·h (~15 mm/s while the coxa
-/// swings): stance feet slid backwards. A root frame at its CoM makes that lever arm zero.
-/// Child links are exact whatever their CoM (the recursion carries `shift02`/`shift23`).
-pub fn body_offset(leg: &LegModel, joint: Joint) -> Vector3<f64> {
-    match joint {
-        Joint::Coxa => leg.links[Joint::Coxa.index()].com,
-        _ => Vector3::zeros(),
-    }
+/// root's frame origin (`MultibodyJoint::integrate`, no `shift23` on the root). A root frame
+/// away from its CoM would move the whole robot by ω × r·h each step (with the coxa as root
+/// and its CoM 40 mm out, stance feet slid backwards ~15 mm/s); at the CoM that lever arm is
+/// zero. Child links are exact whatever their CoM (the recursion carries `shift02`/`shift23`),
+/// so their frames stay at their link frames.
+pub fn root_offset(body: &Inertial) -> Vector3<f64> {
+    body.com
 }
 
 /// The local joint axis of `joint` in its child link frame: +z for the coxa (eq 38), +y for

@@ -1,5 +1,5 @@
-//! The rapier world: the robot's body, six legs as reduced-coordinate multibodies hung on
-//! impulse coxa joints (see the crate docs for why), the ground and obstacles.
+//! The rapier world: the robot as one reduced-coordinate multibody (the body its free root,
+//! 18 revolute joints; see the crate docs for why), the ground and obstacles.
 //!
 //! [`SimWorld`] is pure physics: it takes one [`Drive`] per joint each step (an explicit
 //! joint torque plus an implicit joint damping, which is how the servo model acts) and
@@ -18,8 +18,8 @@ use hexapod_core::{HexapodModel, Isometry3, Joint, LegId, PerLeg, Vector3};
 use rapier3d::dynamics::{IntegrationParameters, SpringCoefficients};
 use rapier3d::math::Vector;
 use rapier3d::prelude::{
-    ColliderBuilder, ColliderHandle, ImpulseJointHandle, JointAxesMask, JointAxis, JointLimits,
-    MotorModel, MultibodyIndex, MultibodyJoint, PhysicsWorld, Ray, RigidBodyHandle,
+    ColliderBuilder, ColliderHandle, JointAxesMask, JointAxis, JointLimits, MultibodyIndex,
+    MultibodyJoint, PhysicsWorld, Ray, RigidBodyHandle,
 };
 use truth::{BodyPose, BodyVelocity, FootState, RobotPoses, euler_rates};
 
@@ -35,25 +35,16 @@ pub struct SimWorld {
     dt: f64,
     steps: u64,
     body: RigidBodyHandle,
-    /// Coxa, femur, tibia bodies per leg.
+    /// Where the body's rigid-body frame sits in `base_link` (m), see `build::root_offset`.
+    body_offset: Vector3<f64>,
+    /// Coxa, femur, tibia bodies per leg (rigid-body frames at the link frames).
     links: PerLeg<[RigidBodyHandle; 3]>,
-    /// Where each link's rigid-body frame sits in its link frame (m), see
-    /// `build::body_offset`.
-    body_offsets: PerLeg<[Vector3<f64>; 3]>,
-    /// The coxa joints: impulse joints between the body and each leg's root.
-    coxa_joints: PerLeg<ImpulseJointHandle>,
-    /// Implicit damping currently set on each coxa joint's motor (N·m·s/rad).
-    coxa_damping: PerLeg<f64>,
-    /// Whether each coxa joint's limit currently has a solver row ([`near_limit`]).
-    coxa_limited: PerLeg<bool>,
-    /// Each leg's multibody (coxa link as free root, femur and tibia joints).
-    leg_multibodies: PerLeg<MultibodyIndex>,
-    /// Multibody link ids of the femur and tibia links.
-    leg_links: PerLeg<[usize; 2]>,
-    /// Generalised-coordinate indices of the femur and tibia joints in their multibody.
-    leg_dofs: PerLeg<[usize; 2]>,
-    /// Each coxa's mount, Rz(ε) (ε: its mount yaw, rad).
-    mount: PerLeg<hexapod_core::UnitQuaternion<f64>>,
+    /// The robot's multibody: the body as free root (6 DOF), then the 18 joints.
+    multibody: MultibodyIndex,
+    /// Multibody link ids of the coxa, femur and tibia links.
+    leg_links: PerLeg<[usize; 3]>,
+    /// Generalised-coordinate indices of the coxa, femur and tibia joints.
+    leg_dofs: PerLeg<[usize; 3]>,
     body_collider: ColliderHandle,
     link_colliders: PerLeg<[ColliderHandle; 3]>,
     foot_colliders: PerLeg<ColliderHandle>,
@@ -67,8 +58,7 @@ pub struct SimWorld {
 
 impl SimWorld {
     /// Builds the world: `model`'s body and 18 links (masses, CoMs, inertias of the model,
-    /// revolute joints with the model's limits; each leg a multibody on an impulse coxa
-    /// joint), spawned per `config.spawn` with the neutral joint angles, plus `scene`'s
+    /// revolute joints with the model's limits, one multibody rooted at the body), spawned per `config.spawn` with the neutral joint angles, plus `scene`'s
     /// ground and obstacles.
     ///
     /// # Errors
@@ -85,13 +75,15 @@ impl SimWorld {
 
         let q0 = model.neutral_joints();
         let spawn = spawn_pose(model, config, scene, &q0);
-        let body = build::link_body(&mut physics, &spawn, model.body(), &Vector3::zeros());
+        let body_offset = build::root_offset(model.body());
+        let body = build::link_body(&mut physics, &spawn, model.body(), &body_offset);
         let g = &config.geometry;
         let [hx, hy, hz] = g.body_half_extents;
         let body_collider = build::robot_collider(
             &mut physics,
             body,
-            ColliderBuilder::cuboid(hx as f32, hy as f32, hz as f32),
+            ColliderBuilder::cuboid(hx as f32, hy as f32, hz as f32)
+                .translation(to_rapier(&-body_offset)),
             build::RobotPart::BodyOrFoot,
             config,
         );
@@ -99,9 +91,8 @@ impl SimWorld {
         let mut links = PerLeg([[body; 3]; 6]);
         let mut link_colliders = PerLeg([[body_collider; 3]; 6]);
         let mut foot_colliders = PerLeg([body_collider; 6]);
-        let mut body_offsets = PerLeg([[Vector3::zeros(); 3]; 6]);
-        let mut coxa_joints = Vec::with_capacity(6);
         let mut leg_handles = Vec::with_capacity(6);
+        let zero = Vector3::zeros();
         for leg in LegId::ALL {
             let lm = model.leg(leg);
             let frames = model.leg_frames(leg, &q0[leg]);
@@ -113,90 +104,81 @@ impl SimWorld {
             ];
             let radii = [g.coxa_radius, g.femur_radius, g.tibia_radius];
             let mut parent = body;
-            let mut parent_offset = Vector3::zeros();
-            let mut handles = [None; 2];
+            let mut parent_offset = body_offset;
+            let mut handles = [None; 3];
             for joint in Joint::ALL {
                 let j = joint.index();
-                let offset = build::body_offset(lm, joint);
-                body_offsets[leg][j] = offset;
-                let child = build::link_body(&mut physics, &poses[j], &lm.links[j], &offset);
+                let child = build::link_body(&mut physics, &poses[j], &lm.links[j], &zero);
                 link_colliders[leg][j] = build::robot_collider(
                     &mut physics,
                     child,
-                    build::capsule_x(0.0, lengths[j], radii[j], &offset),
+                    build::capsule_x(0.0, lengths[j], radii[j], &zero),
                     build::RobotPart::Link,
                     config,
                 );
-                let revolute = build::revolute(lm, joint, &parent_offset, &offset);
-                if joint == Joint::Coxa {
-                    coxa_joints.push(physics.impulse_joints.insert(parent, child, revolute, true));
-                } else {
-                    handles[j - 1] = physics
-                        .multibody_joints
-                        .insert(parent, child, revolute, true);
-                }
+                let revolute = build::revolute(lm, joint, &parent_offset, &zero);
+                handles[j] = physics
+                    .multibody_joints
+                    .insert(parent, child, revolute, true);
                 links[leg][j] = child;
                 parent = child;
-                parent_offset = offset;
+                parent_offset = zero;
             }
             leg_handles.push(handles);
-            foot_colliders[leg] = build::robot_collider(
-                &mut physics,
-                parent,
-                ColliderBuilder::ball(g.foot_radius as f32).translation(to_rapier(
-                    &(Vector3::new(lm.tibia_length, 0.0, 0.0) - parent_offset),
-                )),
-                build::RobotPart::BodyOrFoot,
-                config,
-            );
+            foot_colliders[leg] =
+                build::robot_collider(
+                    &mut physics,
+                    parent,
+                    ColliderBuilder::ball(g.foot_radius as f32)
+                        .translation(to_rapier(&Vector3::new(lm.tibia_length, 0.0, 0.0))),
+                    build::RobotPart::BodyOrFoot,
+                    config,
+                );
         }
         let mut environment = build::insert_ground(&mut physics, &scene.ground, config);
         for o in &scene.obstacles {
             environment.push(build::insert_obstacle(&mut physics, o, config));
         }
 
-        let mut leg_multibodies = Vec::with_capacity(6);
-        let mut leg_links = PerLeg([[0; 2]; 6]);
-        let mut leg_dofs = PerLeg([[0; 2]; 6]);
+        let not_built = |leg: LegId| SimError::InvalidParameter {
+            name: "model",
+            value: leg.index() as f64,
+            reason: "the leg's joints could not join the body's multibody",
+        };
+        let multibody = physics
+            .multibody_joints
+            .rigid_body_link(body)
+            .map(|l| l.multibody)
+            .ok_or(not_built(LegId::LF))?;
+        let mut leg_links = PerLeg([[0; 3]; 6]);
+        let mut leg_dofs = PerLeg([[0; 3]; 6]);
         for leg in LegId::ALL {
-            let not_built = SimError::InvalidParameter {
-                name: "model",
-                value: leg.index() as f64,
-                reason: "the leg's femur and tibia joints could not form a multibody",
-            };
-            let index = physics
-                .multibody_joints
-                .rigid_body_link(links[leg][0])
-                .map(|l| l.multibody)
-                .ok_or(not_built.clone())?;
             for (k, h) in leg_handles[leg.index()].iter().enumerate() {
+                let mbs = &physics.multibody_joints;
                 let (mb, link_id) = h
-                    .and_then(|h| physics.multibody_joints.get(h))
-                    .ok_or(not_built.clone())?;
+                    .and_then(|h| mbs.get(h))
+                    .filter(|_| {
+                        mbs.rigid_body_link(links[leg][k])
+                            .is_some_and(|l| l.multibody == multibody)
+                    })
+                    .ok_or(not_built(leg))?;
                 leg_links[leg][k] = link_id;
                 leg_dofs[leg][k] = mb.link(link_id).map_or(0, |l| l.assembly_id());
             }
-            if let Some(mb) = physics.multibody_joints.get_multibody_mut(index) {
-                mb.set_mass_matrix_refresh(config.mass_matrix_refresh as u32);
-            }
-            leg_multibodies.push(index);
+        }
+        if let Some(mb) = physics.multibody_joints.get_multibody_mut(multibody) {
+            mb.set_mass_matrix_refresh(config.mass_matrix_refresh as u32);
         }
         let mut world = SimWorld {
             physics,
             dt: config.physics_dt(),
             steps: 0,
             body,
+            body_offset,
             links,
-            body_offsets,
-            coxa_joints: PerLeg::from_fn(|l| coxa_joints[l.index()]),
-            coxa_damping: PerLeg([f64::NAN; 6]),
-            coxa_limited: PerLeg([true; 6]),
-            leg_multibodies: PerLeg::from_fn(|l| leg_multibodies[l.index()]),
+            multibody,
             leg_links,
             leg_dofs,
-            mount: model.legs().map(|l| {
-                hexapod_core::UnitQuaternion::from_axis_angle(&Vector3::z_axis(), l.epsilon)
-            }),
             body_collider,
             link_colliders,
             foot_colliders,
@@ -206,52 +188,31 @@ impl SimWorld {
             total_mass: model.total_mass(),
         };
         world.set_initial_state(&q0);
-        world.set_coxa_damping(&[0.0; 6]);
         Ok(world)
     }
 
-    /// Puts the femur and tibia joints at `q` (rad; the coxa links were spawned at their
-    /// angle) and clears rapier's default multibody damping.
+    /// Puts the joints at `q` (rad; the links were spawned at their angles, the multibody
+    /// starts at zero coordinates) and clears rapier's default multibody damping.
     fn set_initial_state(&mut self, q: &PerLeg<hexapod_core::JointAngles>) {
         let bodies = &mut self.physics.bodies;
+        let Some(mb) = self
+            .physics
+            .multibody_joints
+            .get_multibody_mut(self.multibody)
+        else {
+            return;
+        };
+        let mut disp = vec![0.0f32; mb.ndofs()];
         for leg in LegId::ALL {
-            let Some(mb) = self
-                .physics
-                .multibody_joints
-                .get_multibody_mut(self.leg_multibodies[leg])
-            else {
-                continue;
-            };
-            let mut disp = vec![0.0f32; mb.ndofs()];
-            disp[self.leg_dofs[leg][0]] = q[leg].phi as f32;
-            disp[self.leg_dofs[leg][1]] = q[leg].psi as f32;
-            mb.damping_mut().fill(0.0);
-            mb.apply_displacements(&disp);
-            mb.forward_kinematics(bodies, true);
-            mb.update_rigid_bodies(bodies, true);
+            let dofs = self.leg_dofs[leg];
+            disp[dofs[0]] = q[leg].theta as f32;
+            disp[dofs[1]] = q[leg].phi as f32;
+            disp[dofs[2]] = q[leg].psi as f32;
         }
-    }
-
-    /// Sets the implicit damping (N·m·s/rad) of the coxa joints' force-based motors,
-    /// touching a joint only when its value changes (a joint edit invalidates rapier's
-    /// solver caches).
-    fn set_coxa_damping(&mut self, damping: &[f64; 6]) {
-        for leg in LegId::ALL {
-            let c = damping[leg.index()];
-            if c.to_bits() == self.coxa_damping[leg].to_bits() {
-                continue;
-            }
-            if let Some(j) = self
-                .physics
-                .impulse_joints
-                .get_mut(self.coxa_joints[leg], false)
-            {
-                j.data
-                    .set_motor_model(JointAxis::AngX, MotorModel::ForceBased)
-                    .set_motor(JointAxis::AngX, 0.0, 0.0, 0.0, c as f32);
-            }
-            self.coxa_damping[leg] = c;
-        }
+        mb.damping_mut().fill(0.0);
+        mb.apply_displacements(&disp);
+        mb.forward_kinematics(bodies, true);
+        mb.update_rigid_bodies(bodies, true);
     }
 
     /// Physics step h (s).
@@ -277,18 +238,10 @@ impl SimWorld {
     /// True joint angles (rad), leg-major, in the model's convention (eqs 38-40).
     pub fn joint_positions(&self) -> [f64; 18] {
         let mut q = [0.0; 18];
-        let bodies = &self.physics.bodies;
-        let body = convert::rot_to_na(*bodies[self.body].rotation());
-        for leg in LegId::ALL {
-            let i = 3 * leg.index();
-            q[i] = self.coxa_angle(&body, leg);
-            if let Some(mb) = self
-                .physics
-                .multibody_joints
-                .get_multibody(self.leg_multibodies[leg])
-            {
-                for k in 0..2 {
-                    q[i + 1 + k] = mb
+        if let Some(mb) = self.physics.multibody_joints.get_multibody(self.multibody) {
+            for leg in LegId::ALL {
+                for k in 0..3 {
+                    q[3 * leg.index() + k] = mb
                         .link(self.leg_links[leg][k])
                         .map_or(0.0, |l| f64::from(l.joint().coords()[3]));
                 }
@@ -297,56 +250,14 @@ impl SimWorld {
         q
     }
 
-    /// Coxa angle θ (rad) of `leg` given the body's rotation: Rz(θ) = (R_body · Rz(ε))ᵀ ·
-    /// R_coxa (eq 38).
-    fn coxa_angle(&self, body: &hexapod_core::UnitQuaternion<f64>, leg: LegId) -> f64 {
-        let coxa = convert::rot_to_na(*self.physics.bodies[self.links[leg][0]].rotation());
-        let rel = ((body * self.mount[leg]).inverse() * coxa) * Vector3::x();
-        rel.y.atan2(rel.x)
-    }
-
-    /// Gives each coxa joint's limit a solver row only near or past it ([`near_limit`]),
-    /// editing a joint only when that changes (an edit invalidates rapier's solver caches).
-    fn gate_coxa_limits(&mut self) {
-        let body = convert::rot_to_na(*self.physics.bodies[self.body].rotation());
-        for leg in LegId::ALL {
-            let angle = self.coxa_angle(&body, leg) as f32;
-            let joints = &mut self.physics.impulse_joints;
-            let Some(JointLimits { min, max, .. }) = joints
-                .get(self.coxa_joints[leg])
-                .map(|j| j.data.limits[JointAxis::AngX as usize])
-            else {
-                continue;
-            };
-            let near = near_limit(angle, min, max);
-            if near == self.coxa_limited[leg] {
-                continue;
-            }
-            if let Some(j) = joints.get_mut(self.coxa_joints[leg], false) {
-                j.data.limit_axes.set(JointAxesMask::ANG_X, near);
-            }
-            self.coxa_limited[leg] = near;
-        }
-    }
-
     /// True joint velocities (rad/s), leg-major.
     pub fn joint_velocities(&self) -> [f64; 18] {
         let mut v = [0.0; 18];
-        let bodies = &self.physics.bodies;
-        let w_body = to_na(bodies[self.body].angvel());
-        for leg in LegId::ALL {
-            let i = 3 * leg.index();
-            let coxa = &bodies[self.links[leg][0]];
-            let axis = convert::rot_to_na(*coxa.rotation()) * Vector3::z();
-            v[i] = (to_na(coxa.angvel()) - w_body).dot(&axis);
-            if let Some(mb) = self
-                .physics
-                .multibody_joints
-                .get_multibody(self.leg_multibodies[leg])
-            {
-                let gv = mb.generalized_velocity();
-                for k in 0..2 {
-                    v[i + 1 + k] = f64::from(gv[self.leg_dofs[leg][k]]);
+        if let Some(mb) = self.physics.multibody_joints.get_multibody(self.multibody) {
+            let gv = mb.generalized_velocity();
+            for leg in LegId::ALL {
+                for k in 0..3 {
+                    v[3 * leg.index() + k] = f64::from(gv[self.leg_dofs[leg][k]]);
                 }
             }
         }
@@ -379,27 +290,26 @@ impl SimWorld {
                 parent = child;
             }
         }
-        for leg in LegId::ALL {
-            let i = 3 * leg.index();
-            if let Some(mb) = self
-                .physics
-                .multibody_joints
-                .get_multibody_mut(self.leg_multibodies[leg])
-            {
-                let damping = mb.damping_mut();
-                damping.fill(0.0);
-                for k in 0..2 {
-                    damping[self.leg_dofs[leg][k]] = drives[i + 1 + k].damping as f32;
+        if let Some(mb) = self
+            .physics
+            .multibody_joints
+            .get_multibody_mut(self.multibody)
+        {
+            let damping = mb.damping_mut();
+            damping.fill(0.0);
+            for leg in LegId::ALL {
+                for k in 0..3 {
+                    damping[self.leg_dofs[leg][k]] = drives[3 * leg.index() + k].damping as f32;
                 }
-                for k in 0..2 {
+            }
+            for leg in LegId::ALL {
+                for k in 0..3 {
                     if let Some(link) = mb.link_mut(self.leg_links[leg][k]) {
                         gate_limit(&mut link.joint);
                     }
                 }
             }
         }
-        self.set_coxa_damping(&core::array::from_fn(|l| drives[3 * l].damping));
-        self.gate_coxa_limits();
         self.physics.step();
         self.steps += 1;
         let p = self.physics.bodies[self.body].translation();
@@ -414,7 +324,14 @@ impl SimWorld {
 
     /// Pose of the body (`base_link`) in the world.
     pub fn body_pose(&self) -> BodyPose {
-        BodyPose::from_isometry(pose_to_na(self.physics.bodies[self.body].position()))
+        BodyPose::from_isometry(self.base_link())
+    }
+
+    /// World pose of `base_link`, whose rigid-body frame sits at its CoM.
+    fn base_link(&self) -> Isometry3<f64> {
+        let o = self.body_offset;
+        pose_to_na(self.physics.bodies[self.body].position())
+            * Isometry3::translation(-o.x, -o.y, -o.z)
     }
 
     /// Velocity of the body origin and the body's angular velocity, world frame, with Ẋ_b.
@@ -422,9 +339,9 @@ impl SimWorld {
         let rb = &self.physics.bodies[self.body];
         let omega = to_na(rb.angvel());
         let com = to_na(rb.center_of_mass());
-        let origin = to_na(rb.translation());
-        let linear = to_na(rb.linvel()) + omega.cross(&(origin - com));
         let pose = self.body_pose();
+        let origin = pose.isometry.translation.vector;
+        let linear = to_na(rb.linvel()) + omega.cross(&(origin - com));
         let x_b_dot = euler_rates(pose.x_b[3], pose.x_b[4], pose.x_b[5], &omega)
             .map(|r| [linear.x, linear.y, linear.z, r.x, r.y, r.z]);
         BodyVelocity {
@@ -438,13 +355,10 @@ impl SimWorld {
     pub fn robot_poses(&self) -> RobotPoses {
         let bodies = &self.physics.bodies;
         RobotPoses {
-            body: pose_to_na(bodies[self.body].position()),
+            body: self.base_link(),
             legs: PerLeg::from_fn(|leg| {
-                let [c, f, t] = core::array::from_fn(|j| {
-                    let o = self.body_offsets[leg][j];
-                    pose_to_na(bodies[self.links[leg][j]].position())
-                        * Isometry3::translation(-o.x, -o.y, -o.z)
-                });
+                let [c, f, t] =
+                    core::array::from_fn(|j| pose_to_na(bodies[self.links[leg][j]].position()));
                 let foot = t * Isometry3::translation(self.tibia_lengths[leg], 0.0, 0.0);
                 [c, f, t, foot]
             }),
