@@ -15,17 +15,17 @@ pub const PHYSICS_RATES: core::ops::RangeInclusive<f64> = 10.0..=100_000.0;
 pub struct SimConfig {
     /// Physics rate (Hz): 1 kHz by default, the AX-12A's own control rate (Xevelabs USB2AX protocol notes).
     pub physics_rate: f64,
-    /// Rapier solver iterations per physics step: each is a substep, and rebuilds the legs'
-    /// multibody mass matrices (the dominant cost).
+    /// Rapier solver iterations per physics step: each is a substep, and rebuilds the
+    /// robot's multibody mass matrix (the dominant cost).
     pub solver_iterations: usize,
     /// Projected Gauss–Seidel sweeps per solver iteration: cheap, they tighten the contact
-    /// and coxa-joint constraints (friction holding on slopes).
+    /// and joint-limit constraints (friction holding on slopes).
     pub pgs_iterations: usize,
-    /// Physics steps for which each leg's multibody mass matrix and its factorisation are
-    /// reused (1: rebuilt every step, as stock rapier does). The matrix follows the leg's
+    /// Physics steps for which the robot's multibody mass matrix and its factorisation are
+    /// reused (1: rebuilt every step, as stock rapier does). The matrix follows the robot's
     /// configuration, which moves by ~1 mrad per step; a change of a servo's damping rebuilds
-    /// it at once. 8 (8 ms at 1 kHz) cuts the flat walk's CPU by a third with every scenario's
-    /// metrics within the spread of floating-point rounding (see `docs/simulator-speed.md`).
+    /// it at once. 8 (8 ms at 1 kHz) keeps every scenario's metrics within the spread of
+    /// floating-point rounding (see `docs/simulator-speed.md`).
     pub mass_matrix_refresh: usize,
     /// Robot-environment contact model.
     pub contact: ContactParams,

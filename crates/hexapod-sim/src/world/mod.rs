@@ -521,3 +521,41 @@ fn spawn_pose(
         Vector3::z() * s.yaw,
     )
 }
+
+#[cfg(test)]
+// Exact comparisons: structural zeros are exact.
+#[allow(clippy::float_cmp)]
+mod tests {
+    use super::*;
+
+    /// The robot is one multibody, the body its free root; each link's body Jacobian is
+    /// non-zero only on the root's 6 dofs and its own leg's dofs up to itself, the support
+    /// the vendored rapier restricts its per-link algebra to.
+    #[test]
+    fn each_link_moves_with_the_root_and_its_own_chain_only() {
+        let model = HexapodModel::phantomx();
+        let mut world = SimWorld::new(&model, &SimConfig::default(), &Scene::flat()).unwrap();
+        world.step(&[Drive::default(); 18]).unwrap();
+        let mb = world
+            .physics
+            .multibody_joints
+            .get_multibody(world.multibody)
+            .unwrap();
+        assert_eq!(mb.ndofs(), 24);
+        assert_eq!(mb.num_links(), 19);
+        for leg in LegId::ALL {
+            for k in 0..3 {
+                let jac = mb.body_jacobian(world.leg_links[leg][k]);
+                let chain = &world.leg_dofs[leg][..=k];
+                for c in 0..24 {
+                    let column_norm = jac.column(c).norm();
+                    if c < 6 || chain.contains(&c) {
+                        assert!(column_norm > 1e-3, "{leg} link {k}: dof {c} moves nothing");
+                    } else {
+                        assert_eq!(column_norm, 0.0, "{leg} link {k}: dof {c} off its chain");
+                    }
+                }
+            }
+        }
+    }
+}
