@@ -377,6 +377,30 @@ mod tests {
     }
 
     #[test]
+    fn a_row_keeps_every_bit_of_its_metrics_through_its_json_line() {
+        // A row relayed from a Ray worker, or read back on resume, is parsed from its line:
+        // serde_json's default float parser reads this ratio one ulp low.
+        let x: f64 = 0.392_856_097_666_705_5 / 0.398_000_000_000_000_3;
+        let mut metrics = Map::new();
+        metrics.insert("distance_ratio".to_owned(), Value::from(x));
+        let row = Row {
+            run: 0,
+            key: "k".to_owned(),
+            seed: 1,
+            params: Map::new(),
+            metrics: Some(metrics),
+            error: None,
+        };
+        let line = serde_json::to_string(&row).unwrap();
+        let back: Row = serde_json::from_str(&line).unwrap();
+        assert_eq!(serde_json::to_string(&back).unwrap(), line);
+        let got = back.metrics.unwrap()["distance_ratio"]
+            .as_f64()
+            .map(f64::to_bits);
+        assert_eq!(got, Some(x.to_bits()), "{line}");
+    }
+
+    #[test]
     fn csv_fields_are_quoted_when_needed() {
         assert_eq!(csv_field("a,b"), "\"a,b\"");
         assert_eq!(csv_field("say \"hi\""), "\"say \"\"hi\"\"\"");

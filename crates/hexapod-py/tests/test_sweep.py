@@ -50,6 +50,11 @@ def rows(out: Path) -> str:
     return (out / "rows.csv").read_text()
 
 
+def row_lines(out: Path) -> list[str]:
+    """The JSON lines in run order (they are appended as the runs finish)."""
+    return sorted((out / "rows.jsonl").read_text().splitlines(), key=lambda l: json.loads(l)["run"])
+
+
 def test_a_spec_expands_into_its_runs() -> None:
     plan = hexapod.SweepPlan(SPEC)
     assert len(plan) == 8
@@ -165,6 +170,8 @@ def test_ray_rows_equal_the_local_rows(tmp_path: Path, local_ray: Any) -> None:
     assert remote["ran"] == 8
     assert remote["rows"] == local["rows"]
     assert rows(tmp_path / "ray") == rows(tmp_path / "local")
+    # Every metric to the last bit, not just as the CSV rounds it.
+    assert row_lines(tmp_path / "ray") == row_lines(tmp_path / "local")
     # Ray resumes a sweep the local backend started.
     part = tmp_path / "part"
     part.mkdir()
@@ -172,3 +179,4 @@ def test_ray_rows_equal_the_local_rows(tmp_path: Path, local_ray: Any) -> None:
     (part / "rows.jsonl").write_text("".join(lines[:5]))
     assert hexapod.sweep(SPEC, part, backend="ray")["ran"] == 3
     assert rows(part) == rows(tmp_path / "local")
+    assert row_lines(part) == row_lines(tmp_path / "local")
