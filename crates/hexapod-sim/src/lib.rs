@@ -110,8 +110,9 @@
 //! the step's repeated forward kinematics skipped (bit-identical), and the mass matrix and
 //! its factorisation reused for [`SimConfig::mass_matrix_refresh`] = 8 steps, with its
 //! explicit inverse for the constraint rows (every scenario's metrics stay within the spread
-//! that floating-point rounding alone gives them). Flat walk at ~40× real time on one core
-//! (release profile). The measurements behind each choice, and the alternatives measured and
+//! that floating-point rounding alone gives them). Flat walk at 36–40× real time on one
+//! core (release profile, user CPU, best of interleaved runs; the machine's speed drifts by up
+//! to 2× from hour to hour, down to ~20× in its slow phases). The measurements behind each choice, and the alternatives measured and
 //! not kept, are in `docs/simulator-speed.md`.
 pub mod config;
 pub mod error;
