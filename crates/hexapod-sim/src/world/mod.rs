@@ -295,15 +295,11 @@ impl SimWorld {
             .multibody_joints
             .get_multibody_mut(self.multibody)
         {
-            let damping = mb.damping_mut();
-            damping.fill(0.0);
+            mb.damping_mut().fill(0.0);
             for leg in LegId::ALL {
                 for k in 0..3 {
-                    damping[self.leg_dofs[leg][k]] = drives[3 * leg.index() + k].damping as f32;
-                }
-            }
-            for leg in LegId::ALL {
-                for k in 0..3 {
+                    mb.damping_mut()[self.leg_dofs[leg][k]] =
+                        drives[3 * leg.index() + k].damping as f32;
                     if let Some(link) = mb.link_mut(self.leg_links[leg][k]) {
                         gate_limit(&mut link.joint);
                     }
