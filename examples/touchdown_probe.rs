@@ -6,7 +6,8 @@
 //! `cargo run --release --example touchdown_probe -- scenarios/flat_walk.toml rf closed`
 //! With `TD_ALL` set it prints every leg's state, the body tilt and the sensed ground
 //! offset instead; with `TD_HOLDS`, each stance or held foot's body-relative height error
-//! (believed minus true, mm), which is what tilts the body.
+//! (believed minus true, mm), which is what tilts the body; with `TD_FOOT`, the leg's true
+//! foot position (mm), its contact and normal force (N) beside its evidence and sensed loads.
 
 use hexapod::core::touchdown::{FootContact, TouchdownConfig};
 use hexapod::core::{Controller, ControllerConfig, LegId};
@@ -94,6 +95,16 @@ fn main() {
             println!("{:5.2} r {:+5.2} p {:+5.2} | {}", v.time, r.to_degrees(), p.to_degrees(), errs.join(" "));
             return;
         }
+        if std::env::var("TD_FOOT").is_ok() {
+            let f = t.feet[i];
+            println!(
+                "{:5.2} {:?} llr {:7.2} frac {:5.2} | true foot {:6.1} {:6.1} {:6.1} contact {} N {:5.2} | sensed {:6.3} {:6.3} {:6.3}",
+                v.time, td.contact, td.evidence.llr, td.evidence.load_fraction,
+                f.x * 1e3, f.y * 1e3, f.z * 1e3, u8::from(t.contact[i]), t.normal_force[i],
+                v.feedback.load[3 * i], v.feedback.load[3 * i + 1], v.feedback.load[3 * i + 2],
+            );
+            return;
+        }
         if std::env::var("TD_ALL").is_ok() {
             let (r, p, _) = t.body.rotation.euler_angles();
             let states: Vec<String> = LegId::ALL
@@ -117,7 +128,7 @@ fn main() {
             return;
         }
         println!(
-            "{:5.2} {:5.2} {:?} {:7.2} {:5.2} {:5.1} | {:6.3} {:6.3} | {:6.3} {:6.3} | {} {} | {:6.1} {:6.1}",
+            "{:5.2} {:5.2} {:?} {:7.2} {:5.2} {:5.1} | {:6.3} {:6.3} | {:6.3} {:6.3} | {} {:5.2} {} | {:6.1} {:6.1}",
             v.time,
             progress,
             td.contact,
@@ -129,6 +140,7 @@ fn main() {
             model[0],
             model[1],
             u8::from(t.contact[i]),
+            t.normal_force[i],
             u8::from(v.data.waiting()),
             (t.body.translation.vector.x - v.data.locomotion().t_gb().translation.vector.x) * 1e3,
             (t.body.translation.vector.z - v.data.locomotion().t_gb().translation.vector.z) * 1e3,

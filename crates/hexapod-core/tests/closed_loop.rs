@@ -329,26 +329,83 @@ fn on_flat_ground_every_touchdown_is_sensed_where_planned() {
 /// ground, and every touchdown is still sensed on time, none early.
 #[test]
 fn a_ground_threshold_shortens_the_wait_at_the_planned_touchdown() {
-    let default = walk(
+    let slow = TouchdownConfig {
+        ground_threshold: None,
+        ..TouchdownConfig::default()
+    };
+    let slow = walk(Some(slow), &Flat::default(), LegId::RF, 3.0);
+    let run = walk(
         Some(TouchdownConfig::default()),
         &Flat::default(),
         LegId::RF,
         3.0,
     );
-    let quick = TouchdownConfig {
-        ground_threshold: Some(2.0),
-        ..TouchdownConfig::default()
-    };
-    let run = walk(Some(quick), &Flat::default(), LegId::RF, 3.0);
     let counts = counts_of(&run);
     assert_eq!((counts.early, counts.late), (0, 0), "{counts:?}");
-    assert!(counts.on_time >= counts_of(&default).on_time, "{counts:?}");
+    assert!(counts.on_time >= counts_of(&slow).on_time, "{counts:?}");
     assert!(
-        run.waiting < default.waiting,
-        "waited {} ticks, {} with the default",
+        run.waiting < slow.waiting,
+        "waited {} ticks, {} without the ground threshold",
         run.waiting,
-        default.waiting
+        slow.waiting
     );
+}
+
+/// Ticks the right-front foot searched at its planned touchdown per touchdown, walking with
+/// `config` on flat ground except that, while it searches or is held, something `height`
+/// (m) above the believed ground carries it (as the edge of an obstacle carries a shin).
+fn searching_ticks_per_touchdown(config: TouchdownConfig, height: f64) -> f64 {
+    let (strip, _) = strip_under_rf(height, 0.1);
+    let flat = Flat::default();
+    let searching = std::cell::Cell::new(0u32);
+    let holds = std::cell::Cell::new(0u32);
+    let was_held = std::cell::Cell::new(false);
+    let sense = |m: &HexapodModel, d: &ControllerData| {
+        let c = contact(d, LegId::RF);
+        let held = c == FootContact::Held;
+        if matches!(c, FootContact::Searching { .. }) {
+            searching.set(searching.get() + 1);
+        }
+        if held && !was_held.get() {
+            holds.set(holds.get() + 1);
+        }
+        was_held.set(held);
+        let ground: &dyn Terrain = if held || matches!(c, FootContact::Searching { .. }) {
+            &strip
+        } else {
+            &flat
+        };
+        plant(m, d, ground)
+    };
+    let run = walk_with(Some(config), &sense, LegId::RF, -1.0);
+    let counts = counts_of(&run);
+    assert_eq!(counts.early, 0, "{counts:?}");
+    assert!(holds.get() >= 5, "{} holds", holds.get());
+    f64::from(searching.get()) / f64::from(holds.get())
+}
+
+/// The one-tick decision of the ground threshold is for a foot measured on the believed
+/// ground; a foot loaded while its measured height is off it (farther than the snap
+/// tolerance) is decided by the longer test.
+#[test]
+fn a_foot_loaded_off_the_believed_ground_needs_the_longer_evidence() {
+    let quick = TouchdownConfig::default();
+    let slow = TouchdownConfig {
+        ground_threshold: None,
+        ..quick
+    };
+    assert!(quick.ground_threshold.is_some());
+    // 2 mm up: within the 5 mm tolerance, one tick decides.
+    let near = searching_ticks_per_touchdown(quick, 0.002);
+    assert!(
+        near < searching_ticks_per_touchdown(slow, 0.002),
+        "{near} ticks per touchdown"
+    );
+    assert!((near - 1.0).abs() < 1e-9, "{near} ticks per touchdown");
+    // 8 mm up: off the believed ground, the longer test decides: two ticks or more (with
+    // the one-tick decision there it would be 1).
+    let off = searching_ticks_per_touchdown(quick, 0.008);
+    assert!(off >= 2.0, "{off} ticks per touchdown");
 }
 
 #[test]
@@ -415,7 +472,14 @@ fn a_held_foot_whose_support_gives_way_is_released_and_lowered() {
         let ground: &dyn Terrain = if held_ticks.get() > 0 { &flat } else { &slab };
         plant(m, d, ground)
     };
-    let run = walk_with(Some(TouchdownConfig::default()), &sense, LegId::RF, from);
+    // The two-tick test everywhere: the one-tick decisions of the ground threshold land the
+    // other legs of the tripod at once, so the gait would land the foot on the vanished slab
+    // before two ticks of evidence release it.
+    let config = TouchdownConfig {
+        ground_threshold: None,
+        ..TouchdownConfig::default()
+    };
+    let run = walk_with(Some(config), &sense, LegId::RF, from);
     let counts = counts_of(&run);
     assert!(counts.released >= 1, "{counts:?}");
     // Lowered to the flat ground after the release.

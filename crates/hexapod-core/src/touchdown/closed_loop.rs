@@ -184,37 +184,54 @@ impl ClosedLoop {
             state.evidence = correspondence(&sensed, &hypotheses, config);
             if held {
                 // A held foot that loses its support before the gait lands it (it slid off an
-                // edge it was stopped on): the same test with the hypotheses swapped releases it,
-                // and it lowers again along its planned swing.
+                // edge it was stopped on): the test that declared it, with the hypotheses
+                // swapped, releases it, and it lowers again.
                 let lost = Evidence {
                     llr: -state.evidence.llr,
                     ..state.evidence
                 };
+                let (h, n) = state.declared_by;
                 if have_model
                     && leg_valid(tick.feedback, leg)
-                    && state.release.update(&lost, config)
+                    && state.release.update_with(&lost, h, n)
                 {
-                    state.contact = FootContact::Lowering;
                     state.trigger.reset();
                     state.release.reset();
                     data.counts.released += 1;
-                    tick.chain.set_foot_mode(leg, FootMode::Planned);
+                    if swing.remaining() <= tick.dt + 1e-9 {
+                        // The swing is over: search from the planned touchdown at once, so
+                        // the gait does not land the leg before it is found.
+                        state.contact = FootContact::Searching {
+                            depth: 0.0,
+                            target: 0.0,
+                        };
+                        state.dwell = 0.0;
+                        tick.chain.set_foot_mode(leg, FootMode::Lowered(0.0));
+                        waiting = true;
+                    } else {
+                        state.contact = FootContact::Lowering;
+                        tick.chain.set_foot_mode(leg, FootMode::Planned);
+                    }
                 }
                 continue;
             }
-            let at_ground =
-                matches!(state.contact, FootContact::Searching { depth, .. } if depth == 0.0);
-            let fired = match (at_ground, config.ground_threshold) {
-                (true, Some(h)) => state.trigger.update_with(&state.evidence, h, 1),
-                _ => state.trigger.update(&state.evidence, config),
+            let at_ground = matches!(state.contact, FootContact::Searching { depth, .. } if depth == 0.0)
+                && matches!(
+                    self.sensed_ground(terrain, tick, leg).1,
+                    Some(SensedGround::Believed(_))
+                );
+            let test = match (at_ground, config.ground_threshold) {
+                (true, Some(h)) => (h, 1),
+                _ => (config.threshold, config.min_ticks),
             };
-            if fired {
+            if state.trigger.update_with(&state.evidence, test.0, test.1) {
                 match state.contact {
                     FootContact::Searching { depth, .. } if depth > 0.0 => data.counts.late += 1,
                     FootContact::Searching { .. } => data.counts.on_time += 1,
                     _ => data.counts.early += 1,
                 }
                 self.hold(terrain, data, tick, leg);
+                data.legs[leg].declared_by = test;
                 continue;
             }
             // Not in contact (yet). Searching below the planned touchdown, or about to reach it?
@@ -316,24 +333,40 @@ impl ClosedLoop {
         tick: &mut Tick<'_>,
         leg: LegId,
     ) {
-        let foot = tick.model.leg_fk(leg, &measured_angles(tick.feedback, leg));
-        let measured: Point3<f64> = tick.chain.t_gb() * Point3::from(foot);
-        let z = match stance_sag(tick) {
-            Some(sag) => {
-                let contact = measured.z - sag;
-                let (planned, slope) = terrain.height_gradient(measured.x, measured.y);
-                if (contact - planned).abs() <= self.config.snap_tolerance(slope.norm()) {
-                    planned
-                } else {
-                    contact
-                }
-            }
+        let (measured, sensed) = self.sensed_ground(terrain, tick, leg);
+        let z = match sensed {
+            Some(SensedGround::Believed(z) | SensedGround::Off(z)) => z,
             None => tick.chain.foot_world(leg).z,
         };
         data.legs[leg].contact_point = Some(measured);
+        data.legs[leg].declared_by = (self.config.threshold, self.config.min_ticks);
         let held = Point3::new(measured.x, measured.y, z);
         tick.chain.set_foot_mode(leg, FootMode::Held(held));
         data.legs[leg].contact = FootContact::Held;
+    }
+
+    /// Where `leg`'s foot is (FK (38)-(40) of the measured angles, in the world by T_gb) and
+    /// the ground height it would be held at if it were touching there: its height lowered
+    /// by the stance legs' compliance sag, snapped to the believed ground `terrain` when within
+    /// [`TouchdownConfig::snap_tolerance`] of it. `None` without a sag estimate.
+    fn sensed_ground<T: Terrain + ?Sized>(
+        &self,
+        terrain: &T,
+        tick: &Tick<'_>,
+        leg: LegId,
+    ) -> (Point3<f64>, Option<SensedGround>) {
+        let foot = tick.model.leg_fk(leg, &measured_angles(tick.feedback, leg));
+        let measured: Point3<f64> = tick.chain.t_gb() * Point3::from(foot);
+        let sensed = stance_sag(tick).map(|sag| {
+            let contact = measured.z - sag;
+            let (planned, slope) = terrain.height_gradient(measured.x, measured.y);
+            if (contact - planned).abs() <= self.config.snap_tolerance(slope.norm()) {
+                SensedGround::Believed(planned)
+            } else {
+                SensedGround::Off(contact)
+            }
+        });
+        (measured, sensed)
     }
 
     /// Algorithm 1, line 13 (`is_motors_stop`): all three joints of `leg` slower than
@@ -439,6 +472,15 @@ fn hypothesis(
             tick.dynamics.deflection_touchdown(tick.ip, leg, &servos)
         }
     }
+}
+
+/// The ground height a foot would be held at (m, world z).
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum SensedGround {
+    /// On the believed ground, within the snap tolerance of it: the model was right.
+    Believed(f64),
+    /// Off the believed ground: where the foot is, lowered by the compliance sag.
+    Off(f64),
 }
 
 /// True if all three joints of `leg` were read in this tick.

@@ -58,10 +58,14 @@ pub struct TouchdownConfig {
     /// springs would give it, or `deflection`, what the other legs' servo deflections
     /// leave of the body's load ([`crate::dynamics::StanceForces`]).
     pub stance_forces: crate::dynamics::StanceForces,
-    /// The CUSUM threshold while a foot waits at its planned touchdown (the gait waiting for
-    /// it, searching at depth 0), where contact is expected: one tick of evidence may then
-    /// declare it (dimensionless, > 0). `None` (the default): [`Self::threshold`] and
-    /// [`Self::min_ticks`] there too.
+    /// The CUSUM threshold where contact is expected: while a foot waits at its planned
+    /// touchdown (the gait waiting for it, searching at depth 0) and is measured on the
+    /// believed ground (its FK height, less the compliance sag, within
+    /// [`Self::snap_tolerance`] of it). One tick of evidence may then declare contact, and
+    /// one tick against it releases the foot (dimensionless, > 0). Elsewhere, and with
+    /// `None`, [`Self::threshold`] and [`Self::min_ticks`] decide: a foot loaded away from
+    /// where the ground should be (a shin on an obstacle's edge, a foot on the edge of a
+    /// step) needs the longer evidence.
     pub ground_threshold: Option<f64>,
     /// How long the body keeps walking while the gait waits for a leg at or below its
     /// planned touchdown (s, ≥ 0), per wait: the gait's clock stands still (the waiting
@@ -109,7 +113,15 @@ impl Default for TouchdownConfig {
             step_timeout: 0.5,
             // The paper's model until the compliant one is proven in Algorithm 1.
             stance_forces: crate::dynamics::StanceForces::Paper,
-            ground_threshold: None,
+            // `hexapod experiment paper --over-bus`, 10 seeds, obstacle / ramp: mean latency
+            // 1.47 / 1.36 → 0.40 / 0.24 ticks, accuracy 84.8 / 86.7 % → 93.9 / 97.3 %,
+            // travelled / commanded 0.708 / 0.724 → 0.759 / 0.798; hanging legs, oversteps
+            // and tilt within the seed-to-seed scatter (30 seeds, obstacle: hanging 2.8 →
+            // 3.2, oversteps 20.1 → 20.7, max tilt mean 1.79° → 1.86°; ramp tilt 0.32° →
+            // 0.33°). Without the on-the-believed-ground condition the obstacle's worst tilt
+            // over 30 seeds rose 3.29° → 4.37° (feet loaded by their shins on the block's
+            // edges); with one tick everywhere (min_ticks 1) the mean rose to 2.49°.
+            ground_threshold: Some(4.0),
             // Off: the obstacle course tilts more. Measured with slope_snap 1 mm
             // (`hexapod experiment paper`, 10 seeds) at 0.2 s: travelled / commanded
             // 0.718 → 0.816 (obstacle) and 0.741 → 0.890 (ramp), oversteps 19.1 → 14.4 and

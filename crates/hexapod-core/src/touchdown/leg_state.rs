@@ -44,6 +44,9 @@ pub struct LegTouchdown {
     pub(crate) trigger: ContactTrigger,
     /// The accumulator of evidence against contact while held.
     pub(crate) release: ContactTrigger,
+    /// The threshold and fewest ticks of the test that declared the held contact: evidence
+    /// against it as strong releases it.
+    pub(crate) declared_by: (f64, u32),
     /// Time spent at the current search depth (s).
     pub(crate) dwell: f64,
 }

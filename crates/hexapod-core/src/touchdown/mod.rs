@@ -15,7 +15,9 @@
 //!    τ_a are the two hypotheses ([`Hypotheses`]); [`correspondence`] scores the sensed load
 //!    against them (a log-likelihood ratio) and a [`ContactTrigger`] (Page's CUSUM with
 //!    [`TouchdownConfig::threshold`], each tick clipped so that at least
-//!    [`TouchdownConfig::min_ticks`] are needed) turns the scores into a decision.
+//!    [`TouchdownConfig::min_ticks`] are needed) turns the scores into a decision. Where
+//!    contact is expected (a foot waiting at its planned touchdown and measured on the
+//!    believed ground) the lower [`TouchdownConfig::ground_threshold`] lets one tick decide.
 //! 3. **Stop** (lines 9-12): on contact the leg's endpoint becomes FK of its measured angles
 //!    (38)-(40), placed in the world by T_gb (the contact point); the foot stays there (as a
 //!    pushing foot does) until the gait lands it, and the push starts from there. Its goal
@@ -41,8 +43,10 @@
 //!    contact; a leg that reaches the depth limit lands where it is. Both are counted
 //!    ([`TouchdownCounts`]).
 //! 5. **Release**: a held foot keeps being tested until the gait lands it; if the evidence
-//!    turns against contact (the same CUSUM with the hypotheses swapped), its support gave
-//!    way (it was stopped on an edge and slid off) and it is released to lower again.
+//!    turns against contact (the CUSUM that declared it, with the hypotheses swapped), its
+//!    support gave way (it was stopped on an edge and slid off) and it is released to lower
+//!    again: along its planned swing, or, if the swing is over, searching from the planned
+//!    touchdown at once, so that the gait never lands a released foot unsupported.
 //! 6. **Follow the ground**: the believed terrain is raised by the median height of the
 //!    stance feet above it ([`ClosedLoopData::ground_offset`], followed at the body speed
 //!    limit); the controller's terrain fit Q_ter then keeps the body SP_z above that ground,
