@@ -216,10 +216,10 @@ impl ClosedLoop {
                 continue;
             }
             let at_ground = matches!(state.contact, FootContact::Searching { depth, .. } if depth == 0.0)
-                && matches!(
-                    self.sensed_ground(terrain, tick, leg).1,
-                    Some(SensedGround::Believed(_))
-                );
+                && self
+                    .sensed_ground(terrain, tick, leg)
+                    .1
+                    .is_some_and(|g| g.on_belief(config));
             let test = match (at_ground, config.ground_threshold) {
                 (true, Some(h)) => (h, 1),
                 _ => (config.threshold, config.min_ticks),
@@ -335,7 +335,8 @@ impl ClosedLoop {
     ) {
         let (measured, sensed) = self.sensed_ground(terrain, tick, leg);
         let z = match sensed {
-            Some(SensedGround::Believed(z) | SensedGround::Off(z)) => z,
+            Some(g) if g.on_belief(&self.config) => g.believed,
+            Some(g) => g.height,
             None => tick.chain.foot_world(leg).z,
         };
         data.legs[leg].contact_point = Some(measured);
@@ -346,9 +347,9 @@ impl ClosedLoop {
     }
 
     /// Where `leg`'s foot is (FK (38)-(40) of the measured angles, in the world by T_gb) and
-    /// the ground height it would be held at if it were touching there: its height lowered
-    /// by the stance legs' compliance sag, snapped to the believed ground `terrain` when within
-    /// [`TouchdownConfig::snap_tolerance`] of it. `None` without a sag estimate.
+    /// the ground height it shows if it is touching there: its height lowered by the stance
+    /// legs' compliance sag, beside the believed ground `terrain` under it. `None` without a
+    /// sag estimate.
     fn sensed_ground<T: Terrain + ?Sized>(
         &self,
         terrain: &T,
@@ -358,12 +359,11 @@ impl ClosedLoop {
         let foot = tick.model.leg_fk(leg, &measured_angles(tick.feedback, leg));
         let measured: Point3<f64> = tick.chain.t_gb() * Point3::from(foot);
         let sensed = stance_sag(tick).map(|sag| {
-            let contact = measured.z - sag;
-            let (planned, slope) = terrain.height_gradient(measured.x, measured.y);
-            if (contact - planned).abs() <= self.config.snap_tolerance(slope.norm()) {
-                SensedGround::Believed(planned)
-            } else {
-                SensedGround::Off(contact)
+            let (believed, slope) = terrain.height_gradient(measured.x, measured.y);
+            SensedGround {
+                height: measured.z - sag,
+                believed,
+                slope: slope.norm(),
             }
         });
         (measured, sensed)
@@ -474,13 +474,23 @@ fn hypothesis(
     }
 }
 
-/// The ground height a foot would be held at (m, world z).
+/// The ground a measured foot shows if it touches, beside the believed one (world z).
 #[derive(Clone, Copy, Debug, PartialEq)]
-enum SensedGround {
-    /// On the believed ground, within the snap tolerance of it: the model was right.
-    Believed(f64),
-    /// Off the believed ground: where the foot is, lowered by the compliance sag.
-    Off(f64),
+struct SensedGround {
+    /// The foot's measured height lowered by the stance legs' compliance sag (m).
+    height: f64,
+    /// The believed ground's height under the foot (m).
+    believed: f64,
+    /// The believed ground's gradient norm there (rise over run).
+    slope: f64,
+}
+
+impl SensedGround {
+    /// Whether the sensed ground is the believed one: within
+    /// [`TouchdownConfig::snap_tolerance`] of it.
+    fn on_belief(&self, config: &TouchdownConfig) -> bool {
+        (self.height - self.believed).abs() <= config.snap_tolerance(self.slope)
+    }
 }
 
 /// True if all three joints of `leg` were read in this tick.
