@@ -486,6 +486,66 @@ fn a_held_foot_whose_support_gives_way_is_released_and_lowered() {
     assert!(run.lowest_goal < 0.002, "lowest goal {}", run.lowest_goal);
 }
 
+/// Ground flat at z = 0 but for 5 mm pits along the paths of LM and RR (the other legs of
+/// RF's tripod) and, if `rf_pit`, a 10 mm pit along RF's.
+fn tripod_pits(rf_pit: bool) -> Boxes {
+    let model = HexapodModel::phantomx();
+    let pit = |leg: LegId, top: f64| {
+        let n = model.neutral_foot(leg);
+        Block {
+            center: [n.x + 0.24, n.y],
+            size: [0.5, 0.1],
+            yaw: 0.0,
+            top,
+        }
+    };
+    let mut blocks = vec![pit(LegId::LM, -0.005), pit(LegId::RR, -0.005)];
+    if rf_pit {
+        blocks.push(pit(LegId::RF, -0.01));
+    }
+    Boxes::new(0.0, blocks).unwrap()
+}
+
+/// A foot held at its planned touchdown whose ground gives way in the very tick the gait
+/// stops waiting for the other feet of its tripod must search from there at once: released
+/// into its planned swing, the gait would land it on the believed ground in that tick,
+/// 10 mm above the pit.
+#[test]
+fn a_foot_released_after_its_swing_ended_searches_before_it_lands() {
+    let (before, after) = (tripod_pits(false), tripod_pits(true));
+    let collapsed = std::cell::Cell::new(false);
+    let lm_down = std::cell::Cell::new(0u32);
+    let landed_at = std::cell::Cell::new(None);
+    let sense = |m: &HexapodModel, d: &ControllerData| {
+        let lm_goal = d.locomotion().foot_world(LegId::LM).z;
+        let lm_searching = matches!(contact(d, LegId::LM), FootContact::Searching { .. });
+        // LM's (and RR's) goal has been on its pit's floor for a tick: its second tick of
+        // evidence, the one that holds it, is the next one; RF's ground gives way then.
+        lm_down.set(if lm_searching && lm_goal <= -0.005 + 1e-9 {
+            lm_down.get() + 1
+        } else {
+            0
+        });
+        if !collapsed.get() && contact(d, LegId::RF) == FootContact::Held && lm_down.get() == 2 {
+            collapsed.set(true);
+        }
+        let released = d.closed_loop().is_some_and(|c| c.counts().released > 0);
+        if released && landed_at.get().is_none() && d.leg_phase(LegId::RF) == LegPhase::Stance {
+            landed_at.set(Some(d.locomotion().foot_world(LegId::RF).z));
+        }
+        let ground: &dyn Terrain = if collapsed.get() { &after } else { &before };
+        plant(m, d, ground)
+    };
+    let run = walk_with(Some(TouchdownConfig::default()), &sense, LegId::RF, -1.0);
+    let counts = counts_of(&run);
+    assert!(collapsed.get() && counts.released >= 1, "{counts:?}");
+    let z = landed_at.get().expect("the foot landed after its release");
+    assert!(
+        z < -0.009,
+        "landed with its goal at z = {z} m over the pit at -0.01 m"
+    );
+}
+
 #[test]
 fn a_misplaced_ramp_is_found_where_the_feet_meet_it() {
     // The controller believes a 10° ramp starts 50 mm before it really does (drifted
