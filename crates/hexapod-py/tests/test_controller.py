@@ -173,6 +173,7 @@ def test_the_closed_loop_lowers_a_leg_that_finds_no_ground(robot: hexapod.Robot)
         ({"search_speed": None}, TypeError, r"^touchdown.search_speed: None has no value"),
         ({"min_ticks": -1}, ValueError, r"^touchdown.min_ticks: invalid value: integer `-1`"),
         ({"min_ticks": 2.5}, ValueError, r"^touchdown.min_ticks: invalid type: floating point"),
+        ({"ground_threshold": True}, ValueError, r"^touchdown.ground_threshold: .*false to switch it off"),
         ("yes", ValueError, "touchdown must be"),
     ],
 )
@@ -181,6 +182,21 @@ def test_bad_touchdown_settings_are_named(
 ) -> None:
     with pytest.raises(error, match=match):
         hexapod.Controller(robot, touchdown=touchdown)  # type: ignore[arg-type]
+
+
+def test_an_optional_touchdown_setting_is_switched_off_by_false(robot: hexapod.Robot) -> None:
+    # As in a scenario file (`ground_threshold = false`); the default is a number.
+    walk = {"vx": 0.04, "gait": "tripod"}
+    ctls = [hexapod.Controller(robot, touchdown=t) for t in ({}, {"ground_threshold": 4.0}, {"ground_threshold": False})]
+    feedback = {
+        "position": robot.neutral_joints().reshape(18),
+        "velocity": np.zeros(18),
+        "load": np.zeros(18),
+        "valid": [True] * 18,
+    }
+    targets = [ctl.tick(walk, 0.02, feedback=feedback) for ctl in ctls]
+    np.testing.assert_array_equal(targets[0], targets[1])
+    np.testing.assert_array_equal(targets[0], targets[2])
 
 
 @pytest.mark.parametrize(

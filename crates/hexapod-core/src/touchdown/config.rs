@@ -12,6 +12,8 @@ pub const SLOPE_SNAP_GRADIENT: f64 = 0.02;
 /// ROBOTIS e-Manual, AX-12A control table, Present Load) at a 50 Hz control rate. Each
 /// default is stated once, with its reason, in [`TouchdownConfig::default`]; the module
 /// documentation of [`super`] explains how each field enters the test and how to tune it.
+/// In scenario files and Python dicts an optional setting (`ground_threshold`, `leash`,
+/// `slope_snap`) is a number, or `false` to switch it off.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
@@ -66,6 +68,7 @@ pub struct TouchdownConfig {
     /// `None`, [`Self::threshold`] and [`Self::min_ticks`] decide: a foot loaded away from
     /// where the ground should be (a shin on an obstacle's edge, a foot on the edge of a
     /// step) needs the longer evidence.
+    #[cfg_attr(feature = "serde", serde(with = "off_or_value"))]
     pub ground_threshold: Option<f64>,
     /// How long the body keeps walking while the gait waits for a leg at or below its
     /// planned touchdown (s, ≥ 0), per wait: the gait's clock stands still (the waiting
@@ -78,6 +81,7 @@ pub struct TouchdownConfig {
     /// height (FK of the measured angles) minus this, so that a foot stopped by ground it
     /// was not expected to meet is not pushed past it while the test decides. `None` (the
     /// default): no leash.
+    #[cfg_attr(feature = "serde", serde(with = "off_or_value"))]
     pub leash: Option<f64>,
     /// How close to the believed ground (m, ≥ 0) a touchdown sensed where the believed
     /// ground slopes (gradient over [`SLOPE_SNAP_GRADIENT`]) must be to be held on the
@@ -85,6 +89,7 @@ pub struct TouchdownConfig {
     /// misplaced terrain (drifting odometry, a misplaced map, the body slipping behind its
     /// plan), which the terrain-aided odometry learns only from feet held where they were
     /// sensed. `None`: half a [`Self::step`], as on level ground.
+    #[cfg_attr(feature = "serde", serde(with = "off_or_value"))]
     pub slope_snap: Option<f64>,
 }
 
@@ -251,6 +256,30 @@ impl TouchdownConfig {
 mod tests {
     use super::*;
 
+    #[cfg(feature = "toml")]
+    #[test]
+    fn an_optional_setting_is_switched_off_by_false_and_round_trips() {
+        use std::string::ToString;
+        let parse = |text: &str| toml::from_str::<TouchdownConfig>(text);
+        let c = parse("ground_threshold = false\nslope_snap = 0.002\nleash = 4\n").unwrap();
+        assert_eq!(
+            (c.ground_threshold, c.slope_snap, c.leash),
+            (None, Some(0.002), Some(4.0))
+        );
+        assert_eq!(parse(&toml::to_string(&c).unwrap()).unwrap(), c);
+        let d = TouchdownConfig::default();
+        assert_eq!(parse("").unwrap(), d);
+        assert_eq!(parse(&toml::to_string(&d).unwrap()).unwrap(), d);
+        for bad in ["ground_threshold = true", "slope_snap = \"off\""] {
+            let e = parse(bad).unwrap_err().to_string();
+            assert!(
+                e.contains(&bad[..bad.find(' ').unwrap()])
+                    && e.contains("a number, or false to switch it off"),
+                "{e}"
+            );
+        }
+    }
+
     #[test]
     fn defaults_are_valid_and_each_bad_field_is_named() {
         assert_eq!(TouchdownConfig::default().validate(), Ok(()));
@@ -344,5 +373,68 @@ mod tests {
             ..d
         };
         assert_eq!(none.snap_tolerance(0.176), 0.005);
+    }
+}
+
+/// (De)serialises an optional setting as its value or `false` (off): TOML has no null, so a
+/// setting that is on by default (`ground_threshold`, `slope_snap`) is switched off in a
+/// scenario file by `= false`; JSON `null` (Python `None`) is off too.
+#[cfg(feature = "serde")]
+mod off_or_value {
+    use core::fmt;
+    use serde::Serializer;
+    use serde::de::{self, Deserializer, Visitor};
+
+    pub fn serialize<S: Serializer>(v: &Option<f64>, s: S) -> Result<S::Ok, S::Error> {
+        match v {
+            Some(x) => s.serialize_f64(*x),
+            None => s.serialize_bool(false),
+        }
+    }
+
+    struct OffOrValue;
+
+    impl<'de> Visitor<'de> for OffOrValue {
+        type Value = Option<f64>;
+
+        fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+            f.write_str("a number, or false to switch it off")
+        }
+
+        fn visit_f64<E: de::Error>(self, v: f64) -> Result<Self::Value, E> {
+            Ok(Some(v))
+        }
+
+        fn visit_i64<E: de::Error>(self, v: i64) -> Result<Self::Value, E> {
+            Ok(Some(v as f64))
+        }
+
+        fn visit_u64<E: de::Error>(self, v: u64) -> Result<Self::Value, E> {
+            Ok(Some(v as f64))
+        }
+
+        fn visit_bool<E: de::Error>(self, v: bool) -> Result<Self::Value, E> {
+            if v {
+                Err(E::invalid_value(de::Unexpected::Bool(true), &self))
+            } else {
+                Ok(None)
+            }
+        }
+
+        fn visit_unit<E: de::Error>(self) -> Result<Self::Value, E> {
+            Ok(None)
+        }
+
+        fn visit_none<E: de::Error>(self) -> Result<Self::Value, E> {
+            Ok(None)
+        }
+
+        fn visit_some<D: Deserializer<'de>>(self, d: D) -> Result<Self::Value, D::Error> {
+            d.deserialize_any(OffOrValue)
+        }
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+        d.deserialize_any(OffOrValue)
     }
 }

@@ -480,7 +480,7 @@ class Controller:
         start: tuple[float, float] = ...,
         command: dict[str, Any] | None = None,
         terrain_fit: _FitMode | TerrainFit | None = None,
-        touchdown: bool | dict[str, float] | None = None,
+        touchdown: bool | Mapping[str, float | bool | str] | None = None,
     ) -> Controller: ...
     def tick(
         self,
