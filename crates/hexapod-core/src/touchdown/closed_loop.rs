@@ -201,12 +201,7 @@ impl ClosedLoop {
                     if swing.remaining() <= tick.dt + 1e-9 {
                         // The swing is over: search from the planned touchdown at once, so
                         // the gait does not land the leg before it is found.
-                        state.contact = FootContact::Searching {
-                            depth: 0.0,
-                            target: 0.0,
-                        };
-                        state.dwell = 0.0;
-                        tick.chain.set_foot_mode(leg, FootMode::Lowered(0.0));
+                        start_search(state, tick.chain, leg);
                         waiting = true;
                     } else {
                         state.contact = FootContact::Lowering;
@@ -238,12 +233,7 @@ impl ClosedLoop {
             let (depth, target) = match state.contact {
                 FootContact::Searching { depth, target } => (depth, target),
                 _ if swing.remaining() <= tick.dt + 1e-9 => {
-                    state.contact = FootContact::Searching {
-                        depth: 0.0,
-                        target: 0.0,
-                    };
-                    state.dwell = 0.0;
-                    tick.chain.set_foot_mode(leg, FootMode::Lowered(0.0));
+                    start_search(state, tick.chain, leg);
                     waiting = true;
                     continue;
                 }
@@ -491,6 +481,17 @@ impl SensedGround {
     fn on_belief(&self, config: &TouchdownConfig) -> bool {
         (self.height - self.believed).abs() <= config.snap_tolerance(self.slope)
     }
+}
+
+/// Algorithm 1, line 14, from the planned touchdown: `leg` (state `state`) searches at depth
+/// 0, its endpoint at the planned touchdown, and the gait waits for it.
+fn start_search(state: &mut LegTouchdown, chain: &mut Locomotion, leg: LegId) {
+    state.contact = FootContact::Searching {
+        depth: 0.0,
+        target: 0.0,
+    };
+    state.dwell = 0.0;
+    chain.set_foot_mode(leg, FootMode::Lowered(0.0));
 }
 
 /// True if all three joints of `leg` were read in this tick.
