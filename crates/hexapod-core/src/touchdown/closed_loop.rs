@@ -9,7 +9,7 @@ use super::{
 };
 use crate::command::CommandLimits;
 use crate::dynamics::{Compliance, ConstrainedTorques, DynamicsData, DynamicsError, StanceForces};
-use crate::gait::{GaitEngine, LegPhase};
+use crate::gait::{GaitEngine, LegPhase, Swing};
 use crate::leg::{JointAngles, LegId, PerLeg};
 use crate::locomotion::{FootMode, Locomotion};
 use crate::math;
@@ -198,7 +198,7 @@ impl ClosedLoop {
                     state.trigger.reset();
                     state.release.reset();
                     data.counts.released += 1;
-                    if swing.remaining() <= tick.dt + 1e-9 {
+                    if ends_this_tick(&swing, tick.dt) {
                         // The swing is over: search from the planned touchdown at once, so
                         // the gait does not land the leg before it is found.
                         start_search(state, tick.chain, leg);
@@ -210,13 +210,14 @@ impl ClosedLoop {
                 }
                 continue;
             }
-            let at_ground = matches!(state.contact, FootContact::Searching { depth, .. } if depth == 0.0)
-                && self
-                    .sensed_ground(terrain, tick, leg)
-                    .1
-                    .is_some_and(|g| g.on_belief(config));
-            let test = match (at_ground, config.ground_threshold) {
-                (true, Some(h)) => (h, 1),
+            // Where contact is expected (at the planned touchdown, the foot measured on the
+            // believed ground) the ground threshold's one tick may decide.
+            let at_planned =
+                matches!(state.contact, FootContact::Searching { depth, .. } if depth == 0.0);
+            let ground = (at_planned && config.ground_threshold.is_some())
+                .then(|| self.sensed_ground(terrain, tick, leg));
+            let test = match (ground, config.ground_threshold) {
+                (Some((_, Some(g))), Some(h)) if g.on_belief(config) => (h, 1),
                 _ => (config.threshold, config.min_ticks),
             };
             if state.trigger.update_with(&state.evidence, test.0, test.1) {
@@ -225,14 +226,14 @@ impl ClosedLoop {
                     FootContact::Searching { .. } => data.counts.on_time += 1,
                     _ => data.counts.early += 1,
                 }
-                self.hold(terrain, data, tick, leg);
-                data.legs[leg].declared_by = test;
+                let ground = ground.unwrap_or_else(|| self.sensed_ground(terrain, tick, leg));
+                self.hold(data, tick, leg, ground, test);
                 continue;
             }
             // Not in contact (yet). Searching below the planned touchdown, or about to reach it?
             let (depth, target) = match state.contact {
                 FootContact::Searching { depth, target } => (depth, target),
-                _ if swing.remaining() <= tick.dt + 1e-9 => {
+                _ if ends_this_tick(&swing, tick.dt) => {
                     start_search(state, tick.chain, leg);
                     waiting = true;
                     continue;
@@ -256,16 +257,19 @@ impl ClosedLoop {
             if !stopped && dwell < config.step_timeout {
                 continue;
             }
+            let plain = (config.threshold, config.min_ticks);
             if !stopped {
                 data.counts.stalled += 1;
-                self.hold(terrain, data, tick, leg);
+                let ground = self.sensed_ground(terrain, tick, leg);
+                self.hold(data, tick, leg, ground, plain);
                 waiting = false;
                 continue;
             }
             let next = target + config.step;
             if next > config.max_depth + 1e-12 {
                 data.counts.not_found += 1;
-                self.hold(terrain, data, tick, leg);
+                let ground = self.sensed_ground(terrain, tick, leg);
+                self.hold(data, tick, leg, ground, plain);
                 waiting = false;
                 continue;
             }
@@ -293,7 +297,9 @@ impl ClosedLoop {
         waiting
     }
 
-    /// Algorithm 1, lines 9-11: stop `leg`. Its endpoint is re-read by FK (38)-(40) of the
+    /// Algorithm 1, lines 9-11: stop `leg`, with `ground` its measured foot and the ground it
+    /// shows ([`Self::sensed_ground`]) and `declared_by` the test (threshold, fewest ticks)
+    /// that decided, which also releases it. Its endpoint is re-read by FK (38)-(40) of the
     /// measured angles, placed in the world by the body pose the measurement belongs to: that
     /// is where the foot touched the ground ([`crate::touchdown::LegTouchdown::contact_point`]).
     /// The foot is then held fixed in the world at that horizontal position. Its goal height:
@@ -302,7 +308,7 @@ impl ClosedLoop {
     /// body would sink by that deflection step after step. So the sensed ground height is the
     /// measured height lowered by the sag the stance legs show ([`stance_sag`]). If that is
     /// within half a lowering step (`step / 2`; where `terrain` slopes,
-    /// [`TouchdownConfig::slope_snap`]) of the believed ground `terrain` (the planned
+    /// [`TouchdownConfig::slope_snap`]) of the believed ground (the planned
     /// touchdown height at that point), the model was right and the foot is held on the
     /// believed ground, which re-anchors the belief to the plan at every such touchdown (as the
     /// stock controller does); otherwise it is held on the sensed ground. The test is on
@@ -316,21 +322,21 @@ impl ClosedLoop {
     /// 90 mm (max tilt 4.48° against 2.19° with this rule); on the ramp with perfect terrain
     /// knowledge it leaves searching feet 1-3 mm below the ground and tilts the body 1.9°
     /// (against 1.0°).
-    fn hold<T: Terrain + ?Sized>(
+    fn hold(
         &self,
-        terrain: &T,
         data: &mut ClosedLoopData,
         tick: &mut Tick<'_>,
         leg: LegId,
+        (measured, sensed): (Point3<f64>, Option<SensedGround>),
+        declared_by: (f64, u32),
     ) {
-        let (measured, sensed) = self.sensed_ground(terrain, tick, leg);
         let z = match sensed {
             Some(g) if g.on_belief(&self.config) => g.believed,
             Some(g) => g.height,
             None => tick.chain.foot_world(leg).z,
         };
         data.legs[leg].contact_point = Some(measured);
-        data.legs[leg].declared_by = (self.config.threshold, self.config.min_ticks);
+        data.legs[leg].declared_by = declared_by;
         let held = Point3::new(measured.x, measured.y, z);
         tick.chain.set_foot_mode(leg, FootMode::Held(held));
         data.legs[leg].contact = FootContact::Held;
@@ -481,6 +487,11 @@ impl SensedGround {
     fn on_belief(&self, config: &TouchdownConfig) -> bool {
         (self.height - self.believed).abs() <= config.snap_tolerance(self.slope)
     }
+}
+
+/// True if `swing` ends within this tick of `dt` seconds: its planned touchdown is due.
+fn ends_this_tick(swing: &Swing, dt: f64) -> bool {
+    swing.remaining() <= dt + 1e-9
 }
 
 /// Algorithm 1, line 14, from the planned touchdown: `leg` (state `state`) searches at depth
