@@ -164,20 +164,23 @@ fn walk_believing(
 /// neutral endpoint to 0.5 m ahead of it, 0.1 m wide; flat at 0 elsewhere. Returns the strip
 /// and its rear edge x (m).
 fn strip_under_rf(top: f64, behind: f64) -> (Boxes, f64) {
-    let rf = HexapodModel::phantomx().neutral_foot(LegId::RF);
-    let from = rf.x - behind;
-    let length = rf.x + 0.5 - from;
-    let strip = Boxes::new(
-        0.0,
-        vec![Block {
-            center: [from + 0.5 * length, rf.y],
-            size: [length, 0.1],
-            yaw: 0.0,
-            top,
-        }],
-    )
-    .unwrap();
-    (strip, from)
+    let from = HexapodModel::phantomx().neutral_foot(LegId::RF).x - behind;
+    let strip = strip_under(LegId::RF, top, behind);
+    (Boxes::new(0.0, vec![strip]).unwrap(), from)
+}
+
+/// A 0.1 m wide strip with its top at `top` (m) under `leg`'s path: from `behind` (m) behind
+/// its neutral foot to 0.5 m past it.
+fn strip_under(leg: LegId, top: f64, behind: f64) -> Block {
+    let foot = HexapodModel::phantomx().neutral_foot(leg);
+    let from = foot.x - behind;
+    let length = foot.x + 0.5 - from;
+    Block {
+        center: [from + 0.5 * length, foot.y],
+        size: [length, 0.1],
+        yaw: 0.0,
+        top,
+    }
 }
 
 /// The closed loop's state of `leg` (stance for the stock controller).
@@ -489,19 +492,12 @@ fn a_held_foot_whose_support_gives_way_is_released_and_lowered() {
 /// Ground flat at z = 0 but for 5 mm pits along the paths of LM and RR (the other legs of
 /// RF's tripod) and, if `rf_pit`, a 10 mm pit along RF's.
 fn tripod_pits(rf_pit: bool) -> Boxes {
-    let model = HexapodModel::phantomx();
-    let pit = |leg: LegId, top: f64| {
-        let n = model.neutral_foot(leg);
-        Block {
-            center: [n.x + 0.24, n.y],
-            size: [0.5, 0.1],
-            yaw: 0.0,
-            top,
-        }
-    };
-    let mut blocks = vec![pit(LegId::LM, -0.005), pit(LegId::RR, -0.005)];
+    let mut blocks = vec![
+        strip_under(LegId::LM, -0.005, 0.01),
+        strip_under(LegId::RR, -0.005, 0.01),
+    ];
     if rf_pit {
-        blocks.push(pit(LegId::RF, -0.01));
+        blocks.push(strip_under(LegId::RF, -0.01, 0.01));
     }
     Boxes::new(0.0, blocks).unwrap()
 }
