@@ -95,6 +95,15 @@ fn out_of_range_values_are_named() {
         ),
         (format!("{BASE}[sim]\nphysics_rate = 5.0\n"), "sim"),
         (
+            BASE.replace("vx = 0.05", "vx = 0.05\nstep_time = 0.0"),
+            "command.step_time",
+        ),
+        // Tripod steps of 15 ms give 30 ms swings: two ticks need at least 20 ms steps at 50 Hz.
+        (
+            BASE.replace("vx = 0.05", "vx = 0.05\nstep_time = 0.015"),
+            "command.step_time",
+        ),
+        (
             format!("{BASE}[[obstacles]]\ncenter = [0.3, 0.0, 0.01]\nsize = [0.1, -0.2, 0.02]\n"),
             "obstacles[0]",
         ),
@@ -105,6 +114,20 @@ fn out_of_range_values_are_named() {
             other => panic!("{field}: expected Invalid, got {other:?}"),
         }
     }
+}
+
+#[test]
+fn the_step_time_sets_the_walking_gaits_cadence() {
+    let built = parse(&BASE.replace("vx = 0.05", "vx = 0.05\nstep_time = 0.02"))
+        .unwrap()
+        .build()
+        .unwrap();
+    assert_eq!(built.walk.gait.transition_time(), 0.02);
+    assert!((built.walk.gait.swing_time(hexapod_core::LegId::RF) - 0.04).abs() < 1e-15);
+    let own = parse(BASE).unwrap().build().unwrap();
+    assert_eq!(own.walk.gait, hexapod_core::gait::GaitKind::Tripod.gait());
+    let e = parse(&BASE.replace("vx = 0.05", "vx = 0.05\nstep_time = 0.0199")).unwrap_err();
+    assert!(e.to_string().contains("at least 0.0200 s"), "{e}");
 }
 
 #[test]

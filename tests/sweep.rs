@@ -456,3 +456,22 @@ fn the_shipped_example_sweep_is_a_thousand_valid_runs() {
         (0.46, 20, 9.0)
     );
 }
+
+#[test]
+fn the_shipped_cadence_sweep_varies_the_gait_step_time() {
+    let p = SweepPlan::load(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/sweeps/cadence.toml"),
+    )
+    .unwrap();
+    assert_eq!(p.runs.len(), 100);
+    for run in &p.runs {
+        run.scenario().unwrap().build().unwrap();
+    }
+    let last = p.runs[99].scenario().unwrap().build().unwrap();
+    assert_eq!(
+        last.scenario.controller.mode,
+        hexapod::scenario::ControllerMode::ClosedLoop
+    );
+    assert_eq!(last.walk.gait.transition_time(), 0.196);
+    assert_eq!(last.scenario.seed, 10);
+}

@@ -200,7 +200,13 @@ impl Scenario {
         let walk = Command {
             twist: Twist::new(c.vx, c.vy, c.yaw_rate),
             pose: BodyPose::default(),
-            gait: c.gait.gait(),
+            gait: c.gait().map_err(|e| {
+                self.invalid(
+                    "command.step_time",
+                    c.step_time.unwrap_or(0.0),
+                    &e.to_string(),
+                )
+            })?,
             lift_height: c.lift_height,
         };
         Ok(BuiltScenario {

@@ -14,6 +14,7 @@
 //! yaw_rate = 0.0           # rad/s
 //! lift_height = 0.03       # m
 //! start = 1.0              # s standing before walking
+//! # step_time = 0.098      # s per gait step (NUKE's tranTime), the gait's own if absent
 //!
 //! [terrain]                # what the physics has (see hexapod_core::terrain::TerrainDesc)
 //! type = "flat"

@@ -2,7 +2,7 @@
 
 use super::ScenarioError;
 use super::conditions::ConditionsSpec;
-use hexapod_core::gait::GaitKind;
+use hexapod_core::gait::{Gait, GaitError, GaitKind};
 use hexapod_core::terrain::{FlatDesc, TerrainDesc};
 use hexapod_core::terrain_fit::FitMode;
 use hexapod_core::touchdown::TouchdownConfig;
@@ -114,6 +114,22 @@ pub struct CommandSpec {
     /// Time after which the robot is told to stop (s); walks to the end if absent.
     #[serde(default)]
     pub stop: Option<f64>,
+    /// Duration of one gait step (s, NUKE's `tranTime`); the gait's own if absent.
+    #[serde(default)]
+    pub step_time: Option<f64>,
+}
+
+impl CommandSpec {
+    /// The gait, with `step_time` if given.
+    ///
+    /// # Errors
+    /// [`GaitError::TransitionTime`] for a `step_time` that is not finite and positive.
+    pub fn gait(&self) -> Result<Gait, GaitError> {
+        match self.step_time {
+            Some(t) => self.gait.gait().with_transition_time(t),
+            None => Ok(self.gait.gait()),
+        }
+    }
 }
 
 fn tripod() -> GaitKind {
@@ -259,7 +275,7 @@ impl Default for ControllerSpec {
 }
 
 impl Scenario {
-    fn invalid(&self, field: &str, value: f64, reason: &str) -> ScenarioError {
+    pub(super) fn invalid(&self, field: &str, value: f64, reason: &str) -> ScenarioError {
         ScenarioError::Invalid {
             path: self.source.clone(),
             field: field.to_owned(),
@@ -386,6 +402,23 @@ impl Scenario {
                 stop,
                 "must be at or after command.start (s)",
             ));
+        }
+        if let Some(t) = self.command.step_time {
+            let gait = self.command.gait().map_err(|_| {
+                self.invalid("command.step_time", t, "must be finite and positive (s)")
+            })?;
+            // The controller rejects a tick longer than this; say so before the run.
+            let shortest = t / (gait.max_time_step() * self.controller.control_rate);
+            if gait.max_time_step() * self.controller.control_rate < 1.0 {
+                return Err(self.invalid(
+                    "command.step_time",
+                    t,
+                    &format!(
+                        "must be at least {shortest:.4} s at controller.control_rate: every \
+                         swing and push of the gait must span two control ticks"
+                    ),
+                ));
+            }
         }
         // Checked before the simulator's own ranges, which derive from the physics rate.
         if hexapod_sim::config::PHYSICS_RATES.contains(&self.sim.physics_rate)

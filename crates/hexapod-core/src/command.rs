@@ -75,7 +75,9 @@ impl Default for Command {
 
 /// A [`Command`] as settings files and Python dicts spell it (serde): `vx`, `vy` (m/s, body
 /// frame), `yaw_rate` (rad/s), `gait` (a [`GaitKind`] name), `lift_height` (m) and `pose`
-/// `[x, y, z, roll, pitch, yaw]` (m, rad); omitted keys take [`Command::default`]'s values.
+/// `[x, y, z, roll, pitch, yaw]` (m, rad) and `step_time` (s, the duration of one gait step,
+/// NUKE's `tranTime`: [`Gait::with_transition_time`]); omitted keys take
+/// [`Command::default`]'s values and the gait's own step time.
 #[cfg(feature = "serde")]
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -92,6 +94,9 @@ pub struct CommandDesc {
     pub lift_height: f64,
     /// Body pose x, y, z (m), roll, pitch, yaw (rad), as [`BodyPose`].
     pub pose: [f64; 6],
+    /// Duration of one step of the gait (s); `None`: the built-in gait's own.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub step_time: Option<f64>,
 }
 
 #[cfg(feature = "serde")]
@@ -105,15 +110,27 @@ impl Default for CommandDesc {
             gait: DEFAULT_GAIT,
             lift_height: c.lift_height,
             pose: [0.0; 6],
+            step_time: None,
         }
     }
 }
 
 #[cfg(feature = "serde")]
-impl From<CommandDesc> for Command {
-    fn from(d: CommandDesc) -> Self {
+impl TryFrom<CommandDesc> for Command {
+    type Error = crate::gait::GaitError;
+
+    /// The command `d` describes.
+    ///
+    /// # Errors
+    /// [`crate::gait::GaitError::TransitionTime`] for a `step_time` that is not finite and
+    /// positive.
+    fn try_from(d: CommandDesc) -> Result<Self, Self::Error> {
         let [x, y, z, roll, pitch, yaw] = d.pose;
-        Command {
+        let gait = match d.step_time {
+            Some(t) => d.gait.gait().with_transition_time(t)?,
+            None => d.gait.gait(),
+        };
+        Ok(Command {
             twist: Twist::new(d.vx, d.vy, d.yaw_rate),
             pose: BodyPose {
                 position: Vector3::new(x, y, z),
@@ -121,9 +138,9 @@ impl From<CommandDesc> for Command {
                 pitch,
                 yaw,
             },
-            gait: d.gait.gait(),
+            gait,
             lift_height: d.lift_height,
-        }
+        })
     }
 }
 
@@ -582,6 +599,25 @@ mod tests {
                 name: "max_body_rate",
                 value: 0.0
             })
+        );
+    }
+
+    #[cfg(feature = "toml")]
+    #[test]
+    fn a_command_file_sets_the_step_time_of_its_gait() {
+        let parse = |text: &str| toml::from_str::<CommandDesc>(text).unwrap();
+        let slow = Command::try_from(parse("gait = \"tripod\"\nstep_time = 0.15")).unwrap();
+        assert_eq!(
+            slow.gait,
+            GaitKind::Tripod.gait().with_transition_time(0.15).unwrap()
+        );
+        let own = Command::try_from(parse("gait = \"ripple\"")).unwrap();
+        assert_eq!(own.gait, GaitKind::Ripple.gait());
+        let d = parse("step_time = 0.2\nvx = 0.05");
+        assert_eq!(parse(&toml::to_string(&d).unwrap()), d);
+        assert_eq!(
+            Command::try_from(parse("step_time = -0.1")),
+            Err(crate::gait::GaitError::TransitionTime { value: -0.1 })
         );
     }
 }

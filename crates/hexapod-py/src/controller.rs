@@ -23,10 +23,21 @@ use pyo3::types::{PyDict, PyTuple};
 
 /// A command from a dict, read as a [`CommandDesc`] (`vx`, `vy` (m/s, body frame),
 /// `yaw_rate` (rad/s), `gait` (a name: ripple, ripple-smooth, amble, amble-smooth, tripod,
-/// wave), `lift_height` (m) and `pose` (x, y, z, roll, pitch, yaw) (m, rad)); omitted keys
-/// take the defaults (stand still, tripod, 30 mm lift).
+/// wave), `lift_height` (m), `pose` (x, y, z, roll, pitch, yaw) (m, rad) and `step_time`
+/// (s per gait step)); omitted keys take the defaults (stand still, tripod, 30 mm lift, the
+/// gait's own step time).
+///
+/// # Errors
+/// `ValueError` naming the key at fault.
 fn command(dict: &Bound<'_, PyDict>) -> PyResult<Command> {
-    from_py::<CommandDesc>(dict, "command").map(Command::from)
+    let desc = from_py::<CommandDesc>(dict, "command")?;
+    // Only the step time can be wrong once the dict has been read.
+    Command::try_from(desc).map_err(|_| {
+        let t = desc.step_time.unwrap_or(f64::NAN);
+        value_error(format!(
+            "command.step_time: {t} s must be finite and positive"
+        ))
+    })
 }
 
 /// The terrain fit's settings from Python: None (the full fit with the fast solver), a mode

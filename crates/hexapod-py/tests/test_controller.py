@@ -50,6 +50,24 @@ def test_tripod_walking_swings_each_triple_with_the_feet_lifted(robot: hexapod.R
     assert ctl.ik_errors == {}
 
 
+def test_the_step_time_sets_the_cadence(robot: hexapod.Robot) -> None:
+    def cycle_ticks(command: dict[str, object]) -> int:
+        ctl = hexapod.Controller(robot, hexapod.Flat())
+        lift_offs: list[int] = []
+        swinging = False
+        for k in range(200):
+            ctl.tick(command, 0.02)
+            now = ctl.phases[hexapod.LEGS.index("rf")] == "swing"
+            if now and not swinging:
+                lift_offs.append(k)
+            swinging = now
+        return lift_offs[2] - lift_offs[1]
+
+    # Tripod: a cycle is four steps, 392 ms at NUKE's 98 ms and 600 ms at 150 ms.
+    assert cycle_ticks({"vx": 0.05}) in (19, 20)
+    assert cycle_ticks({"vx": 0.05, "step_time": 0.15}) == 30
+
+
 def test_the_body_pose_command_moves_the_feet_in_the_body_frame(robot: hexapod.Robot) -> None:
     ctl = hexapod.Controller(robot)
     for _ in range(200):
@@ -73,6 +91,10 @@ def test_errors(robot: hexapod.Robot) -> None:
         ctl.tick({"gait": "ripple_smooth"}, 0.02)  # one spelling: ripple-smooth
     with pytest.raises(ValueError, match=r'^command.vx: invalid type: string "fast", expected f64'):
         ctl.tick({"vx": "fast"}, 0.02)
+    with pytest.raises(ValueError, match=r"^command.step_time: -0.1 s must be finite and positive"):
+        ctl.tick({"step_time": -0.1}, 0.02)
+    with pytest.raises(hexapod.ControllerError, match=r"time step dt = 0.02 s"):
+        ctl.tick({"vx": 0.05, "step_time": 0.005}, 0.02)  # 10 ms swings: under two ticks
     with pytest.raises(ValueError, match=r"^command.pose: invalid length 2"):
         ctl.tick({"pose": (0.0, 0.0)}, 0.02)
     with pytest.raises(hexapod.ControllerError, match=r"start position"):

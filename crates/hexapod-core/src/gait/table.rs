@@ -110,6 +110,20 @@ impl Gait {
         self.table.transition_time
     }
 
+    /// The same table with each step lasting `transition_time` seconds (NUKE's `tranTime`,
+    /// which its Commander speed control also changes): a longer step means a slower
+    /// cadence, longer strides at the same body speed and slower swings, ones the servos
+    /// follow more closely.
+    ///
+    /// # Errors
+    /// [`GaitError::TransitionTime`] unless `transition_time` is finite and positive.
+    pub fn with_transition_time(&self, transition_time: f64) -> Result<Gait, GaitError> {
+        Gait::new(GaitTable {
+            transition_time,
+            ..self.table
+        })
+    }
+
     /// Duration of one cycle: steps × transition time (s).
     pub fn cycle_time(&self) -> f64 {
         self.table.steps as f64 * self.table.transition_time

@@ -56,6 +56,29 @@ fn nuke_tables_steps_push_steps_transition_times_and_cycles() {
 }
 
 #[test]
+fn a_changed_transition_time_scales_every_duration_and_keeps_the_pattern() {
+    let tripod = GaitKind::Tripod.gait();
+    let slow = tripod.with_transition_time(0.15).unwrap();
+    assert_eq!(slow.transition_time(), 0.15);
+    assert!((slow.cycle_time() - 0.6).abs() < 1e-15);
+    assert!((slow.max_time_step() - 0.15).abs() < 1e-15);
+    for leg in LegId::ALL {
+        assert!((slow.swing_time(leg) - 0.3).abs() < 1e-15, "{leg}");
+        assert!((slow.push_time(leg) - 0.3).abs() < 1e-15, "{leg}");
+        assert_eq!(slow.swing_window(leg), tripod.swing_window(leg), "{leg}");
+    }
+    for bad in [0.0, -0.098, f64::NAN, f64::INFINITY] {
+        assert!(
+            matches!(
+                tripod.with_transition_time(bad),
+                Err(GaitError::TransitionTime { .. })
+            ),
+            "{bad}"
+        );
+    }
+}
+
+#[test]
 fn leg_start_steps_and_phase_offsets_are_nukes() {
     let starts: [(GaitKind, [(LegId, u16); 6]); 5] = [
         (
