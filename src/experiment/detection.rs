@@ -18,6 +18,9 @@
 //! hovering that close (a lagging servo creeping onto its goal covers that millimetre in up to
 //! a tick) would count as touched down although no sensor on the robot, load or position,
 //! can tell it from a foot in the air. Touchdown is the ground starting to carry the foot.
+//! A leg can also be carried by a link: a shin on an obstacle's edge while the foot hangs
+//! beside it. The foot is then free (a declared contact is false), but the load a controller
+//! senses is real, so those false contacts are counted apart.
 //!
 //! Per tick: accuracy = (TP + TN) / samples, false-contact rate = FP / (FP + TN) (ticks
 //! declared grounded while the foot is free, over the free ticks), missed-contact rate =
@@ -45,6 +48,9 @@ pub struct DetectionSample {
     pub sensed: bool,
     /// The simulator's foot contact at the instant of the tick's measurement.
     pub contact: bool,
+    /// A link of the leg (coxa, femur or tibia, not the foot) touched the environment at
+    /// that instant.
+    pub link: bool,
 }
 
 /// The classifier's score over runs: per-tick confusion counts and per-event latencies.
@@ -60,6 +66,9 @@ pub struct DetectionScore {
     pub false_contact: u64,
     /// Declared free, in contact (missed contact).
     pub missed_contact: u64,
+    /// False contacts while a link of the leg touched the environment: the foot was free
+    /// but the leg was loaded, through its shin or thigh.
+    pub false_contact_link: u64,
     /// Touchdown events (windows that ended in a landing).
     pub events: u64,
     /// Events in which the foot touched within the window.
@@ -89,7 +98,10 @@ impl DetectionScore {
             match (s.declared, s.contact) {
                 (true, true) => self.true_contact += 1,
                 (false, false) => self.true_free += 1,
-                (true, false) => self.false_contact += 1,
+                (true, false) => {
+                    self.false_contact += 1;
+                    self.false_contact_link += u64::from(s.link);
+                }
                 (false, true) => self.missed_contact += 1,
             }
             window.push(*s);
@@ -145,6 +157,7 @@ impl DetectionScore {
         self.true_free += o.true_free;
         self.false_contact += o.false_contact;
         self.missed_contact += o.missed_contact;
+        self.false_contact_link += o.false_contact_link;
         self.events += o.events;
         self.touched += o.touched;
         self.timed += o.timed;
@@ -161,6 +174,12 @@ impl DetectionScore {
     /// FP / (FP + TN): free ticks declared grounded.
     pub fn false_contact_rate(&self) -> f64 {
         ratio(self.false_contact, self.false_contact + self.true_free)
+    }
+
+    /// The share of the false contacts in which a link of the leg touched the environment
+    /// (0 without false contacts).
+    pub fn false_contact_link_share(&self) -> f64 {
+        ratio(self.false_contact_link, self.false_contact)
     }
 
     /// FN / (TP + FN): contact ticks not (yet) declared.
@@ -196,6 +215,7 @@ mod tests {
                 declared: k >= declare,
                 sensed: k >= declare && declare < n - 1,
                 contact: touch.is_some_and(|t| k >= t),
+                link: false,
             })
             .collect();
         v.push(DetectionSample::default());
@@ -239,6 +259,23 @@ mod tests {
         assert_eq!(s.false_contact, 2 + 1);
         assert_eq!(s.missed_contact, 3);
         assert!((s.false_contact_rate() - 3.0 / (3.0 + s.true_free as f64)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn false_contacts_through_a_link_are_counted_apart() {
+        // Declared at 2, contact at 4: ticks 2 and 3 are false contacts, the shin touching
+        // in tick 2; in tick 1 it touches too, but nothing is declared there.
+        let mut leg = window(6, Some(4), 2);
+        leg[1].link = true;
+        leg[2].link = true;
+        let mut s = DetectionScore::default();
+        s.add_leg(&leg);
+        assert_eq!((s.false_contact, s.false_contact_link), (2, 1));
+        assert_eq!(s.false_contact_link_share(), 0.5);
+        let mut m = s;
+        m.merge(&s);
+        assert_eq!((m.false_contact, m.false_contact_link), (4, 2));
+        assert_eq!(DetectionScore::default().false_contact_link_share(), 0.0);
     }
 
     #[test]

@@ -551,25 +551,28 @@ fn detection_table(out: &mut String, results: &PaperResults) {
          contact with a positive normal force; within 1 mm of a surface but unloaded is not \
          touched down) at the instant of the measurement the tick decided on. Accuracy = correct samples / samples; false-contact rate = free \
          samples declared grounded / free samples; missed-contact rate = contact samples not \
-         yet declared / contact samples. Per touchdown (one window): latency = first tick \
+         yet declared / contact samples; *a link touched*: the share of the false contacts in \
+         which a coxa, femur or tibia of the leg touched the terrain or an obstacle (the foot \
+         free, the leg loaded through its shin or thigh). Per touchdown (one window): latency = first tick \
          declared grounded − first tick of true contact (ticks at the control rate; negative: \
          declared before the foot touched); *false* touchdowns were declared before the foot \
          touched (or it never did: a hanging landing), *missed* ones touched but were only \
          taken as grounded at the landing, unsensed.\n\n\
-         | experiment | controller | samples | accuracy | false-contact rate | missed-contact rate | touchdowns | touched in window | mean latency (ticks) | max latency (ticks) | false touchdowns | missed touchdowns |\n\
-         |---|---|---|---|---|---|---|---|---|---|---|---|",
+         | experiment | controller | samples | accuracy | false-contact rate | a link touched | missed-contact rate | touchdowns | touched in window | mean latency (ticks) | max latency (ticks) | false touchdowns | missed touchdowns |\n\
+         |---|---|---|---|---|---|---|---|---|---|---|---|---|",
         super::WINDOW_START
     );
     for s in &results.summaries {
         let d = &s.detection;
         let _ = writeln!(
             out,
-            "| {} | {} | {} | {:.1} % | {:.1} % | {:.1} % | {} | {} | {:.2} | {} | {} | {} |",
+            "| {} | {} | {} | {:.1} % | {:.1} % | {:.0} % | {:.1} % | {} | {} | {:.2} | {} | {} | {} |",
             results.experiments[s.experiment].0,
             s.mode.name(),
             d.samples,
             100.0 * d.accuracy(),
             100.0 * d.false_contact_rate(),
+            100.0 * d.false_contact_link_share(),
             100.0 * d.missed_contact_rate(),
             d.events,
             d.touched,

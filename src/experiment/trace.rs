@@ -64,8 +64,9 @@ pub struct TraceRecorder {
     trace: RunTrace,
     /// The simulated RF torques after the previous tick: the state the next tick measures.
     last_torque: Option<[f64; 3]>,
-    /// Whether the ground carried each foot after the previous tick, likewise.
-    last_contact: Option<[bool; 6]>,
+    /// Whether the ground carried each foot, and whether a link of each leg touched the
+    /// environment, after the previous tick, likewise.
+    last_contact: Option<([bool; 6], [bool; 6])>,
     /// Which legs swung after the previous tick.
     last_swing: [bool; 6],
 }
@@ -96,10 +97,11 @@ impl TraceRecorder {
             .push(v.data.deflection_torques().map(|t| rf(&t.tau.into())));
         tr.rf_sim_torque.push(self.last_torque);
         self.last_torque = Some(rf(&t.motor_torque));
-        if let Some(contact) = self.last_contact {
-            tr.detection.push(detection(v, &contact, &self.last_swing));
+        if let Some((contact, link)) = self.last_contact {
+            tr.detection
+                .push(detection(v, &contact, &link, &self.last_swing));
         }
-        self.last_contact = Some(std::array::from_fn(|k| loaded(t, k)));
+        self.last_contact = Some((std::array::from_fn(|k| loaded(t, k)), t.link_contact));
         self.last_swing = std::array::from_fn(|k| v.data.leg_phase(LegId::ALL[k]).is_swing());
     }
 
@@ -109,9 +111,14 @@ impl TraceRecorder {
     }
 }
 
-/// The tick's detection samples: `contact` the truth at its measurement, `swung` which legs
-/// swung after the previous tick.
-fn detection(v: &TickView<'_>, contact: &[bool; 6], swung: &[bool; 6]) -> [DetectionSample; 6] {
+/// The tick's detection samples: `contact` the truth at its measurement, `link` which legs
+/// touched the environment with a link then, `swung` which legs swung after the previous tick.
+fn detection(
+    v: &TickView<'_>,
+    contact: &[bool; 6],
+    link: &[bool; 6],
+    swung: &[bool; 6],
+) -> [DetectionSample; 6] {
     std::array::from_fn(|k| {
         let leg = LegId::ALL[k];
         let held = v
@@ -128,6 +135,7 @@ fn detection(v: &TickView<'_>, contact: &[bool; 6], swung: &[bool; 6]) -> [Detec
             declared: held || landed,
             sensed: held,
             contact: contact[k],
+            link: link[k],
         }
     })
 }
@@ -155,6 +163,7 @@ mod tests {
             feet: [Vector3::zeros(); 6],
             contact: [contact; 6],
             normal_force: [normal_force; 6],
+            link_contact: [false; 6],
             body_contact: false,
             motor_torque: [0.0; 18],
             joints: [0.0; 18],

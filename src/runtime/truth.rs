@@ -18,6 +18,10 @@ pub struct Truth {
     /// The normal force the ground or an obstacle exerts on each foot (N): 0 for a foot
     /// that only comes within the contact distance.
     pub normal_force: [f64; 6],
+    /// Whether a link of each leg (its coxa, femur or tibia capsule, not the foot) touches
+    /// the ground or an obstacle (`hexapod_sim` `World::link_contacts`): a shin on an
+    /// obstacle's edge loads the leg while its foot is free.
+    pub link_contact: [bool; 6],
     /// Whether the body itself touches the ground or an obstacle.
     pub body_contact: bool,
     /// Torque each servo applies (N·m), leg-major.
@@ -56,6 +60,7 @@ impl Truth {
             feet: feet.0.map(|f| f.position),
             contact: feet.0.map(|f| f.in_contact),
             normal_force: feet.0.map(|f| f.normal_force),
+            link_contact: w.link_contacts().0.map(|links| links.contains(&true)),
             body_contact: w.body_in_contact(),
             motor_torque: sim.motor_torques(),
             joints: w.joint_positions(),
