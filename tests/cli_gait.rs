@@ -310,3 +310,63 @@ fn gait_errors_are_clear() {
             .contains("too slow for gait `tripod`")
     );
 }
+
+#[test]
+fn the_step_time_sets_the_cadence_of_the_gait() {
+    // RF's lift-offs, in ticks at 100 Hz: a tripod cycle is four steps.
+    let lift_offs = |extra: &[&str]| -> Vec<usize> {
+        let mut args = vec![
+            "gait",
+            "--vx",
+            "0.05",
+            "--duration",
+            "3",
+            "--format",
+            "jsonl",
+        ];
+        args.extend_from_slice(extra);
+        let out = hexapod(&args);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let swinging: Vec<bool> = String::from_utf8_lossy(&out.stdout)
+            .lines()
+            .map(|l| {
+                let v: Value = serde_json::from_str(l).unwrap();
+                v["legs"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .any(|x| x["leg"] == "rf" && x["phase"] != "stance")
+            })
+            .collect();
+        (1..swinging.len())
+            .filter(|&k| swinging[k] && !swinging[k - 1])
+            .collect()
+    };
+    let nuke = lift_offs(&[]);
+    let slow = lift_offs(&["--step-time", "0.15"]);
+    assert!((39..=40).contains(&(nuke[2] - nuke[1])), "{nuke:?}");
+    assert_eq!(slow[2] - slow[1], 60, "{slow:?}");
+
+    let out = hexapod(&["gait", "--vx", "0.05", "--step-time", "0"]);
+    assert!(!out.status.success());
+    let err: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let msg = err["error"]["message"].as_str().unwrap();
+    assert!(
+        msg.contains("--step-time 0 s: must be finite and positive"),
+        "{msg}"
+    );
+    // 5 ms steps make 10 ms swings: too short for two ticks at 100 Hz.
+    let out = hexapod(&["gait", "--vx", "0.05", "--step-time", "0.005"]);
+    assert!(!out.status.success());
+    let err: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(
+        err["error"]["message"]
+            .as_str()
+            .unwrap()
+            .contains("too slow for gait `tripod`")
+    );
+}

@@ -82,6 +82,10 @@ pub struct GaitArgs {
     /// Swing lift height (m).
     #[arg(long, default_value_t = 0.03)]
     pub lift_height: f64,
+    /// Duration of one gait step (s, NUKE's tranTime); the gait's own (or the gait file's)
+    /// if absent.
+    #[arg(long, value_name = "SECONDS")]
+    pub step_time: Option<f64>,
     /// Terrain.
     #[arg(long, value_enum, default_value = "flat")]
     pub terrain: TerrainArg,
@@ -118,14 +122,23 @@ fn positive(name: &str, v: f64) -> Result<f64, CliError> {
 }
 
 fn load_gait(args: &GaitArgs) -> Result<(String, Gait), CliError> {
-    match &args.gait_file {
-        None => Ok((args.gait.name().to_owned(), args.gait.gait())),
+    let (name, gait) = match &args.gait_file {
+        None => (args.gait.name().to_owned(), args.gait.gait()),
         Some(path) => {
             let text = super::files::read_text(path)?;
             let g = gait_from_toml_str(&text)
                 .map_err(|e| CliError::new("invalid_gait", format!("{}: {e}", path.display())))?;
-            Ok((g.name, g.gait))
+            (g.name, g.gait)
         }
+    };
+    match args.step_time {
+        None => Ok((name, gait)),
+        Some(t) => gait
+            .with_transition_time(t)
+            .map(|g| (name, g))
+            .map_err(|_| {
+                CliError::invalid(format!("--step-time {t} s: must be finite and positive"))
+            }),
     }
 }
 
