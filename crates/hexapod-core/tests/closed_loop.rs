@@ -489,6 +489,36 @@ fn a_held_foot_whose_support_gives_way_is_released_and_lowered() {
     assert!(run.lowest_goal < 0.002, "lowest goal {}", run.lowest_goal);
 }
 
+#[test]
+fn a_foot_is_released_at_most_once_per_swing() {
+    // A slab under the right-front foot that is there only while the foot is not held: every
+    // hold loses it, every release brings it back. LM, of the same tripod, searches a 40 mm
+    // pit, so the gait waits after RF's swings. Released each time, RF would be held and let
+    // go again and again while the gait waits (two such feet can wait for each other for
+    // ever); its second contact in a swing is final.
+    let (pit, slab) = (
+        strip_under(LegId::LM, -0.04, 0.01),
+        strip_under(LegId::RF, 0.025, -0.01),
+    );
+    let (with_slab, without) = (
+        Boxes::new(0.0, vec![pit, slab]).unwrap(),
+        Boxes::new(0.0, vec![pit]).unwrap(),
+    );
+    let sense = |m: &HexapodModel, d: &ControllerData| {
+        let held = contact(d, LegId::RF) == FootContact::Held;
+        let ground: &dyn Terrain = if held { &without } else { &with_slab };
+        plant(m, d, ground)
+    };
+    let config = TouchdownConfig {
+        ground_threshold: None,
+        ..TouchdownConfig::default()
+    };
+    let run = walk_with(Some(config), &sense, LegId::RF, -1.0);
+    let counts = counts_of(&run);
+    // 3 s of walking hold at most 8 RF swings.
+    assert!((1..=8).contains(&counts.released), "{counts:?}");
+}
+
 /// Ground flat at z = 0 but for 5 mm pits along the paths of LM and RR (the other legs of
 /// RF's tripod) and, if `rf_pit`, a 10 mm pit along RF's.
 fn tripod_pits(rf_pit: bool) -> Boxes {

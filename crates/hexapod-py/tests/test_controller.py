@@ -209,7 +209,7 @@ def test_bad_touchdown_settings_are_named(
 def test_an_optional_touchdown_setting_is_switched_off_by_false(robot: hexapod.Robot) -> None:
     # As in a scenario file (`ground_threshold = false`); the default is a number.
     walk = {"vx": 0.04, "gait": "tripod"}
-    ctls = [hexapod.Controller(robot, touchdown=t) for t in ({}, {"ground_threshold": 4.0}, {"ground_threshold": False})]
+    ctls = [hexapod.Controller(robot, touchdown=t) for t in ({}, {"ground_threshold": 1.0}, {"ground_threshold": False})]
     feedback = {
         "position": robot.neutral_joints().reshape(18),
         "velocity": np.zeros(18),

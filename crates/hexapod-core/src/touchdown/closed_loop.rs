@@ -190,14 +190,19 @@ impl ClosedLoop {
                     llr: -state.evidence.llr,
                     ..state.evidence
                 };
+                // Once per swing: a foot that slid off an edge finds lower ground, and its
+                // next contact is final. Two feet sharing the load could otherwise release
+                // each other in turn, the gait waiting for one of them for ever.
                 let (h, n) = state.declared_by;
                 if have_model
+                    && state.releases == 0
                     && leg_valid(tick.feedback, leg)
                     && state.release.update_with(&lost, h, n)
                 {
                     state.trigger.reset();
                     state.release.reset();
                     data.counts.released += 1;
+                    state.releases += 1;
                     if ends_this_tick(&swing, tick.dt) {
                         // The swing is over: search from the planned touchdown at once, so
                         // the gait does not land the leg before it is found.

@@ -118,15 +118,18 @@ impl Default for TouchdownConfig {
             step_timeout: 0.5,
             // The paper's model until the compliant one is proven in Algorithm 1.
             stance_forces: crate::dynamics::StanceForces::Paper,
-            // `hexapod experiment paper --over-bus`, 10 seeds, obstacle / ramp: mean latency
-            // 1.47 / 1.36 → 0.40 / 0.24 ticks, accuracy 84.8 / 86.7 % → 93.9 / 97.3 %,
-            // travelled / commanded 0.708 / 0.724 → 0.759 / 0.798; hanging legs, oversteps
-            // and tilt within the seed-to-seed scatter (30 seeds, obstacle: hanging 2.8 →
-            // 3.2, oversteps 20.1 → 20.7, max tilt mean 1.79° → 1.86°; ramp tilt 0.32° →
-            // 0.33°). Without the on-the-believed-ground condition the obstacle's worst tilt
-            // over 30 seeds rose 3.29° → 4.37° (feet loaded by their shins on the block's
-            // edges); with one tick everywhere (min_ticks 1) the mean rose to 2.49°.
-            ground_threshold: Some(4.0),
+            // One tick decides where more than half the predicted support shows
+            // (`hexapod experiment paper`, 30 seeds, obstacle / ramp, 4 → 1, a held foot
+            // released at most once per swing in both): accuracy 93.1 / 97.3 % → 94.0 /
+            // 98.6 %, mean latency 0.46 / 0.24 → 0.36 / 0.12 ticks, travelled / commanded
+            // 0.733 / 0.797 → 0.753 / 0.820, obstacle max tilt mean / worst 1.80° / 3.31° →
+            // 1.80° / 3.22°, ramp worst tilt 0.43° → 0.49°; 2 and 0.5 were worse on tilt.
+            // Without the release limit a threshold of 1 let two feet release each other in
+            // turn (an obstacle seed at 0.09 travelled / commanded). Without the
+            // on-the-believed-ground condition the obstacle's worst tilt over 30 seeds rose
+            // 3.29° → 4.37° (feet loaded by their shins on the block's edges); with one tick
+            // everywhere (min_ticks 1) the mean rose to 2.49°.
+            ground_threshold: Some(1.0),
             // Off: the obstacle course tilts more. Measured with slope_snap 1 mm
             // (`hexapod experiment paper`, 10 seeds) at 0.2 s: travelled / commanded
             // 0.718 → 0.816 (obstacle) and 0.741 → 0.890 (ramp), oversteps 19.1 → 14.4 and

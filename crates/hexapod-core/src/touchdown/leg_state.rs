@@ -49,6 +49,8 @@ pub struct LegTouchdown {
     pub(crate) declared_by: (f64, u32),
     /// Time spent at the current search depth (s).
     pub(crate) dwell: f64,
+    /// Held contacts released in this swing.
+    pub(crate) releases: u32,
 }
 
 /// Event counts of the closed loop since the controller started.

@@ -46,7 +46,9 @@
 //!    turns against contact (the CUSUM that declared it, with the hypotheses swapped), its
 //!    support gave way (it was stopped on an edge and slid off) and it is released to lower
 //!    again: along its planned swing, or, if the swing is over, searching from the planned
-//!    touchdown at once, so that the gait never lands a released foot unsupported.
+//!    touchdown at once, so that the gait never lands a released foot unsupported. A
+//!    foot is released at most once per swing: its next contact is final, so that two feet
+//!    sharing the load cannot release each other in turn while the gait waits.
 //! 6. **Follow the ground**: the believed terrain is raised by the median height of the
 //!    stance feet above it ([`ClosedLoopData::ground_offset`], followed at the body speed
 //!    limit); the controller's terrain fit Q_ter then keeps the body SP_z above that ground,
