@@ -12,6 +12,14 @@ fn hexapod(args: &[&str]) -> Output {
         .expect("hexapod runs")
 }
 
+/// The message of the JSON error `hexapod args` fails with.
+fn error_message(args: &[&str]) -> String {
+    let out = hexapod(args);
+    assert!(!out.status.success(), "{args:?} succeeded");
+    let err: Value = serde_json::from_slice(&out.stdout).unwrap();
+    err["error"]["message"].as_str().unwrap().to_owned()
+}
+
 const RIPPLE: &str = r#"
 name = "my-ripple"
 transition_time = 0.098
@@ -300,15 +308,8 @@ fn gait_errors_are_clear() {
     assert!(msg.contains("lm: the leg swings 2 separate times"), "{msg}");
     std::fs::remove_dir_all(&dir).unwrap();
 
-    let out = hexapod(&["gait", "--rate", "5", "--vx", "0.05"]);
-    assert!(!out.status.success());
-    let err: Value = serde_json::from_slice(&out.stdout).unwrap();
-    assert!(
-        err["error"]["message"]
-            .as_str()
-            .unwrap()
-            .contains("too slow for gait `tripod`")
-    );
+    let msg = error_message(&["gait", "--rate", "5", "--vx", "0.05"]);
+    assert!(msg.contains("too slow for gait `tripod`"), "{msg}");
 }
 
 #[test]
@@ -351,22 +352,12 @@ fn the_step_time_sets_the_cadence_of_the_gait() {
     assert!((39..=40).contains(&(nuke[2] - nuke[1])), "{nuke:?}");
     assert_eq!(slow[2] - slow[1], 60, "{slow:?}");
 
-    let out = hexapod(&["gait", "--vx", "0.05", "--step-time", "0"]);
-    assert!(!out.status.success());
-    let err: Value = serde_json::from_slice(&out.stdout).unwrap();
-    let msg = err["error"]["message"].as_str().unwrap();
+    let msg = error_message(&["gait", "--vx", "0.05", "--step-time", "0"]);
     assert!(
         msg.contains("--step-time 0 s: must be finite and positive"),
         "{msg}"
     );
     // 5 ms steps make 10 ms swings: too short for two ticks at 100 Hz.
-    let out = hexapod(&["gait", "--vx", "0.05", "--step-time", "0.005"]);
-    assert!(!out.status.success());
-    let err: Value = serde_json::from_slice(&out.stdout).unwrap();
-    assert!(
-        err["error"]["message"]
-            .as_str()
-            .unwrap()
-            .contains("too slow for gait `tripod`")
-    );
+    let msg = error_message(&["gait", "--vx", "0.05", "--step-time", "0.005"]);
+    assert!(msg.contains("too slow for gait `tripod`"), "{msg}");
 }

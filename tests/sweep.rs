@@ -435,12 +435,15 @@ fn summary_pools_runs_per_value_and_controller() {
     );
 }
 
+/// The plan of `scenarios/sweeps/<name>.toml`.
+fn shipped_sweep(name: &str) -> SweepPlan {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/sweeps");
+    SweepPlan::load(&dir.join(format!("{name}.toml"))).unwrap()
+}
+
 #[test]
 fn the_shipped_example_sweep_is_a_thousand_valid_runs() {
-    let p = SweepPlan::load(
-        &Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/sweeps/obstacle_height.toml"),
-    )
-    .unwrap();
+    let p = shipped_sweep("obstacle_height");
     assert_eq!(p.runs.len(), 1000);
     let last = p.runs[999].scenario().unwrap();
     assert_eq!(
@@ -459,10 +462,7 @@ fn the_shipped_example_sweep_is_a_thousand_valid_runs() {
 
 #[test]
 fn the_shipped_cadence_sweep_varies_the_gait_step_time() {
-    let p = SweepPlan::load(
-        &Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/sweeps/cadence.toml"),
-    )
-    .unwrap();
+    let p = shipped_sweep("cadence");
     assert_eq!(p.runs.len(), 100);
     for run in &p.runs {
         run.scenario().unwrap().build().unwrap();
