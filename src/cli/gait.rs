@@ -131,15 +131,11 @@ fn load_gait(args: &GaitArgs) -> Result<(String, Gait), CliError> {
             (g.name, g.gait)
         }
     };
-    match args.step_time {
-        None => Ok((name, gait)),
-        Some(t) => gait
-            .with_transition_time(t)
-            .map(|g| (name, g))
-            .map_err(|_| {
-                CliError::invalid(format!("--step-time {t} s: must be finite and positive"))
-            }),
-    }
+    let gait = gait.with_step_time(args.step_time).map_err(|_| {
+        let t = args.step_time.unwrap_or(f64::NAN);
+        CliError::invalid(format!("--step-time {t} s: must be finite and positive"))
+    })?;
+    Ok((name, gait))
 }
 
 fn phase_name(p: &LegPhase) -> &'static str {

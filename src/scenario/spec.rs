@@ -125,10 +125,7 @@ impl CommandSpec {
     /// # Errors
     /// [`GaitError::TransitionTime`] for a `step_time` that is not finite and positive.
     pub fn gait(&self) -> Result<Gait, GaitError> {
-        match self.step_time {
-            Some(t) => self.gait.gait().with_transition_time(t),
-            None => Ok(self.gait.gait()),
-        }
+        self.gait.gait().with_step_time(self.step_time)
     }
 }
 

@@ -126,10 +126,7 @@ impl TryFrom<CommandDesc> for Command {
     /// positive.
     fn try_from(d: CommandDesc) -> Result<Self, Self::Error> {
         let [x, y, z, roll, pitch, yaw] = d.pose;
-        let gait = match d.step_time {
-            Some(t) => d.gait.gait().with_transition_time(t)?,
-            None => d.gait.gait(),
-        };
+        let gait = d.gait.gait().with_step_time(d.step_time)?;
         Ok(Command {
             twist: Twist::new(d.vx, d.vy, d.yaw_rate),
             pose: BodyPose {

@@ -124,6 +124,15 @@ impl Gait {
         })
     }
 
+    /// [`Gait::with_transition_time`] if `step_time` is given, else the gait itself: the
+    /// optional `step_time` of commands and scenario files.
+    ///
+    /// # Errors
+    /// [`GaitError::TransitionTime`] for a `step_time` that is not finite and positive.
+    pub fn with_step_time(&self, step_time: Option<f64>) -> Result<Gait, GaitError> {
+        step_time.map_or(Ok(*self), |t| self.with_transition_time(t))
+    }
+
     /// Duration of one cycle: steps × transition time (s).
     pub fn cycle_time(&self) -> f64 {
         self.table.steps as f64 * self.table.transition_time

@@ -67,6 +67,8 @@ fn a_changed_transition_time_scales_every_duration_and_keeps_the_pattern() {
         assert!((slow.push_time(leg) - 0.3).abs() < 1e-15, "{leg}");
         assert_eq!(slow.swing_window(leg), tripod.swing_window(leg), "{leg}");
     }
+    assert_eq!(tripod.with_step_time(None), Ok(tripod));
+    assert_eq!(tripod.with_step_time(Some(0.15)), Ok(slow));
     for bad in [0.0, -0.098, f64::NAN, f64::INFINITY] {
         assert!(
             matches!(

@@ -195,14 +195,14 @@ impl ClosedLoop {
                 // each other in turn, the gait waiting for one of them for ever.
                 let (h, n) = state.declared_by;
                 if have_model
-                    && state.releases == 0
+                    && !state.released
                     && leg_valid(tick.feedback, leg)
                     && state.release.update_with(&lost, h, n)
                 {
                     state.trigger.reset();
                     state.release.reset();
                     data.counts.released += 1;
-                    state.releases += 1;
+                    state.released = true;
                     if ends_this_tick(&swing, tick.dt) {
                         // The swing is over: search from the planned touchdown at once, so
                         // the gait does not land the leg before it is found.

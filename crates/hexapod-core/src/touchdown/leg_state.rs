@@ -49,8 +49,8 @@ pub struct LegTouchdown {
     pub(crate) declared_by: (f64, u32),
     /// Time spent at the current search depth (s).
     pub(crate) dwell: f64,
-    /// Held contacts released in this swing.
-    pub(crate) releases: u32,
+    /// Whether a held contact was released in this swing (the next one is final).
+    pub(crate) released: bool,
 }
 
 /// Event counts of the closed loop since the controller started.
