@@ -193,6 +193,14 @@ impl Default for CommandLimits {
 }
 
 impl CommandLimits {
+    /// The fraction of the stride budget that `twist` held for a push of `push_time` s uses:
+    /// |v| T_push / max_stride + |ω_z| T_push / max_stride_angle (dimensionless; over 1 is
+    /// beyond the legs' workspace).
+    pub fn stride_share(&self, twist: &Twist, push_time: f64) -> f64 {
+        crate::math::hypot(twist.vx, twist.vy) * push_time / self.max_stride
+            + twist.yaw_rate.abs() * push_time / self.max_stride_angle
+    }
+
     /// Checks that every limit is finite and positive.
     ///
     /// # Errors
@@ -395,8 +403,7 @@ impl CommandState {
             vy *= k;
         }
         let mut yaw_rate = saturate(t.yaw_rate, limits.max_yaw_rate, &mut sat.yaw_rate);
-        let stride = crate::math::hypot(vx, vy) * push_time / limits.max_stride
-            + yaw_rate.abs() * push_time / limits.max_stride_angle;
+        let stride = limits.stride_share(&Twist::new(vx, vy, yaw_rate), push_time);
         if stride > 1.0 {
             sat.stride = true;
             vx /= stride;

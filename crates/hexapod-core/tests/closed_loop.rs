@@ -810,3 +810,53 @@ fn a_leash_keeps_a_stopped_foot_from_being_pushed_past_the_ground() {
         "held at {lo}..{hi}"
     );
 }
+
+/// In 3 s of the tripod walker on flat ground with `config`: how far the planned body
+/// walked (m, world x), how far the (rate-limited) command asked it to (m, ∫ v_x dt), and the
+/// ticks in which its gait waited.
+fn planned_walk(config: TouchdownConfig) -> (f64, f64, u32) {
+    let (model, controller, cmd) = tripod_walker(Some(config));
+    let flat = Flat::default();
+    let mut data = controller.init(&cmd, &flat).unwrap();
+    let x0 = data.locomotion().t_tr().translation.vector.x;
+    let (mut commanded, mut waiting) = (0.0, 0);
+    for _ in 0..150 {
+        let feedback = plant(&model, &data, &flat);
+        let input = TickInput {
+            command: &cmd,
+            feedback: &feedback,
+            terrain: &flat,
+            dt: DT,
+        };
+        controller.tick(&mut data, &input).unwrap();
+        commanded += data.twist().vx * DT;
+        waiting += u32::from(data.waiting());
+    }
+    let walked = data.locomotion().t_tr().translation.vector.x - x0;
+    (walked, commanded, waiting)
+}
+
+/// The gait waits at touchdowns (the decision takes a tick or two), and the body makes the
+/// time up afterwards: it walks the commanded distance (to within what the last wait still
+/// owes), where without catch-up it falls short by the commanded speed times the wait.
+#[test]
+fn the_body_makes_up_the_time_its_gait_waited() {
+    let (caught_up, commanded, waited) = planned_walk(TouchdownConfig::default());
+    assert!(waited > 0, "the gait never waited");
+    // The walker's waits last a few ticks; the last may be unpaid when the walk ends.
+    let last_wait = 0.04 * 4.0 * DT;
+    assert!(
+        caught_up <= commanded + 1e-9 && caught_up >= commanded - last_wait,
+        "walked {caught_up} m of {commanded}"
+    );
+    let (lost, commanded, waited) = planned_walk(TouchdownConfig {
+        catch_up: 0.0,
+        ..TouchdownConfig::default()
+    });
+    assert!(waited > 0, "the gait never waited");
+    let short = 0.04 * DT * f64::from(waited);
+    assert!(
+        (lost - (commanded - short)).abs() < 1e-9,
+        "walked {lost} m, expected {commanded} − {short}"
+    );
+}

@@ -39,6 +39,9 @@ pub struct ControllerData {
     pub(super) compliance: Compliance,
     /// X_b of the previous tick, for the body rate.
     pub(super) body_prev: Vector6<f64>,
+    /// How long the gait has stood still at touchdowns under a motion command, not yet made
+    /// up by longer strides (s; the closed loop's catch-up).
+    pub(super) behind: f64,
 
     /// The terrain fit with its warm start (eqs 19-34).
     pub(super) fit: TerrainFit,
@@ -57,6 +60,13 @@ impl ControllerData {
     /// The executed (saturated, rate-limited) twist.
     pub fn twist(&self) -> &Twist {
         &self.command.twist
+    }
+
+    /// How far the body is behind its command (s of commanded motion): the time the closed
+    /// loop's gait stood still at touchdowns, not yet made up by longer strides
+    /// ([`crate::touchdown::TouchdownConfig::catch_up`]); 0 for the stock controller.
+    pub fn time_behind(&self) -> f64 {
+        self.behind
     }
 
     /// The executed body pose.

@@ -23,6 +23,7 @@
 mod check;
 mod data;
 mod estimate;
+mod pace;
 
 pub use data::ControllerData;
 
@@ -269,6 +270,7 @@ impl Controller {
             pins: PerLeg::default(),
             compliance: Compliance::default(),
             body_prev: estimate::body_coordinates(chain.t_gb()),
+            behind: 0.0,
             fit,
             fit_report,
             closed_loop: self.closed_loop.as_ref().map(ClosedLoop::init),
@@ -316,11 +318,23 @@ impl Controller {
         self.check(data)?;
         let model = &self.model;
         let dt = input.dt;
+        // The gait walked: the command's, or with the closed loop at a pace its servos follow.
+        let requested = match &self.closed_loop {
+            Some(algorithm) => pace::paced_gait(
+                &input.command.gait,
+                input
+                    .command
+                    .lift_height
+                    .min(self.config.limits.max_lift_height),
+                algorithm.config(),
+            ),
+            None => input.command.gait,
+        };
         let max = data
             .gait
             .gait()
             .max_time_step()
-            .min(input.command.gait.max_time_step());
+            .min(requested.max_time_step());
         if !(dt.is_finite() && dt > 0.0 && dt <= max) {
             return Err(ControllerError::TimeStep { dt, max });
         }
@@ -332,7 +346,7 @@ impl Controller {
                 .gait
                 .gait()
                 .longest_push_time()
-                .max(input.command.gait.longest_push_time());
+                .max(requested.longest_push_time());
         data.command
             .update(input.command, &self.config.limits, push_time, dt)?;
         let twist = data.command.twist;
@@ -361,21 +375,31 @@ impl Controller {
         // While a leg searches for the ground below its planned touchdown, the gait waits
         // (Algorithm 1: legs "reach ground and stop right on before moving to the push
         // phase"); the body walks on for the first `wait_walk` seconds of a wait, the stance
-        // legs pushing on, so that a short wait costs no speed.
+        // legs pushing on, so that a short wait costs no speed. The time the body stood
+        // still is made up by longer strides afterwards (`catch_up`).
+        let walking = match (&self.closed_loop, &data.closed_loop) {
+            (Some(algorithm), Some(state)) => waiting && state.walking(algorithm.config()),
+            _ => false,
+        };
+        let twist = match &self.closed_loop {
+            Some(algorithm) => pace::catch_up(
+                &mut data.behind,
+                &twist,
+                waiting && !walking,
+                data.gait.gait().cycle_time(),
+                self.config.limits.stride_share(&twist, push_time),
+                algorithm.config().catch_up,
+                dt,
+            ),
+            None => twist,
+        };
         let (events, increment) = if waiting {
-            let walking = match (&self.closed_loop, &data.closed_loop) {
-                (Some(algorithm), Some(state)) => state.walking(algorithm.config()),
-                _ => false,
-            };
             let twist = if walking { twist } else { Twist::default() };
             (LegEvents::default(), gait_increment(&twist, dt))
         } else {
-            let events = data.gait.advance(
-                dt,
-                !twist.is_zero(),
-                &input.command.gait,
-                data.command.lift_height,
-            );
+            let events =
+                data.gait
+                    .advance(dt, !twist.is_zero(), &requested, data.command.lift_height);
             (events, gait_increment(&twist, dt))
         };
         // Q_ter at this tick's gait frame, on the ground the controller believes (with what

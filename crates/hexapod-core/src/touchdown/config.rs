@@ -13,7 +13,7 @@ pub const SLOPE_SNAP_GRADIENT: f64 = 0.02;
 /// default is stated once, with its reason, in [`TouchdownConfig::default`]; the module
 /// documentation of [`super`] explains how each field enters the test and how to tune it.
 /// In scenario files and Python dicts an optional setting (`ground_threshold`, `leash`,
-/// `slope_snap`) is a number, or `false` to switch it off.
+/// `slope_snap`, `vertical_speed`) is a number, or `false` to switch it off.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
@@ -91,6 +91,17 @@ pub struct TouchdownConfig {
     /// sensed. `None`: half a [`Self::step`], as on level ground.
     #[cfg_attr(feature = "serde", serde(with = "off_or_value"))]
     pub slope_snap: Option<f64>,
+    /// The fastest mean vertical speed of a swing (m/s, > 0): the gait's step is lengthened
+    /// (never shortened) so that the lifting and the lowering halves of its shortest swing
+    /// each take at least lift height / this, a pace the servos follow; the body keeps the
+    /// commanded speed, so the strides grow. `None`: the command's gait as it is.
+    #[cfg_attr(feature = "serde", serde(with = "off_or_value"))]
+    pub vertical_speed: Option<f64>,
+    /// How much faster than commanded the body may walk to make up the time the gait stood
+    /// still at touchdowns (dimensionless, ≥ 0: up to 1 + this times the commanded twist,
+    /// within the stride budget; at most one gait cycle is made up). 0: time lost waiting
+    /// is lost.
+    pub catch_up: f64,
 }
 
 impl Default for TouchdownConfig {
@@ -155,6 +166,20 @@ impl Default for TouchdownConfig {
             // (half a step, 5 mm) feet up to 5 mm off the believed slope are held on it,
             // so the terrain-aided odometry never sees the misplacement until a search.
             slope_snap: Some(0.001),
+            // A 40 mm swing in 148 ms per half (NUKE's tripod: 98 ms, which the AX-12A does
+            // not follow). With catch_up (`hexapod experiment paper`, 30 seeds, obstacle /
+            // ramp, against both off): travelled / commanded 0.753 / 0.820 → 0.997 / 0.999,
+            // obstacle oversteps 20.3 → 10.3 (stock 23.5), hanging legs 3.2 → 1.9 (stock
+            // 41.2), accuracy 94.0 / 98.6 % → 96.1 / 98.7 %, max tilt mean / worst 1.80° /
+            // 3.22° → 1.75° / 4.57° (obstacle) and 0.33° / 0.49° → 0.46° / 0.64° (ramp).
+            // 0.24 m/s: oversteps 9.2, obstacle tilt 1.86° / 3.31°, ramp 0.47° / 0.72°;
+            // 0.30 m/s: oversteps 13.1. Alone (no catch_up) the ratio is 0.828 / 0.864.
+            vertical_speed: Some(0.27),
+            // Up to twice the commanded speed. Alone (no vertical_speed, 30 seeds) it walks
+            // 0.985 / 1.051 of the commanded distance, but the obstacle's max tilt rises to
+            // 2.39° / 4.01° and accuracy falls to 93.3 / 97.7 %; with it, see above. 0.5
+            // (10 seeds, with vertical_speed): 0.976 / 0.997, oversteps 12.5.
+            catch_up: 1.0,
         }
     }
 }
@@ -245,6 +270,10 @@ impl TouchdownConfig {
         if let Some(l) = self.leash {
             check("leash", l, l > 0.0, "> 0 m")?;
         }
+        if let Some(v) = self.vertical_speed {
+            check("vertical_speed", v, v > 0.0, "> 0 m/s")?;
+        }
+        check("catch_up", self.catch_up, self.catch_up >= 0.0, "≥ 0")?;
         check(
             "step_timeout",
             self.step_timeout,
@@ -264,10 +293,13 @@ mod tests {
     fn an_optional_setting_is_switched_off_by_false_and_round_trips() {
         use std::string::ToString;
         let parse = |text: &str| toml::from_str::<TouchdownConfig>(text);
-        let c = parse("ground_threshold = false\nslope_snap = 0.002\nleash = 4\n").unwrap();
+        let c = parse(
+            "ground_threshold = false\nslope_snap = 0.002\nleash = 4\nvertical_speed = false\n",
+        )
+        .unwrap();
         assert_eq!(
-            (c.ground_threshold, c.slope_snap, c.leash),
-            (None, Some(0.002), Some(4.0))
+            (c.ground_threshold, c.slope_snap, c.leash, c.vertical_speed),
+            (None, Some(0.002), Some(4.0), None)
         );
         assert_eq!(parse(&toml::to_string(&c).unwrap()).unwrap(), c);
         let d = TouchdownConfig::default();
@@ -339,7 +371,7 @@ mod tests {
     }
 
     #[test]
-    fn leash_and_slope_snap_are_checked_and_the_snap_applies_on_slopes_only() {
+    fn leash_slope_snap_and_pace_are_checked_and_the_snap_applies_on_slopes_only() {
         for (c, field) in [
             (
                 TouchdownConfig {
@@ -361,6 +393,27 @@ mod tests {
                     ..TouchdownConfig::default()
                 },
                 "slope_snap",
+            ),
+            (
+                TouchdownConfig {
+                    vertical_speed: Some(0.0),
+                    ..TouchdownConfig::default()
+                },
+                "vertical_speed",
+            ),
+            (
+                TouchdownConfig {
+                    catch_up: -0.5,
+                    ..TouchdownConfig::default()
+                },
+                "catch_up",
+            ),
+            (
+                TouchdownConfig {
+                    catch_up: f64::INFINITY,
+                    ..TouchdownConfig::default()
+                },
+                "catch_up",
             ),
         ] {
             assert_eq!(c.validate().unwrap_err().field, field);

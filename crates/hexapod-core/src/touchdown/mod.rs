@@ -42,6 +42,12 @@
 //!    stops nor senses contact within [`TouchdownConfig::step_timeout`]) is taken as in
 //!    contact; a leg that reaches the depth limit lands where it is. Both are counted
 //!    ([`TouchdownCounts`]).
+//!
+//!    The gait itself walks at a pace its servos follow: with
+//!    [`TouchdownConfig::vertical_speed`] its step is lengthened so that a swing rises and
+//!    falls no faster than that (the body keeps the commanded speed, so the strides grow),
+//!    and with [`TouchdownConfig::catch_up`] the time it stood still waiting is made up by
+//!    longer strides afterwards, so the body walks the commanded distance.
 //! 5. **Release**: a held foot keeps being tested until the gait lands it; if the evidence
 //!    turns against contact (the CUSUM that declared it, with the hypotheses swapped), its
 //!    support gave way (it was stopped on an edge and slid off) and it is released to lower
