@@ -352,6 +352,14 @@ impl Controller {
         self.data.waiting()
     }
 
+    /// How far the body is behind its command (s of commanded motion): the time the closed
+    /// loop's gait stood still at touchdowns, not yet made up by longer strides (touchdown
+    /// setting `catch_up`; at most one gait cycle). 0 with the stock controller.
+    #[getter]
+    fn time_behind(&self) -> f64 {
+        self.data.time_behind()
+    }
+
     /// The legs whose last inverse kinematics failed, with the message, e.g.
     /// `{"lf": "..."}` (empty when every foot was reached).
     #[getter]

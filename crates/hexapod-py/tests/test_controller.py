@@ -160,7 +160,8 @@ def test_the_closed_loop_lowers_a_leg_that_finds_no_ground(robot: hexapod.Robot)
     stock = hexapod.Controller(robot)
     states: set[str] = set()
     waited = 0
-    for ctl in (closed, stock):
+    behind = [0.0, 0.0]
+    for i, ctl in enumerate((closed, stock)):
         targets = robot.neutral_joints().reshape(18)
         for k in range(100):
             feedback = {
@@ -171,6 +172,7 @@ def test_the_closed_loop_lowers_a_leg_that_finds_no_ground(robot: hexapod.Robot)
                 "valid": [True] * 18,
             }
             targets = ctl.tick(walk, 0.02, feedback=feedback)
+            behind[i] = max(behind[i], ctl.time_behind)
             if ctl is closed:
                 states.update(ctl.touchdown_states)
                 waited += ctl.waiting
@@ -179,6 +181,8 @@ def test_the_closed_loop_lowers_a_leg_that_finds_no_ground(robot: hexapod.Robot)
     assert waited > 0 and counts["steps"] >= 2 and counts["not_found"] >= 1
     assert stock.touchdown_counts == dict.fromkeys(counts, 0)
     assert stock.time == closed.time
+    # The time the closed loop stood still is owed, at most a gait cycle (well under 1 s).
+    assert 0.0 < behind[0] < 1.0 and behind[1] == 0.0
     # Flat believed terrain: nothing to learn a misplacement from.
     assert closed.ground_shift.shape == (2,)
     assert np.array_equal(closed.ground_shift, np.zeros(2))
