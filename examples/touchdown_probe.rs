@@ -7,7 +7,9 @@
 //! With `TD_ALL` set it prints every leg's state, the body tilt and the sensed ground
 //! offset instead; with `TD_HOLDS`, each stance or held foot's body-relative height error
 //! (believed minus true, mm), which is what tilts the body; with `TD_FOOT`, the leg's true
-//! foot position (mm), its contact and normal force (N) beside its evidence and sensed loads.
+//! foot position (mm), its contact and normal force (N) beside its evidence and sensed loads;
+//! with `TD_HELD`, every held foot's true position and goal (world, mm): where feet are
+//! stopped (on a block's top, its edge or corner).
 
 use hexapod::core::touchdown::{FootContact, TouchdownConfig};
 use hexapod::core::{Controller, ControllerConfig, LegId};
@@ -103,6 +105,17 @@ fn main() {
                 f.x * 1e3, f.y * 1e3, f.z * 1e3, u8::from(t.contact[i]), t.normal_force[i],
                 v.feedback.load[3 * i], v.feedback.load[3 * i + 1], v.feedback.load[3 * i + 2],
             );
+            return;
+        }
+        if std::env::var("TD_HELD").is_ok() {
+            for l in LegId::ALL {
+                let c = closed_loop.leg(l).contact;
+                if c == FootContact::Held {
+                    let f = t.feet[l.index()];
+                    let g = v.data.locomotion().foot_world(l);
+                    println!("{:5.2} {} held true {:6.1} {:6.1} {:6.1} goal {:6.1} {:6.1} {:6.1}", v.time, l.name(), f.x*1e3, f.y*1e3, f.z*1e3, g.x*1e3, g.y*1e3, g.z*1e3);
+                }
+            }
             return;
         }
         if std::env::var("TD_ALL").is_ok() {
