@@ -177,8 +177,9 @@ impl Default for TouchdownConfig {
             vertical_speed: Some(0.27),
             // Up to twice the commanded speed. Alone (no vertical_speed, 30 seeds) it walks
             // 0.985 / 1.051 of the commanded distance, but the obstacle's max tilt rises to
-            // 2.39° / 4.01° and accuracy falls to 93.3 / 97.7 %; with it, see above. 0.5
-            // (10 seeds, with vertical_speed): 0.976 / 0.997, oversteps 12.5.
+            // 2.39° / 4.01° and accuracy falls to 93.3 / 97.7 %; with it, see above. With
+            // vertical_speed, 0.5: 0.992 / 0.997, accuracy 96.0 / 98.4 %; 2: 0.995 / 0.998,
+            // 96.1 / 98.5 %; oversteps 10.7 and 10.4 (30 seeds).
             catch_up: 1.0,
         }
     }
