@@ -378,7 +378,7 @@ impl Controller {
         // legs pushing on, so that a short wait costs no speed. The time the body stood
         // still is made up by longer strides afterwards (`catch_up`).
         let walking = match (&self.closed_loop, &data.closed_loop) {
-            (Some(algorithm), Some(state)) => waiting && state.walking(algorithm.config()),
+            (Some(algorithm), Some(state)) => state.walking(algorithm.config()),
             _ => false,
         };
         let twist = match &self.closed_loop {

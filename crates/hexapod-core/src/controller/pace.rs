@@ -10,8 +10,6 @@
 //! [`TouchdownConfig::vertical_speed`]; the command's body speed is kept, so the strides
 //! grow. [`catch_up`] then makes up the time the gait stood still at touchdowns.
 
-#[cfg(doc)]
-use crate::command::CommandLimits;
 use crate::command::Twist;
 use crate::gait::Gait;
 use crate::leg::LegId;
@@ -45,7 +43,7 @@ pub(super) fn paced_gait(requested: &Gait, lift: f64, config: &TouchdownConfig) 
 /// by `dt`, up to one gait cycle of `cycle_time` s (a longer wait, a foot searching a pit, is
 /// not made up); otherwise the body walks `twist` × (1 + r), with r at most `share`
 /// ([`TouchdownConfig::catch_up`]) and within the stride budget, of which the command uses
-/// the fraction `stride` ([`CommandLimits::stride_share`]), until `behind` is paid. A zero
+/// the fraction `stride` ([`crate::command::CommandLimits::stride_share`]), until `behind` is paid. A zero
 /// command, or a zero `share`, clears it: a stop is not followed by a sprint.
 pub(super) fn catch_up(
     behind: &mut f64,

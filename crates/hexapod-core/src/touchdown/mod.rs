@@ -118,6 +118,6 @@ mod leg_state;
 
 pub(crate) use closed_loop::Tick;
 pub use closed_loop::{ClosedLoop, ClosedLoopData};
-pub use config::{TouchdownConfig, TouchdownConfigError};
+pub use config::{SLOPE_SNAP_GRADIENT, TouchdownConfig, TouchdownConfigError};
 pub use correspondence::{ContactTrigger, Evidence, Hypotheses, correspondence};
 pub use leg_state::{FootContact, LegTouchdown, TouchdownCounts};
