@@ -57,7 +57,9 @@ impl ControllerData {
         self.time
     }
 
-    /// The executed (saturated, rate-limited) twist.
+    /// The commanded twist as saturated and rate-limited: what the body is asked to walk on
+    /// average. The closed loop walks up to (1 + `catch_up`) times it while it makes up a
+    /// wait ([`Self::time_behind`]).
     pub fn twist(&self) -> &Twist {
         &self.command.twist
     }

@@ -12,7 +12,8 @@
 //! 3. with the closed loop, Algorithm 1 itself ([`ClosedLoop`]): touchdown sensing, and the
 //!    sensed ground that corrects the believed terrain;
 //! 4. the gait engine ([`crate::gait::GaitEngine::advance`]), unless a leg searches for
-//!    the ground;
+//!    the ground; with the closed loop at a pace its servos follow, the time it waited made
+//!    up by longer strides (`pace.rs`);
 //! 5. the terrain fit Q_ter (19)-(34) ([`TerrainFit`]) at this tick's gait frame T_tr, on
 //!    the believed terrain as corrected in step 3;
 //! 6. the transform chain (8)-(18) ([`Locomotion::step`]);
