@@ -252,7 +252,9 @@ impl Controller {
         to_numpy(py, data, None, &[6])
     }
 
-    /// The rate-limited walking velocity in use (vx, vy, yaw_rate) (m/s, m/s, rad/s).
+    /// The commanded walking velocity as saturated and rate-limited (vx, vy, yaw_rate) (m/s,
+    /// m/s, rad/s); the closed loop may walk faster while it makes up a wait
+    /// (`time_behind`).
     #[getter]
     fn twist(&self) -> (f64, f64, f64) {
         let t = self.data.twist();
