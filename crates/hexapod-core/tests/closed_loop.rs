@@ -358,6 +358,11 @@ fn a_ground_threshold_shortens_the_wait_at_the_planned_touchdown() {
 /// `config` on flat ground except that, while it searches or is held, something `height`
 /// (m) above the believed ground carries it (as the edge of an obstacle carries a shin).
 fn searching_ticks_per_touchdown(config: TouchdownConfig, height: f64) -> f64 {
+    shin_walk(config, height).0
+}
+
+/// [`searching_ticks_per_touchdown`], and the lowest and highest goal z (m) of the held foot.
+fn shin_walk(config: TouchdownConfig, height: f64) -> (f64, [f64; 2]) {
     let (strip, _) = strip_under_rf(height, 0.1);
     let flat = Flat::default();
     let searching = std::cell::Cell::new(0u32);
@@ -384,7 +389,29 @@ fn searching_ticks_per_touchdown(config: TouchdownConfig, height: f64) -> f64 {
     let counts = counts_of(&run);
     assert_eq!(counts.early, 0, "{counts:?}");
     assert!(holds.get() >= 5, "{} holds", holds.get());
-    f64::from(searching.get()) / f64::from(holds.get())
+    (
+        f64::from(searching.get()) / f64::from(holds.get()),
+        run.held,
+    )
+}
+
+/// A foot stopped less than `snap_above` above level believed ground (a shin on an edge the
+/// foot hangs beside) is held on the believed ground, so the leg presses on as a stock leg
+/// would; without `snap_above`, 7 mm is more than half a step, and it is held where it was
+/// sensed (this plant has no compliance sag).
+#[test]
+fn a_foot_stopped_a_little_above_level_ground_is_held_on_it() {
+    let (_, [lo, hi]) = shin_walk(TouchdownConfig::default(), 0.007);
+    assert!(lo.abs() < 1e-9 && hi.abs() < 1e-9, "held at {lo}..{hi}");
+    let symmetric = TouchdownConfig {
+        snap_above: None,
+        ..TouchdownConfig::default()
+    };
+    let (_, [lo, hi]) = shin_walk(symmetric, 0.007);
+    assert!(
+        (lo - 0.007).abs() < 1e-6 && (hi - 0.007).abs() < 1e-6,
+        "held at {lo}..{hi}"
+    );
 }
 
 /// The one-tick decision of the ground threshold is for a foot measured on the believed
@@ -405,10 +432,20 @@ fn a_foot_loaded_off_the_believed_ground_needs_the_longer_evidence() {
         "{near} ticks per touchdown"
     );
     assert!((near - 1.0).abs() < 1e-9, "{near} ticks per touchdown");
-    // 8 mm up: off the believed ground, the longer test decides: two ticks or more (with
-    // the one-tick decision there it would be 1).
-    let off = searching_ticks_per_touchdown(quick, 0.008);
+    // 12 mm up: more than `snap_above` (10 mm) above level ground, so off the believed
+    // ground: the longer test decides, two ticks or more (with the one-tick decision there
+    // it would be 1). 8 mm up is off it only without `snap_above` (half a step below and
+    // above).
+    let off = searching_ticks_per_touchdown(quick, 0.012);
     assert!(off >= 2.0, "{off} ticks per touchdown");
+    let symmetric = TouchdownConfig {
+        snap_above: None,
+        ..quick
+    };
+    let off = searching_ticks_per_touchdown(symmetric, 0.008);
+    assert!(off >= 2.0, "{off} ticks per touchdown");
+    let near = searching_ticks_per_touchdown(quick, 0.008);
+    assert!((near - 1.0).abs() < 1e-9, "{near} ticks per touchdown");
 }
 
 #[test]
@@ -795,7 +832,11 @@ fn a_leash_keeps_a_stopped_foot_from_being_pushed_past_the_ground() {
         ..TouchdownConfig::default()
     };
     let run = walk(Some(config), &slab, LegId::RF, from);
-    let free = walk(Some(TouchdownConfig::default()), &slab, LegId::RF, from);
+    let unleashed = TouchdownConfig {
+        leash: None,
+        ..TouchdownConfig::default()
+    };
+    let free = walk(Some(unleashed), &slab, LegId::RF, from);
     // Measured: lowest goal 16.0 mm with the leash, 1.7 mm without.
     assert!(
         run.lowest_goal >= 0.02 - leash - 1e-9,

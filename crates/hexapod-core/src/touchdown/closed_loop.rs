@@ -313,7 +313,8 @@ impl ClosedLoop {
     /// body would sink by that deflection step after step. So the sensed ground height is the
     /// measured height lowered by the sag the stance legs show ([`stance_sag`]). If that is
     /// within half a lowering step (`step / 2`; where `terrain` slopes,
-    /// [`TouchdownConfig::slope_snap`]) of the believed ground (the planned
+    /// [`TouchdownConfig::slope_snap`]; above level ground, [`TouchdownConfig::snap_above`])
+    /// of the believed ground (the planned
     /// touchdown height at that point), the model was right and the foot is held on the
     /// believed ground, which re-anchors the belief to the plan at every such touchdown (as the
     /// stock controller does); otherwise it is held on the sensed ground. The test is on
@@ -487,10 +488,10 @@ struct SensedGround {
 }
 
 impl SensedGround {
-    /// Whether the sensed ground is the believed one: within
-    /// [`TouchdownConfig::snap_tolerance`] of it.
+    /// Whether the sensed ground is the believed one
+    /// ([`TouchdownConfig::holds_on_belief`]).
     fn on_belief(&self, config: &TouchdownConfig) -> bool {
-        (self.height - self.believed).abs() <= config.snap_tolerance(self.slope)
+        config.holds_on_belief(self.height - self.believed, self.slope)
     }
 }
 

@@ -13,7 +13,7 @@ pub const SLOPE_SNAP_GRADIENT: f64 = 0.02;
 /// default is stated once, with its reason, in [`TouchdownConfig::default`]; the module
 /// documentation of [`super`] explains how each field enters the test and how to tune it.
 /// In scenario files and Python dicts an optional setting (`ground_threshold`, `leash`,
-/// `slope_snap`, `vertical_speed`) is a number, or `false` to switch it off.
+/// `slope_snap`, `snap_above`, `vertical_speed`) is a number, or `false` to switch it off.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
@@ -79,8 +79,9 @@ pub struct TouchdownConfig {
     /// How far a tested foot's goal may lead the measured foot downwards (m, > 0, world z):
     /// while a leg lowers or searches, its goal is kept at or above the foot's measured
     /// height (FK of the measured angles) minus this, so that a foot stopped by ground it
-    /// was not expected to meet is not pushed past it while the test decides. `None` (the
-    /// default): no leash.
+    /// was not expected to meet is not pushed past it while the test decides, nor the body
+    /// lifted by it (a foot held where it was measured is then held that much low). `None`:
+    /// no leash.
     #[cfg_attr(feature = "serde", serde(with = "off_or_value"))]
     pub leash: Option<f64>,
     /// How close to the believed ground (m, ≥ 0) a touchdown sensed where the believed
@@ -91,6 +92,16 @@ pub struct TouchdownConfig {
     /// sensed. `None`: half a [`Self::step`], as on level ground.
     #[cfg_attr(feature = "serde", serde(with = "off_or_value"))]
     pub slope_snap: Option<f64>,
+    /// How far above the believed ground (m, ≥ 0) a touchdown sensed where the believed
+    /// ground is level (gradient at most [`SLOPE_SNAP_GRADIENT`]) may be and still be held on
+    /// the believed ground; below it [`Self::snap_tolerance`] applies. On level ground a
+    /// foot stopped a few millimetres high is mostly a shin resting on an edge the foot hangs
+    /// beside: held there, it slides off in stance and tilts the body; held on the believed
+    /// ground, the leg presses on as the stock controller's does and slides off as it lands.
+    /// A real rise of that height costs an overstep of at most this. `None`: half a
+    /// [`Self::step`], as below.
+    #[cfg_attr(feature = "serde", serde(with = "off_or_value"))]
+    pub snap_above: Option<f64>,
     /// The fastest mean vertical speed of a swing (m/s, > 0): the gait's step is lengthened
     /// (never shortened) so that the lifting and the lowering halves of its shortest swing
     /// each take at least lift height / this, a pace the servos follow; the body keeps the
@@ -150,13 +161,20 @@ impl Default for TouchdownConfig {
             // body climbs away from the true one, which slips behind its plan (0.1 s:
             // oversteps 1.6 → 23.3, max tilt 0.80° → 1.61°).
             wait_walk: 0.0,
-            // Off: its only use is the overstep count, at the cost of speed. At 4 mm
-            // (`hexapod experiment paper`, 10 seeds, with slope_snap) oversteps fall to
-            // 0.1 (obstacle) and 0.0 (ramp), but a lowering goal may no longer lead its
-            // lagging servos, so travelled / commanded drops to 0.40 and 0.38 and the
-            // obstacle's max tilt rises to 3.45° / 6.05° (mean / worst); at 8 mm the
-            // oversteps stay (19.3 obstacle) and the ratio still drops (0.58, 0.59).
-            leash: None,
+            // 8 mm, with snap_above 10 mm, against both off (`hexapod experiment paper`,
+            // obstacle / ramp, with vertical_speed and catch_up). 10 seeds: obstacle max
+            // tilt mean / worst 1.72° / 2.94° → 0.96° / 2.01°, below stock's on every seed
+            // (4 seeds were not), oversteps 10.7 → 6.2, hanging legs 2.6 → 1.3, accuracy
+            // 96.1 / 98.9 % → 97.5 / 98.3 %, ramp tilt 0.45° / 0.60° → 0.36° / 0.40°.
+            // 30 seeds: obstacle tilt 1.75° / 4.57° → 1.06° / 3.43°, below stock's on 27
+            // seeds (22 before), oversteps 10.3 → 6.2. A foot stopped early is no longer
+            // pushed 14-26 mm past the block's top while the test decides; that push lifted
+            // the body, so the foot was also held ~7 mm low for its whole stance. Leash
+            // alone (10 seeds): 1.14° / 2.01°, two seeds above stock (shins held on edges,
+            // see snap_above); 6 mm: 2.53° / 4.98° (goals no longer lead lagging servos);
+            // 10 mm: 1.18° / 1.66° but 6 seeds of 30 above stock. The true body runs ahead
+            // of the planned one more (flat walk travelled / commanded 1.030 → 1.096).
+            leash: Some(0.008),
             // 1 mm (`hexapod experiment paper`, 10 seeds): on the ramp travelled /
             // commanded 0.704 → 0.741, oversteps 1.6 → 0.0, max tilt mean / worst
             // 0.80° / 1.13° → 0.32° / 0.40°, detection accuracy 86.0 % → 86.6 %, mean
@@ -166,6 +184,10 @@ impl Default for TouchdownConfig {
             // (half a step, 5 mm) feet up to 5 mm off the believed slope are held on it,
             // so the terrain-aided odometry never sees the misplacement until a search.
             slope_snap: Some(0.001),
+            // One lowering step; measured with `leash` (see there). Alone (10 seeds) it
+            // removes the shin holds but not the push: 1.57° / 2.82°, 3 seeds above stock;
+            // 8 mm (with the leash, 30 seeds): 4 seeds above stock, 3 with 10 mm.
+            snap_above: Some(0.010),
             // A 40 mm swing in 148 ms per half (NUKE's tripod: 98 ms, which the AX-12A does
             // not follow). With catch_up (`hexapod experiment paper`, 30 seeds, obstacle /
             // ramp, against both off): travelled / commanded 0.753 / 0.820 → 0.997 / 0.999,
@@ -205,6 +227,17 @@ impl TouchdownConfig {
         match self.slope_snap {
             Some(t) if slope > SLOPE_SNAP_GRADIENT => t,
             _ => 0.5 * self.step,
+        }
+    }
+
+    /// Whether a touchdown sensed `error` (m, sensed minus believed height, world z) off the
+    /// believed ground, where its gradient has norm `slope`, is held on the believed ground:
+    /// within [`Self::snap_tolerance`] of it, or on level ground up to [`Self::snap_above`]
+    /// above it.
+    pub fn holds_on_belief(&self, error: f64, slope: f64) -> bool {
+        match self.snap_above {
+            Some(above) if error > 0.0 && slope <= SLOPE_SNAP_GRADIENT => error <= above,
+            _ => error.abs() <= self.snap_tolerance(slope),
         }
     }
 
@@ -268,6 +301,9 @@ impl TouchdownConfig {
         if let Some(t) = self.slope_snap {
             check("slope_snap", t, t >= 0.0, "≥ 0 m")?;
         }
+        if let Some(t) = self.snap_above {
+            check("snap_above", t, t >= 0.0, "≥ 0 m")?;
+        }
         if let Some(l) = self.leash {
             check("leash", l, l > 0.0, "> 0 m")?;
         }
@@ -295,12 +331,19 @@ mod tests {
         use std::string::ToString;
         let parse = |text: &str| toml::from_str::<TouchdownConfig>(text);
         let c = parse(
-            "ground_threshold = false\nslope_snap = 0.002\nleash = 4\nvertical_speed = false\n",
+            "ground_threshold = false\nslope_snap = 0.002\nleash = 4\nvertical_speed = false\n\
+             snap_above = false\n",
         )
         .unwrap();
         assert_eq!(
-            (c.ground_threshold, c.slope_snap, c.leash, c.vertical_speed),
-            (None, Some(0.002), Some(4.0), None)
+            (
+                c.ground_threshold,
+                c.slope_snap,
+                c.leash,
+                c.vertical_speed,
+                c.snap_above
+            ),
+            (None, Some(0.002), Some(4.0), None, None)
         );
         assert_eq!(parse(&toml::to_string(&c).unwrap()).unwrap(), c);
         let d = TouchdownConfig::default();
@@ -390,6 +433,13 @@ mod tests {
             ),
             (
                 TouchdownConfig {
+                    snap_above: Some(f64::NAN),
+                    ..TouchdownConfig::default()
+                },
+                "snap_above",
+            ),
+            (
+                TouchdownConfig {
                     slope_snap: Some(f64::NAN),
                     ..TouchdownConfig::default()
                 },
@@ -430,6 +480,32 @@ mod tests {
             ..d
         };
         assert_eq!(none.snap_tolerance(0.176), 0.005);
+    }
+
+    #[test]
+    fn a_touchdown_is_held_on_the_believed_ground_up_to_the_snaps() {
+        let d = TouchdownConfig::default();
+        assert_eq!(d.snap_above, Some(0.010));
+        // Level ground: up to 10 mm above, 5 mm below (half a step).
+        for (error, slope, on) in [
+            (0.0099, 0.0, true),
+            (0.0101, 0.0, false),
+            (-0.0049, 0.0, true),
+            (-0.0051, 0.0, false),
+            (0.0099, SLOPE_SNAP_GRADIENT, true),
+            // A 10° slope: the slope snap, 1 mm, both ways.
+            (0.0009, 0.176, true),
+            (0.0011, 0.176, false),
+            (-0.0011, 0.176, false),
+        ] {
+            assert_eq!(d.holds_on_belief(error, slope), on, "{error} m at {slope}");
+        }
+        let symmetric = TouchdownConfig {
+            snap_above: None,
+            ..d
+        };
+        assert!(symmetric.holds_on_belief(0.0049, 0.0));
+        assert!(!symmetric.holds_on_belief(0.0051, 0.0));
     }
 }
 

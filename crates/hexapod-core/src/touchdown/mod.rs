@@ -22,7 +22,8 @@
 //!    (38)-(40), placed in the world by T_gb (the contact point); the foot stays there (as a
 //!    pushing foot does) until the gait lands it, and the push starts from there. Its goal
 //!    height is the contact point's lowered by the compliance sag the stance legs show; a
-//!    contact within half a [`TouchdownConfig::step`] of the believed ground is held on the
+//!    contact within half a [`TouchdownConfig::step`] of the believed ground (above level
+//!    ground, within [`TouchdownConfig::snap_above`]: mostly a shin on an edge) is held on the
 //!    believed ground (judged by height, not time: the servos lag; the controller's `hold`
 //!    documents why); where the believed ground slopes, only one within
 //!    [`TouchdownConfig::slope_snap`] (there a small height error is a misplaced terrain,
