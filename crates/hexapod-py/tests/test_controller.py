@@ -197,6 +197,8 @@ def test_the_closed_loop_lowers_a_leg_that_finds_no_ground(robot: hexapod.Robot)
         ({"catch_up": -1.0}, hexapod.ControllerError, r"touchdown.catch_up = -1 must be ≥ 0"),
         ({"vertical_speed": 0.0}, hexapod.ControllerError, r"touchdown.vertical_speed = 0 must be > 0 m/s"),
         ({"vertical_speed": True}, ValueError, r"^touchdown.vertical_speed: .*false to switch it off"),
+        ({"snap_above": -0.001}, hexapod.ControllerError, r"touchdown.snap_above = -0.001 must be ≥ 0 m"),
+        ({"snap_above": True}, ValueError, r"^touchdown.snap_above: .*false to switch it off"),
         ({"treshold": 8.0}, ValueError, r"^touchdown: unknown field `treshold`, expected one of"),
         ({"step": "far"}, ValueError, r'^touchdown.step: invalid type: string "far", expected f64'),
         ({"search_speed": None}, TypeError, r"^touchdown.search_speed: None has no value"),
