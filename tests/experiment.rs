@@ -432,8 +432,11 @@ fn runs_end_when_the_body_passes_the_goal() {
             (run.metrics.duration - t).abs() < 1e-9,
             "the run ends at the goal"
         );
-        let x = *run.trace.body_x.last().unwrap();
-        assert!((0.02..0.021).contains(&x), "{x}");
+        // The last tick is the first past the goal.
+        let [.., before, last] = run.trace.body_x[..] else {
+            panic!("{} samples", run.trace.body_x.len());
+        };
+        assert!(before < 0.02 && last >= 0.02, "{before} → {last}");
     }
     assert!(r.summaries.iter().all(|s| s.completed == 1));
 }
