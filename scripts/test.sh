@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Runs every test of the project on a fresh machine: formatting, lints, the Rust test suite,
-# the no_std proofs and the Python wheel's tests.
+# Runs every test of the project on a fresh machine: formatting, lints, the docs, the Rust
+# test suite, the no_std proofs and the Python wheel's tests.
 # Usage: scripts/test.sh [--under-load] [--times N]     (from anywhere; installs what it needs)
 #   --under-load   run beside one busy-loop process per core (as on a busy CI machine)
 #   --times N      run the whole suite N times in a row; stop at the first failure
@@ -47,6 +47,9 @@ cargo fmt --all -- --check
 
 step "cargo clippy (all targets, warnings are errors)"
 cargo clippy --workspace --all-targets --locked -- -D warnings
+
+step "cargo doc (every crate, warnings are errors: broken and private links)"
+RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --locked --quiet
 
 step "cargo test"
 results=$(mktemp)

@@ -21,8 +21,8 @@ pub enum DynamicsCommand {
     /// "qd": [18], "qdd": [18]}, "stance": [6 booleans]}`: body [x, y, z, rot_x, rot_y, rot_z]
     /// (m, rad; R = Rz·Ry·Rx) and their plain time derivatives, joints leg-major
     /// [θ, φ, ψ] in the order lf, lm, lr, rf, rm, rr, stance ip_i in the same leg order.
-    /// Optional: `commanded` [18] (the servos' goal angles, rad; required by `deflection`),
-    /// `touchdown` [6 points or null] and `stiffness` [3] (the compliant model's). Prints `{"tau": [18], "tau_a": [18], "tau_b": [6]}` (τ_b: N along world x, y, z and
+    /// Optional: `commanded` (18 numbers: the servos' goal angles, rad; required by `deflection`),
+    /// `touchdown` (6 points or null) and `stiffness` (3 numbers) (the compliant model's). Prints `{"tau": [18 numbers], "tau_a": [18 numbers], "tau_b": [6 numbers]}` (τ_b: N along world x, y, z and
     /// N·m conjugate to the Euler-angle rates).
     Torques(TorquesArgs),
 }

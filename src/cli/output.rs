@@ -19,7 +19,7 @@ pub fn line(text: impl Display) -> Result<(), CliError> {
 /// Prints `text` on stdout as it is (no newline added).
 ///
 /// # Errors
-/// As [`line`].
+/// As [`line()`].
 pub fn text(text: impl Display) -> Result<(), CliError> {
     let mut out = std::io::stdout().lock();
     write!(out, "{text}").map_err(stdout_error)?;

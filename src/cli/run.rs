@@ -284,7 +284,7 @@ fn walk_plan(args: &RunArgs) -> Result<Walk, CliError> {
 /// `servo_fault` error carrying the report.
 ///
 /// # Errors
-/// As [`hardware_run`] and [`run_hardware`].
+/// As [`hardware_run`] and [`crate::hardware::run_hardware`].
 pub fn run(args: RunArgs) -> Result<(), CliError> {
     let hw = hardware_run(&args)?;
     args.live.check()?;

@@ -18,8 +18,8 @@ mod truth;
 
 pub use drift::{DriftOffset, DriftedTerrain, OdometryDrift};
 pub use kinematic::KinematicPlatform;
-pub use metrics::{Metrics, MetricsReport};
-pub use pacer::{MAX_SPEED, Pacer};
+pub use metrics::{FALL_AIRBORNE, FALL_TILT, Metrics, MetricsReport};
+pub use pacer::{MAX_CATCH_UP, MAX_SPEED, Pacer};
 pub use parallel::{run_parallel, worker_count};
 pub use run_loop::{Run, RunError, RunOutcome, RunParts, SharedTerrain, TickView, run};
 pub use truth::{Observe, Truth};

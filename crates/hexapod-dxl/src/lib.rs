@@ -38,7 +38,7 @@
 //!   the EEPROM is not locked; otherwise nothing changes (a unicast gets the Range Error
 //!   bit). A broadcast ID write gives every servo on the line that ID; a Baud Rate write
 //!   moves the servo to 2 Mbps / (value + 1), where it no longer hears this line;
-//! - Lock (47) = 1 refuses EEPROM writes (and RESET [assumption]) until power-off.
+//! - Lock (47) = 1 refuses EEPROM writes (and RESET \[assumption\]) until power-off.
 //!
 //! Servos are found again by scanning every standard rate ([`ax12::STANDARD_BAUDS`] with
 //! [`Bus::sweep`], `hexapod dxl scan --sweep`); one left at another Baud Rate value answers

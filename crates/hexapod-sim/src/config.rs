@@ -59,7 +59,7 @@ impl Default for SimConfig {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ContactParams {
-    /// Coulomb friction coefficient μ. [assumption] 0.8: rubber-tipped feet on a hard floor.
+    /// Coulomb friction coefficient μ. \[assumption\] 0.8: rubber-tipped feet on a hard floor.
     pub friction: f64,
     /// Restitution (0: no bounce).
     pub restitution: f64,

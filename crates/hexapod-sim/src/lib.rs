@@ -46,7 +46,7 @@
 //! 0.24 N·m·s/rad damping stable on light links at 1 kHz. Present Load is then the torque actually applied.
 //!
 //! **Contacts.** Foot spheres (8 mm, the URDF's) on the ground; Coulomb friction μ = 0.8
-//! [assumption], no restitution; rapier's soft contact at 60 Hz / ζ = 10 (penetration
+//! \[assumption\], no restitution; rapier's soft contact at 60 Hz / ζ = 10 (penetration
 //! 0.1–0.4 mm when standing); contact recycling off (it keeps stale contacts over 5 cm of
 //! drift); contact points generated within 2 mm ([`config::ContactParams::prediction_distance`],
 //! more than a foot moves in one step). The body box collides with the ground and obstacles;

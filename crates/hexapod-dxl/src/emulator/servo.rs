@@ -13,11 +13,11 @@
 use crate::ax12::{self, Access, Register};
 use crate::protocol1::{ErrorBits, Frame, Instruction};
 
-/// Time constant τ of the position lag (s) [assumption].
+/// Time constant τ of the position lag (s) \[assumption\].
 pub const TIME_CONSTANT: f64 = 0.03;
 /// Present Voltage reported (raw, 0.1 V: 11.1 V, the recommended supply, AX-12A e-Manual).
 pub const SUPPLY_VOLTAGE_RAW: u8 = 111;
-/// Present Temperature reported (°C) [assumption].
+/// Present Temperature reported (°C) \[assumption\].
 pub const TEMPERATURE: u8 = 40;
 
 /// What a servo wants to send back after an instruction.

@@ -14,7 +14,7 @@
 //! output torque it produced; Present Load reports it as a fraction of the stall torque with
 //! seeded noise, and a sustained overload trips the shutdown.
 //!
-//! Model choices [assumption], documented because ROBOTIS does not publish the control law
+//! Model choices \[assumption\], documented because ROBOTIS does not publish the control law
 //! (e-Manual; ROBOTIS forum, "Torque control in AX-12A",
 //! <https://forum.robotis.com/t/torque-control-in-ax-12a/995>):
 //! - Moving Speed ≠ 0: the compliance law tracks a setpoint that moves towards Goal Position

@@ -33,14 +33,14 @@ pub struct ServoParams {
     /// value 0x24 includes it.
     pub alarm_shutdown: u8,
     /// Standard deviation of the Present Load noise (register units, 1 = 0.1 % of max
-    /// torque). [assumption] ROBOTIS says the value is "inferred from internal output value,
+    /// torque). \[assumption\] ROBOTIS says the value is "inferred from internal output value,
     /// not a torque sensor" (AX-12A e-Manual, Present Load) and gives no noise figure; 10 units = 1 %.
     pub load_noise_std: f64,
     /// Output torque fraction of the torque-limited stall torque above which the servo counts
-    /// as overloaded. [assumption] ROBOTIS: "the current load cannot be controlled with the set
+    /// as overloaded. \[assumption\] ROBOTIS: "the current load cannot be controlled with the set
     /// torque" (Protocol 1.0); modelled as holding ≥ 95 % of the available torque.
     pub overload_fraction: f64,
-    /// How long (s) the overload must last before the shutdown. [assumption] no source; 1 s.
+    /// How long (s) the overload must last before the shutdown. \[assumption\] no source; 1 s.
     pub overload_time: f64,
     /// Period of the servo's internal control loop (s): 1 ms (1 kHz, Xevelabs USB2AX protocol notes); the drive is
     /// held between updates.
