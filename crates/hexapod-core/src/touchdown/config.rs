@@ -79,9 +79,9 @@ pub struct TouchdownConfig {
     /// How far a tested foot's goal may lead the measured foot downwards (m, > 0, world z):
     /// while a leg lowers or searches, its goal is kept at or above the foot's measured
     /// height (FK of the measured angles) minus this, so that a foot stopped by ground it
-    /// was not expected to meet is not pushed past it while the test decides, nor the body
-    /// lifted by it (a foot held where it was measured is then held that much low). `None`:
-    /// no leash.
+    /// was not expected to meet is not pushed past it while the test decides. Such a push
+    /// also lifts the body, and the foot, held where it was measured in the planned body's
+    /// frame, then stays that much low for its stance. `None`: no leash.
     #[cfg_attr(feature = "serde", serde(with = "off_or_value"))]
     pub leash: Option<f64>,
     /// How close to the believed ground (m, ≥ 0) a touchdown sensed where the believed
