@@ -13,7 +13,7 @@ use hexapod_core::{
     Command, Controller, ControllerConfig, ControllerData, Feedback, GaitKind, HexapodModel,
     JointAngles, LegId, PerLeg, Point3, Terrain, TickInput, Twist,
 };
-use nalgebra::Vector6;
+use nalgebra::{Vector2, Vector6};
 
 const DT: f64 = 0.02;
 
@@ -180,6 +180,24 @@ fn strip_under(leg: LegId, top: f64, behind: f64) -> Block {
         size: [length, 0.1],
         yaw: 0.0,
         top,
+    }
+}
+
+/// `base` with the footprint of `strip` moved up by `dz` (m).
+struct StripOn<'a> {
+    base: &'a dyn Terrain,
+    strip: Block,
+    dz: f64,
+}
+
+impl Terrain for StripOn<'_> {
+    fn height(&self, x: f64, y: f64) -> f64 {
+        let on = self.strip.contains(x, y);
+        self.base.height(x, y) + if on { self.dz } else { 0.0 }
+    }
+
+    fn gradient(&self, x: f64, y: f64) -> Vector2<f64> {
+        self.base.gradient(x, y)
     }
 }
 
@@ -365,34 +383,102 @@ fn searching_ticks_per_touchdown(config: TouchdownConfig, height: f64) -> f64 {
 fn shin_walk(config: TouchdownConfig, height: f64) -> (f64, [f64; 2]) {
     let (strip, _) = strip_under_rf(height, 0.1);
     let flat = Flat::default();
-    let searching = std::cell::Cell::new(0u32);
-    let holds = std::cell::Cell::new(0u32);
+    let (holds, counts) = carried_walk(config, &flat, &strip, &flat);
+    assert_eq!(counts.early, 0, "{counts:?}");
+    assert!(holds.len() >= 5, "{} holds", holds.len());
+    let searched: u32 = holds.iter().map(|h| h.searched).sum();
+    let held = holds
+        .iter()
+        .fold([f64::INFINITY, f64::NEG_INFINITY], |[lo, hi], h| {
+            [lo.min(h.above[0]), hi.max(h.above[1])]
+        });
+    (f64::from(searched) / holds.len() as f64, held)
+}
+
+/// One hold of the right-front foot in [`carried_walk`].
+struct Hold {
+    /// Ticks it searched at its planned touchdown before the hold.
+    searched: u32,
+    /// Lowest and highest height (m) of its goal above the believed ground while held.
+    above: [f64; 2],
+}
+
+/// Walks with `config` believing `believed`, which is the true ground except that, while
+/// the right-front foot searches or is held, `carrier` carries it, and while it swings,
+/// `approach` does. Returns the right-front foot's holds in order, and the closed loop's
+/// counts.
+fn carried_walk(
+    config: TouchdownConfig,
+    believed: &dyn Terrain,
+    carrier: &dyn Terrain,
+    approach: &dyn Terrain,
+) -> (Vec<Hold>, TouchdownCounts) {
+    let holds = std::cell::RefCell::new(Vec::<Hold>::new());
+    let searched = std::cell::Cell::new(0u32);
     let was_held = std::cell::Cell::new(false);
     let sense = |m: &HexapodModel, d: &ControllerData| {
         let c = contact(d, LegId::RF);
         let held = c == FootContact::Held;
         if matches!(c, FootContact::Searching { .. }) {
-            searching.set(searching.get() + 1);
+            searched.set(searched.get() + 1);
         }
-        if held && !was_held.get() {
-            holds.set(holds.get() + 1);
+        if held {
+            let g = d.locomotion().foot_world(LegId::RF);
+            let above = g.z - believed.height(g.x, g.y);
+            let mut holds = holds.borrow_mut();
+            if !was_held.get() {
+                holds.push(Hold {
+                    searched: searched.replace(0),
+                    above: [above; 2],
+                });
+            }
+            let last = holds.last_mut().expect("a hold");
+            last.above = [last.above[0].min(above), last.above[1].max(above)];
         }
         was_held.set(held);
-        let ground: &dyn Terrain = if held || matches!(c, FootContact::Searching { .. }) {
-            &strip
-        } else {
-            &flat
+        let ground = match c {
+            FootContact::Held | FootContact::Searching { .. } => carrier,
+            FootContact::Swing | FootContact::Lowering => approach,
+            FootContact::Stance => believed,
         };
         plant(m, d, ground)
     };
-    let run = walk_with(Some(config), &sense, LegId::RF, -1.0);
-    let counts = counts_of(&run);
-    assert_eq!(counts.early, 0, "{counts:?}");
-    assert!(holds.get() >= 5, "{} holds", holds.get());
-    (
-        f64::from(searching.get()) / f64::from(holds.get()),
-        run.held,
-    )
+    let run = walk_believing(Some(config), believed, &sense, LegId::RF, -1.0);
+    (holds.into_inner(), counts_of(&run))
+}
+
+/// On a slope, contact is expected in the level-ground band: a foot carried 3 mm above the
+/// believed 10° ramp at its planned touchdown (more than `slope_snap`, 1 mm) is decided in
+/// one tick, and held where it was sensed, not on the believed ground. (The first
+/// touchdown: later ones follow the terrain-aided odometry, which learns from it.)
+#[test]
+fn on_a_slope_a_foot_near_the_believed_ground_is_decided_in_one_tick() {
+    let angle = 10f64.to_radians();
+    let believed = Ramp::new(angle, [-0.5, 0.0], 0.0, 0.0).unwrap();
+    let strip = |dz| StripOn {
+        base: &believed,
+        strip: strip_under(LegId::RF, 0.0, 0.1),
+        dz,
+    };
+    // The foot meets nothing before its planned touchdown; there the ground is 3 mm up.
+    let (raised, sunk) = (strip(0.003), strip(-0.01));
+    let first = |config| {
+        let (holds, _) = carried_walk(config, &believed, &raised, &sunk);
+        holds.into_iter().next().expect("the foot is held")
+    };
+    let quick = first(TouchdownConfig::default());
+    assert_eq!(quick.searched, 1);
+    // Held on the raised ground (this plant has no compliance sag).
+    let [lo, hi] = quick.above;
+    assert!(
+        (lo - 0.003).abs() < 1e-4 && (hi - 0.003).abs() < 1e-4,
+        "held {lo}..{hi} above the believed ground"
+    );
+    let slow = first(TouchdownConfig {
+        ground_threshold: None,
+        ..TouchdownConfig::default()
+    });
+    assert!(slow.searched >= 2, "{} ticks", slow.searched);
 }
 
 /// A foot stopped less than `snap_above` above level believed ground (a shin on an edge the

@@ -24,7 +24,7 @@ pub struct Block {
 impl Block {
     /// Whether world (x, y) lies in the closed footprint.
     #[inline]
-    fn contains(&self, x: f64, y: f64) -> bool {
+    pub fn contains(&self, x: f64, y: f64) -> bool {
         let (s, c) = math::sin_cos(self.yaw);
         let (dx, dy) = (x - self.center[0], y - self.center[1]);
         let (lx, ly) = (c * dx + s * dy, -s * dx + c * dy);

@@ -215,14 +215,15 @@ impl ClosedLoop {
                 }
                 continue;
             }
-            // Where contact is expected (at the planned touchdown, the foot measured on the
-            // believed ground) the ground threshold's one tick may decide.
+            // Where contact is expected (at the planned touchdown, the foot measured near the
+            // believed ground, on a slope too) the ground threshold's one tick may decide.
+            // Where the foot is then held is the hold's own rule (`on_belief`).
             let at_planned =
                 matches!(state.contact, FootContact::Searching { depth, .. } if depth == 0.0);
             let ground = (at_planned && config.ground_threshold.is_some())
                 .then(|| self.sensed_ground(terrain, tick, leg));
             let test = match (ground, config.ground_threshold) {
-                (Some((_, Some(g))), Some(h)) if g.on_belief(config) => (h, 1),
+                (Some((_, Some(g))), Some(h)) if g.expected(config) => (h, 1),
                 _ => (config.threshold, config.min_ticks),
             };
             if state.trigger.update_with(&state.evidence, test.0, test.1) {
@@ -492,6 +493,12 @@ impl SensedGround {
     /// ([`TouchdownConfig::holds_on_belief`]).
     fn on_belief(&self, config: &TouchdownConfig) -> bool {
         config.holds_on_belief(self.height - self.believed, self.slope)
+    }
+
+    /// Whether contact was expected where the ground was sensed
+    /// ([`TouchdownConfig::expects_contact`]).
+    fn expected(&self, config: &TouchdownConfig) -> bool {
+        config.expects_contact(self.height - self.believed)
     }
 }
 

@@ -61,9 +61,10 @@ pub struct TouchdownConfig {
     /// leave of the body's load ([`crate::dynamics::StanceForces`]).
     pub stance_forces: crate::dynamics::StanceForces,
     /// The CUSUM threshold where contact is expected: while a foot waits at its planned
-    /// touchdown (the gait waiting for it, searching at depth 0) and is measured on the
-    /// believed ground (its FK height, less the compliance sag, within
-    /// [`Self::snap_tolerance`] of it). One tick of evidence may then declare contact, and
+    /// touchdown (the gait waiting for it, searching at depth 0) and is measured near the
+    /// believed ground (its FK height, less the compliance sag, in the band of
+    /// [`Self::expects_contact`], on level ground or a slope). One tick of evidence may then
+    /// declare contact, and
     /// one tick against it releases the foot (dimensionless, > 0). Elsewhere, and with
     /// `None`, [`Self::threshold`] and [`Self::min_ticks`] decide: a foot loaded away from
     /// where the ground should be (a shin on an obstacle's edge, a foot on the edge of a
@@ -89,12 +90,12 @@ pub struct TouchdownConfig {
     /// believed ground rather than where it was sensed. On a slope a height error is a
     /// misplaced terrain (drifting odometry, a misplaced map, the body slipping behind its
     /// plan), which the terrain-aided odometry learns only from feet held where they were
-    /// sensed. `None`: half a [`Self::step`], as on level ground.
+    /// sensed. `None`: as on level ground ([`Self::expects_contact`]).
     #[cfg_attr(feature = "serde", serde(with = "off_or_value"))]
     pub slope_snap: Option<f64>,
     /// How far above the believed ground (m, ≥ 0) a touchdown sensed where the believed
     /// ground is level (gradient at most [`SLOPE_SNAP_GRADIENT`]) may be and still be held on
-    /// the believed ground; below it [`Self::snap_tolerance`] applies. On level ground a
+    /// the believed ground; below it half a [`Self::step`] applies. On level ground a
     /// foot stopped a few millimetres high is mostly a shin resting on an edge the foot hangs
     /// beside: held there, it slides off in stance and tilts the body; held on the believed
     /// ground, the leg presses on as the stock controller's does and slides off as it lands.
@@ -220,24 +221,26 @@ pub struct TouchdownConfigError {
 }
 
 impl TouchdownConfig {
-    /// How close to the believed ground (m) a touchdown sensed where the believed ground's
-    /// gradient has norm `slope` must be to be held on it: [`Self::slope_snap`] where it
-    /// slopes, else half a [`Self::step`].
-    pub fn snap_tolerance(&self, slope: f64) -> f64 {
-        match self.slope_snap {
-            Some(t) if slope > SLOPE_SNAP_GRADIENT => t,
-            _ => 0.5 * self.step,
-        }
+    /// Whether a touchdown sensed `error` (m, sensed minus believed height, world z) off the
+    /// believed ground is where contact was expected: from half a [`Self::step`] below it
+    /// to [`Self::snap_above`] (`None`: half a step) above it, whatever the slope. There the
+    /// [`Self::ground_threshold`]'s one tick may decide. On a slope this band, not
+    /// [`Self::slope_snap`], says where contact was expected: a foot sensed 1-5 mm off a
+    /// misplaced ramp is on time (`hexapod experiment paper`, 30 seeds, ramp: accuracy
+    /// 97.8 % → 99.0 %, mean latency 0.22 → 0.08 ticks, with slope_snap's band).
+    pub fn expects_contact(&self, error: f64) -> bool {
+        let half = 0.5 * self.step;
+        (-half..=self.snap_above.unwrap_or(half)).contains(&error)
     }
 
-    /// Whether a touchdown sensed `error` (m, sensed minus believed height, world z) off the
-    /// believed ground, where its gradient has norm `slope`, is held on the believed ground:
-    /// within [`Self::snap_tolerance`] of it, or on level ground up to [`Self::snap_above`]
-    /// above it.
+    /// Whether a touchdown sensed `error` (m, as in [`Self::expects_contact`]) off the
+    /// believed ground, where its gradient has norm `slope`, is held on the believed ground
+    /// rather than where it was sensed: within [`Self::slope_snap`] of it where the ground
+    /// slopes (gradient over [`SLOPE_SNAP_GRADIENT`]), else where contact was expected.
     pub fn holds_on_belief(&self, error: f64, slope: f64) -> bool {
-        match self.snap_above {
-            Some(above) if error > 0.0 && slope <= SLOPE_SNAP_GRADIENT => error <= above,
-            _ => error.abs() <= self.snap_tolerance(slope),
+        match self.slope_snap {
+            Some(t) if slope > SLOPE_SNAP_GRADIENT => error.abs() <= t,
+            _ => self.expects_contact(error),
         }
     }
 
@@ -469,17 +472,7 @@ mod tests {
         ] {
             assert_eq!(c.validate().unwrap_err().field, field);
         }
-        let d = TouchdownConfig::default();
-        assert_eq!(d.slope_snap, Some(0.001));
-        // Level believed ground: half a step; a 10° slope (gradient 0.176): the snap.
-        assert_eq!(d.snap_tolerance(0.0), 0.005);
-        assert_eq!(d.snap_tolerance(SLOPE_SNAP_GRADIENT), 0.005);
-        assert_eq!(d.snap_tolerance(0.176), 0.001);
-        let none = TouchdownConfig {
-            slope_snap: None,
-            ..d
-        };
-        assert_eq!(none.snap_tolerance(0.176), 0.005);
+        assert_eq!(TouchdownConfig::default().slope_snap, Some(0.001));
     }
 
     #[test]
@@ -500,12 +493,30 @@ mod tests {
         ] {
             assert_eq!(d.holds_on_belief(error, slope), on, "{error} m at {slope}");
         }
+        // Contact is expected in the level band on the slope too.
+        for (error, expected) in [
+            (0.0099, true),
+            (0.0101, false),
+            (-0.0049, true),
+            (-0.0051, false),
+        ] {
+            assert_eq!(d.expects_contact(error), expected, "{error} m");
+        }
         let symmetric = TouchdownConfig {
             snap_above: None,
             ..d
         };
         assert!(symmetric.holds_on_belief(0.0049, 0.0));
         assert!(!symmetric.holds_on_belief(0.0051, 0.0));
+        assert!(!symmetric.expects_contact(0.0051));
+        // Without a slope snap a slope is held on the belief as level ground is.
+        let level = TouchdownConfig {
+            slope_snap: None,
+            ..d
+        };
+        assert!(level.holds_on_belief(0.0099, 0.176));
+        assert!(level.holds_on_belief(-0.0049, 0.176));
+        assert!(!level.holds_on_belief(-0.0051, 0.176));
     }
 }
 

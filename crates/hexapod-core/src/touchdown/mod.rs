@@ -16,8 +16,9 @@
 //!    against them (a log-likelihood ratio) and a [`ContactTrigger`] (Page's CUSUM with
 //!    [`TouchdownConfig::threshold`], each tick clipped so that at least
 //!    [`TouchdownConfig::min_ticks`] are needed) turns the scores into a decision. Where
-//!    contact is expected (a foot waiting at its planned touchdown and measured on the
-//!    believed ground) the lower [`TouchdownConfig::ground_threshold`] lets one tick decide.
+//!    contact is expected (a foot waiting at its planned touchdown and measured near the
+//!    believed ground, [`TouchdownConfig::expects_contact`]) the lower
+//!    [`TouchdownConfig::ground_threshold`] lets one tick decide.
 //! 3. **Stop** (lines 9-12): on contact the leg's endpoint becomes FK of its measured angles
 //!    (38)-(40), placed in the world by T_gb (the contact point); the foot stays there (as a
 //!    pushing foot does) until the gait lands it, and the push starts from there. Its goal
