@@ -64,11 +64,10 @@ pub struct TouchdownConfig {
     /// touchdown (the gait waiting for it, searching at depth 0) and is measured near the
     /// believed ground (its FK height, less the compliance sag, in the band of
     /// [`Self::expects_contact`], on level ground or a slope). One tick of evidence may then
-    /// declare contact, and
-    /// one tick against it releases the foot (dimensionless, > 0). Elsewhere, and with
-    /// `None`, [`Self::threshold`] and [`Self::min_ticks`] decide: a foot loaded away from
-    /// where the ground should be (a shin on an obstacle's edge, a foot on the edge of a
-    /// step) needs the longer evidence.
+    /// declare contact, and one tick against it releases the foot (dimensionless, > 0).
+    /// Elsewhere, and with `None`, [`Self::threshold`] and [`Self::min_ticks`] decide: a
+    /// foot loaded away from where the ground should be (a shin on an obstacle's edge, a
+    /// foot on the edge of a step) needs the longer evidence.
     #[cfg_attr(feature = "serde", serde(with = "off_or_value"))]
     pub ground_threshold: Option<f64>,
     /// How long the body keeps walking while the gait waits for a leg at or below its
@@ -93,14 +92,14 @@ pub struct TouchdownConfig {
     /// sensed. `None`: as on level ground ([`Self::expects_contact`]).
     #[cfg_attr(feature = "serde", serde(with = "off_or_value"))]
     pub slope_snap: Option<f64>,
-    /// How far above the believed ground (m, ≥ 0) a touchdown sensed where the believed
-    /// ground is level (gradient at most [`SLOPE_SNAP_GRADIENT`]) may be and still be held on
-    /// the believed ground; below it half a [`Self::step`] applies. On level ground a
-    /// foot stopped a few millimetres high is mostly a shin resting on an edge the foot hangs
-    /// beside: held there, it slides off in stance and tilts the body; held on the believed
-    /// ground, the leg presses on as the stock controller's does and slides off as it lands.
-    /// A real rise of that height costs an overstep of at most this. `None`: half a
-    /// [`Self::step`], as below.
+    /// How far above the believed ground (m, ≥ 0) a touchdown may be sensed and still be
+    /// where contact was expected ([`Self::expects_contact`]), so held on the believed
+    /// ground where it is level (gradient at most [`SLOPE_SNAP_GRADIENT`]); below it half a
+    /// [`Self::step`] applies. On level ground a foot stopped a few millimetres high is
+    /// mostly a shin resting on an edge the foot hangs beside: held there, it slides off in
+    /// stance and tilts the body; held on the believed ground, the leg presses on as the
+    /// stock controller's does and slides off as it lands. A real rise of that height costs
+    /// an overstep of at most this. `None`: half a [`Self::step`], as below.
     #[cfg_attr(feature = "serde", serde(with = "off_or_value"))]
     pub snap_above: Option<f64>,
     /// The fastest mean vertical speed of a swing (m/s, > 0): the gait's step is lengthened
@@ -226,8 +225,8 @@ impl TouchdownConfig {
     /// to [`Self::snap_above`] (`None`: half a step) above it, whatever the slope. There the
     /// [`Self::ground_threshold`]'s one tick may decide. On a slope this band, not
     /// [`Self::slope_snap`], says where contact was expected: a foot sensed 1-5 mm off a
-    /// misplaced ramp is on time (`hexapod experiment paper`, 30 seeds, ramp: accuracy
-    /// 97.8 % → 99.0 %, mean latency 0.22 → 0.08 ticks, with slope_snap's band).
+    /// misplaced ramp is on time (`hexapod experiment paper`, 30 seeds, ramp, against
+    /// slope_snap's band: accuracy 97.8 % → 99.0 %, mean latency 0.22 → 0.08 ticks).
     pub fn expects_contact(&self, error: f64) -> bool {
         let half = 0.5 * self.step;
         (-half..=self.snap_above.unwrap_or(half)).contains(&error)
