@@ -9,10 +9,12 @@
 //! (believed minus true, mm), which is what tilts the body; with `TD_FOOT`, the leg's true
 //! foot position (mm), its contact and normal force (N) beside its evidence and sensed loads;
 //! with `TD_HELD`, every held foot's true position and goal (world, mm): where feet are
-//! stopped (on a block's top, its edge or corner).
+//! stopped (on a block's top, its edge or corner); with `TD_DET`, the decision windows
+//! (`hexapod::experiment::DetectionScore`) that scored a false or missed contact, tick by
+//! tick with the foot's true contact force (`TD_DET=all`: every window).
 
 use hexapod::core::touchdown::{FootContact, TouchdownConfig};
-use hexapod::core::{Controller, ControllerConfig, LegId};
+use hexapod::core::{Controller, ControllerConfig, LegId, Vector3};
 use hexapod::runtime;
 use hexapod::scenario::Scenario;
 use hexapod_sim::SimPlatform;
@@ -64,8 +66,42 @@ fn main() {
     println!(
         "t progress state llr frac sep | sensed φ ψ | model φ ψ | contact waiting | true − planned body x, z (mm)"
     );
+    let det = std::env::var("TD_DET").is_ok();
+    let mut recorder = hexapod::experiment::TraceRecorder::default();
+    // Per tick after the first (as the recorder's detection samples): time and each leg's
+    // state, with the contact force of the measurement the tick decided on.
+    let mut ticks: Vec<(f64, [LegSample; 6])> = Vec::new();
+    let mut last_force: Option<[Vector3<f64>; 6]> = None;
     let out = runtime::run(parts, &AtomicBool::new(false), |v| {
         let Some(t) = v.truth else { return };
+        if det {
+            recorder.push(v);
+            let cl = v.data.closed_loop().copied().unwrap_or_default();
+            if let Some(force) = last_force {
+                let legs = std::array::from_fn(|k| {
+                    let l = LegId::ALL[k];
+                    let td = cl.leg(l);
+                    LegSample {
+                        tag: contact_tag(td.contact),
+                        force: force[k],
+                        evidence: td.evidence,
+                        progress: match v.data.leg_phase(l) {
+                            hexapod::core::gait::LegPhase::Swing(s) => s.progress(),
+                            hexapod::core::gait::LegPhase::Stance => -1.0,
+                        },
+                        foot_z: t.feet[k].z,
+                        depth: match td.contact {
+                            FootContact::Searching { depth, .. } => Some(depth),
+                            _ => None,
+                        },
+                        goal_z: v.data.locomotion().foot_world(l).z,
+                    }
+                });
+                ticks.push((v.time, legs));
+            }
+            last_force = Some(t.foot_force);
+            return;
+        }
         let closed_loop = v.data.closed_loop().copied().unwrap_or_default();
         let td = *closed_loop.leg(leg);
         let progress = match v.data.leg_phase(leg) {
@@ -160,11 +196,90 @@ fn main() {
         );
     })
     .expect("run");
+    if det {
+        print_detection_windows(&recorder.finish(), &ticks);
+    }
     println!("{}", out.metrics.table());
     println!("{:?}", out.data.closed_loop().map(|c| *c.counts()));
     let planned = out.data.locomotion().t_gb().translation.vector;
     let truth = out.platform.world().body_pose().isometry.translation.vector;
     println!("body planned {planned:?}\nbody true    {truth:?}");
+}
+
+/// One leg in one tick, for `TD_DET`.
+#[derive(Clone, Copy)]
+struct LegSample {
+    tag: &'static str,
+    /// The contact force on the foot at the tick's measurement (N, world).
+    force: Vector3<f64>,
+    evidence: hexapod::core::touchdown::Evidence,
+    progress: f64,
+    /// True foot height (m).
+    foot_z: f64,
+    /// Search depth (m), while searching.
+    depth: Option<f64>,
+    /// The endpoint's goal height (m, world).
+    goal_z: f64,
+}
+
+/// Every decision window with a misclassified sample (`TD_DET=all`: every window), one line
+/// per sample: time, FP / FN, state, declared / truth / link, the foot's contact force
+/// (magnitude, vertical, horizontal: N), llr, load fraction, progress, true foot height,
+/// search depth and goal height (mm).
+fn print_detection_windows(trace: &hexapod::experiment::RunTrace, ticks: &[(f64, [LegSample; 6])]) {
+    let all = std::env::var("TD_DET").as_deref() == Ok("all");
+    let n = trace.detection.len().min(ticks.len());
+    for (k, leg) in LegId::ALL.into_iter().enumerate() {
+        let mut window: Vec<usize> = Vec::new();
+        for j in 0..n {
+            let s = trace.detection[j][k];
+            if !s.window {
+                window.clear();
+                continue;
+            }
+            window.push(j);
+            if !s.landed {
+                continue;
+            }
+            let wrong =
+                |i: &usize| trace.detection[*i][k].declared != trace.detection[*i][k].contact;
+            let errors = window.iter().filter(|i| wrong(i)).count();
+            if errors > 0 || all {
+                println!(
+                    "EVENT {} {:.2} errors {errors}",
+                    leg.name(),
+                    ticks[window[0]].0
+                );
+                for &i in &window {
+                    let s = trace.detection[i][k];
+                    let (time, legs) = &ticks[i];
+                    let c = legs[k];
+                    let mark = match (s.declared, s.contact) {
+                        (true, false) => "FP",
+                        (false, true) => "FN",
+                        _ => "  ",
+                    };
+                    println!(
+                        "  {time:5.2} {mark} {} d{} c{} l{} N {:6.3} Fz {:6.3} Fh {:6.3} llr {:7.2} frac {:5.2} p {:5.2} z {:6.1} depth {:4.1} goal {:6.1}",
+                        c.tag,
+                        u8::from(s.declared),
+                        u8::from(s.contact),
+                        u8::from(s.link),
+                        c.force.norm(),
+                        c.force.z,
+                        c.force.xy().norm(),
+                        c.evidence.llr,
+                        c.evidence.load_fraction,
+                        c.progress,
+                        c.foot_z * 1e3,
+                        c.depth.map_or(f64::NAN, |d| d * 1e3),
+                        c.goal_z * 1e3,
+                    );
+                }
+            }
+            window.clear();
+        }
+    }
 }
 
 /// One letter per closed-loop foot state: Stance, sWing, lowering, Held, searching (?).

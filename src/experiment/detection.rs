@@ -29,6 +29,14 @@
 //! before the foot touched). An event is *missed* when the foot touched in the window but
 //! the controller only took it as grounded at the landing without sensing it (every stock
 //! touchdown), and *false* when it was declared grounded while the foot had not touched.
+//!
+//! **Causes.** The wrong samples are also counted by cause, so that what a load sensor at
+//! the control rate cannot see is told from what the controller gets wrong: false contacts
+//! with a link touching, and missed contacts whose contact force pointed more sideways than
+//! up (a foot against an obstacle's side: the simulator's contact has a positive normal
+//! force, but it does not carry the foot), after a release, in a contact's first tick (the
+//! measurement is then at most one control period into the contact, whose load may still
+//! be building), or later.
 
 use serde::Serialize;
 
@@ -51,6 +59,9 @@ pub struct DetectionSample {
     /// A link of the leg (coxa, femur or tibia, not the foot) touched the environment at
     /// that instant.
     pub link: bool,
+    /// The contact force on the foot pointed more sideways than up then (horizontal part
+    /// larger than the vertical one): the foot pressed against an obstacle's side or edge.
+    pub sideways: bool,
 }
 
 /// The classifier's score over runs: per-tick confusion counts and per-event latencies.
@@ -69,6 +80,16 @@ pub struct DetectionScore {
     /// False contacts while a link of the leg touched the environment: the foot was free
     /// but the leg was loaded, through its shin or thigh.
     pub false_contact_link: u64,
+    /// Missed contacts whose contact force pointed more sideways than up
+    /// ([`DetectionSample::sideways`]): a foot against an obstacle's side, whose load is not
+    /// support.
+    pub missed_sideways: u64,
+    /// Other missed contacts in the first tick of a contact (the window's previous sample
+    /// was free): the measurement shows a contact at most one control period old.
+    pub missed_onset: u64,
+    /// Other missed contacts after the controller had sensed the foot in this window and
+    /// released it (its support gave way, or seemed to).
+    pub missed_after_release: u64,
     /// Touchdown events (windows that ended in a landing).
     pub events: u64,
     /// Events in which the foot touched within the window.
@@ -102,7 +123,16 @@ impl DetectionScore {
                     self.false_contact += 1;
                     self.false_contact_link += u64::from(s.link);
                 }
-                (false, true) => self.missed_contact += 1,
+                (false, true) => {
+                    self.missed_contact += 1;
+                    if s.sideways {
+                        self.missed_sideways += 1;
+                    } else if window.iter().any(|w| w.sensed) {
+                        self.missed_after_release += 1;
+                    } else if window.last().is_none_or(|w| !w.contact) {
+                        self.missed_onset += 1;
+                    }
+                }
             }
             window.push(*s);
             if s.landed {
@@ -158,6 +188,9 @@ impl DetectionScore {
         self.false_contact += o.false_contact;
         self.missed_contact += o.missed_contact;
         self.false_contact_link += o.false_contact_link;
+        self.missed_sideways += o.missed_sideways;
+        self.missed_onset += o.missed_onset;
+        self.missed_after_release += o.missed_after_release;
         self.events += o.events;
         self.touched += o.touched;
         self.timed += o.timed;
@@ -185,6 +218,12 @@ impl DetectionScore {
     /// FN / (TP + FN): contact ticks not (yet) declared.
     pub fn missed_contact_rate(&self) -> f64 {
         ratio(self.missed_contact, self.missed_contact + self.true_contact)
+    }
+
+    /// Missed contacts of none of the named causes (sideways, onset, after a release): a
+    /// contact that had lasted a tick or more, never yet sensed in its window.
+    pub fn missed_later(&self) -> u64 {
+        self.missed_contact - self.missed_sideways - self.missed_onset - self.missed_after_release
     }
 
     /// Mean latency from true contact to declaration over the timed events (ticks).
@@ -216,6 +255,7 @@ mod tests {
                 sensed: k >= declare && declare < n - 1,
                 contact: touch.is_some_and(|t| k >= t),
                 link: false,
+                sideways: false,
             })
             .collect();
         v.push(DetectionSample::default());
@@ -276,6 +316,37 @@ mod tests {
         m.merge(&s);
         assert_eq!((m.false_contact, m.false_contact_link), (4, 2));
         assert_eq!(DetectionScore::default().false_contact_link_share(), 0.0);
+    }
+
+    #[test]
+    fn missed_contacts_are_split_by_cause() {
+        // Touch at 1, declared at 4: tick 1 is the onset, 2 sideways, 3 a later tick.
+        let mut leg = window(6, Some(1), 4);
+        leg[2].sideways = true;
+        // Touch at 1, sensed at 2, released at 3 (declared again at 5): 3 and 4 missed
+        // after the release, though 3 is also sideways (sideways comes first).
+        let mut released = window(7, Some(1), 2);
+        released[3].declared = false;
+        released[3].sensed = false;
+        released[3].sideways = true;
+        released[4].declared = false;
+        released[4].sensed = false;
+        leg.extend(released);
+        let mut s = DetectionScore::default();
+        s.add_leg(&leg);
+        assert_eq!(s.missed_contact, 3 + 1 + 2);
+        assert_eq!(
+            (s.missed_sideways, s.missed_onset, s.missed_after_release),
+            (2, 2, 1)
+        );
+        assert_eq!(s.missed_later(), 1);
+        let mut m = s;
+        m.merge(&s);
+        assert_eq!(
+            (m.missed_sideways, m.missed_onset, m.missed_after_release),
+            (4, 4, 2)
+        );
+        assert_eq!(m.missed_later(), 2);
     }
 
     #[test]

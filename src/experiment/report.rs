@@ -582,6 +582,35 @@ fn detection_table(out: &mut String, results: &PaperResults) {
             d.missed_events,
         );
     }
+    let _ = writeln!(
+        out,
+        "\nThe wrong samples by cause (counts over all seeds). False contacts: *a link touched* \
+         (the leg loaded through its shin or thigh, the foot free) or *other*. Missed contacts, \
+         each counted under the first cause that applies: *sideways*, the contact force on the \
+         foot pointed more sideways than up (a foot against an obstacle's side or edge: the \
+         load a leg senses there is not support); *after a release*, the controller had sensed \
+         the foot in this window and released it; *first tick*, the first tick of a contact, \
+         whose measurement shows a contact at most one control period old; *later*, a contact \
+         that had lasted a tick or more without being sensed.\n\n\
+         | experiment | controller | wrong samples | false: a link touched | false: other | missed: sideways | missed: after a release | missed: first tick | missed: later |\n\
+         |---|---|---|---|---|---|---|---|---|"
+    );
+    for s in &results.summaries {
+        let d = &s.detection;
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            results.experiments[s.experiment].0,
+            s.mode.name(),
+            d.false_contact + d.missed_contact,
+            d.false_contact_link,
+            d.false_contact - d.false_contact_link,
+            d.missed_sideways,
+            d.missed_after_release,
+            d.missed_onset,
+            d.missed_later(),
+        );
+    }
     out.push('\n');
 }
 

@@ -64,9 +64,8 @@ pub struct TraceRecorder {
     trace: RunTrace,
     /// The simulated RF torques after the previous tick: the state the next tick measures.
     last_torque: Option<[f64; 3]>,
-    /// Whether the ground carried each foot, and whether a link of each leg touched the
-    /// environment, after the previous tick, likewise.
-    last_contact: Option<([bool; 6], [bool; 6])>,
+    /// The contacts after the previous tick, likewise.
+    last_contact: Option<Contacts>,
     /// Which legs swung after the previous tick.
     last_swing: [bool; 6],
 }
@@ -97,11 +96,10 @@ impl TraceRecorder {
             .push(v.data.deflection_torques().map(|t| rf(&t.tau.into())));
         tr.rf_sim_torque.push(self.last_torque);
         self.last_torque = Some(rf(&t.motor_torque));
-        if let Some((contact, link)) = self.last_contact {
-            tr.detection
-                .push(detection(v, &contact, &link, &self.last_swing));
+        if let Some(contacts) = &self.last_contact {
+            tr.detection.push(detection(v, contacts, &self.last_swing));
         }
-        self.last_contact = Some((std::array::from_fn(|k| loaded(t, k)), t.link_contact));
+        self.last_contact = Some(Contacts::of(t));
         self.last_swing = std::array::from_fn(|k| v.data.leg_phase(LegId::ALL[k]).is_swing());
     }
 
@@ -111,14 +109,30 @@ impl TraceRecorder {
     }
 }
 
-/// The tick's detection samples: `contact` the truth at its measurement, `link` which legs
-/// touched the environment with a link then, `swung` which legs swung after the previous tick.
-fn detection(
-    v: &TickView<'_>,
-    contact: &[bool; 6],
-    link: &[bool; 6],
-    swung: &[bool; 6],
-) -> [DetectionSample; 6] {
+/// What the truth says of each leg's contacts at one instant, for [`DetectionSample`].
+#[derive(Debug, Clone, Copy)]
+struct Contacts {
+    /// The ground carries the foot ([`loaded`]).
+    foot: [bool; 6],
+    /// A link of the leg touches the environment.
+    link: [bool; 6],
+    /// The contact force on the foot points more sideways than up.
+    sideways: [bool; 6],
+}
+
+impl Contacts {
+    fn of(t: &crate::runtime::Truth) -> Contacts {
+        Contacts {
+            foot: std::array::from_fn(|k| loaded(t, k)),
+            link: t.link_contact,
+            sideways: t.foot_force.map(|f| f.xy().norm() > f.z),
+        }
+    }
+}
+
+/// The tick's detection samples: `contacts` the truth at its measurement, `swung` which legs
+/// swung after the previous tick.
+fn detection(v: &TickView<'_>, contacts: &Contacts, swung: &[bool; 6]) -> [DetectionSample; 6] {
     std::array::from_fn(|k| {
         let leg = LegId::ALL[k];
         let held = v
@@ -134,8 +148,9 @@ fn detection(
             landed,
             declared: held || landed,
             sensed: held,
-            contact: contact[k],
-            link: link[k],
+            contact: contacts.foot[k],
+            link: contacts.link[k],
+            sideways: contacts.foot[k] && contacts.sideways[k],
         }
     })
 }
@@ -163,6 +178,7 @@ mod tests {
             feet: [Vector3::zeros(); 6],
             contact: [contact; 6],
             normal_force: [normal_force; 6],
+            foot_force: [Vector3::new(0.0, 0.0, normal_force); 6],
             link_contact: [false; 6],
             body_contact: false,
             motor_torque: [0.0; 18],
@@ -177,5 +193,15 @@ mod tests {
         assert!(loaded(&truth(true, 0.3), 5));
         // No contact point, no contact (a force without one does not occur).
         assert!(!loaded(&truth(false, 0.3), 2));
+    }
+
+    #[test]
+    fn a_foot_pushed_more_sideways_than_up_is_against_a_side() {
+        let mut t = truth(true, 2.0);
+        t.foot_force[1] = Vector3::new(1.2, -1.7, 2.0); // |F_h| ≈ 2.08 N > F_z
+        t.foot_force[2] = Vector3::new(1.2, 1.5, 2.0); // |F_h| ≈ 1.92 N < F_z
+        let c = Contacts::of(&t);
+        assert_eq!(c.sideways, [false, true, false, false, false, false]);
+        assert_eq!(c.foot, [true; 6]);
     }
 }

@@ -18,6 +18,9 @@ pub struct Truth {
     /// The normal force the ground or an obstacle exerts on each foot (N): 0 for a foot
     /// that only comes within the contact distance.
     pub normal_force: [f64; 6],
+    /// The total contact force the ground and obstacles exert on each foot, normal plus
+    /// friction (N, world): mostly sideways for a foot against an obstacle's side.
+    pub foot_force: [Vector3<f64>; 6],
     /// Whether a link of each leg (its coxa, femur or tibia capsule, not the foot) touches
     /// the ground or an obstacle (`hexapod_sim` `World::link_contacts`): a shin on an
     /// obstacle's edge loads the leg while its foot is free.
@@ -60,6 +63,7 @@ impl Truth {
             feet: feet.0.map(|f| f.position),
             contact: feet.0.map(|f| f.in_contact),
             normal_force: feet.0.map(|f| f.normal_force),
+            foot_force: feet.0.map(|f| f.force),
             link_contact: w.link_contacts().0.map(|links| links.contains(&true)),
             body_contact: w.body_in_contact(),
             motor_torque: sim.motor_torques(),
