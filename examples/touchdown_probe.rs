@@ -225,7 +225,8 @@ struct LegSample {
 /// Every decision window with a misclassified sample (`TD_DET=all`: every window), one line
 /// per sample: time, FP / FN, state, declared / truth / link, the foot's contact force
 /// (magnitude, vertical, horizontal: N), llr, load fraction, progress, true foot height,
-/// search depth and goal height (mm).
+/// search depth and goal height (mm), and the horizontal force the sensed loads show
+/// (`Evidence::tangential`, N) beside the true one.
 fn print_detection_windows(trace: &hexapod::experiment::RunTrace, ticks: &[(f64, [LegSample; 6])]) {
     let all = std::env::var("TD_DET").as_deref() == Ok("all");
     let n = trace.detection.len().min(ticks.len());
@@ -260,7 +261,7 @@ fn print_detection_windows(trace: &hexapod::experiment::RunTrace, ticks: &[(f64,
                         _ => "  ",
                     };
                     println!(
-                        "  {time:5.2} {mark} {} d{} c{} l{} N {:6.3} Fz {:6.3} Fh {:6.3} llr {:7.2} frac {:5.2} p {:5.2} z {:6.1} depth {:4.1} goal {:6.1}",
+                        "  {time:5.2} {mark} {} d{} c{} l{} N {:6.3} Fz {:6.3} Fh {:6.3} llr {:7.2} frac {:5.2} p {:5.2} z {:6.1} depth {:4.1} goal {:6.1} est Fh {:6.3}",
                         c.tag,
                         u8::from(s.declared),
                         u8::from(s.contact),
@@ -274,6 +275,7 @@ fn print_detection_windows(trace: &hexapod::experiment::RunTrace, ticks: &[(f64,
                         c.foot_z * 1e3,
                         c.depth.map_or(f64::NAN, |d| d * 1e3),
                         c.goal_z * 1e3,
+                        c.evidence.tangential,
                     );
                 }
             }

@@ -17,6 +17,10 @@ pub struct Evidence {
     /// How far apart the hypotheses are in units of the noise, f_pred / σ_f: below ~2 the
     /// test cannot tell them apart (dimensionless).
     pub separation: f64,
+    /// The horizontal (world) part of the foot force the sensed torques say the ground
+    /// exerts, |f̂ − (f̂·ẑ) ẑ| (N): friction on level support, most of the force when the
+    /// foot strikes an obstacle's side or edge.
+    pub tangential: f64,
 }
 
 /// The two torque hypotheses of one lowering leg, from the dynamic model.
@@ -80,10 +84,19 @@ pub fn correspondence(sensed: &Vector3<f64>, h: &Hypotheses, config: &TouchdownC
     if !(f > 0.0 && var > 0.0 && var.is_finite() && force.is_finite()) {
         return Evidence::default();
     }
+    // The whole force estimate f̂ = −J⁻ᵀ r, for its horizontal part.
+    let residual = sensed - h.swing;
+    let tangential = h
+        .jacobian
+        .transpose()
+        .lu()
+        .solve(&(-residual))
+        .map_or(0.0, |f_hat| (f_hat - h.up * f_hat.dot(&h.up)).norm());
     Evidence {
         llr: (force * f - 0.5 * f * f) / var,
         load_fraction: force / f,
         separation: f / crate::math::sqrt(var),
+        tangential,
     }
 }
 
@@ -173,6 +186,17 @@ mod tests {
         let sensed = h.contact - h.jacobian.transpose() * friction;
         let e = correspondence(&sensed, &h, &c);
         assert!((e.load_fraction - 1.0).abs() < 1e-12);
+        // ... but is measured: (−1, 0.5) of the hypothesis plus (2, −1.5), |(1, −1)| = √2 N,
+        // and √1.25 N without the friction; in the air, none.
+        assert!((e.tangential - 2f64.sqrt()).abs() < 1e-9);
+        assert!((correspondence(&h.contact, &h, &c).tangential - 1.25f64.sqrt()).abs() < 1e-9);
+        assert!(correspondence(&h.swing, &h, &c).tangential.abs() < 1e-12);
+        // Horizontal is the world's: with the body pitched, "up" in the Jacobian's frame
+        // tilts, and a force along that up has no horizontal part.
+        let up = Vector3::new(0.3, 0.0, 1.0).normalize();
+        let tilted = Hypotheses { up, ..h };
+        let along_up = h.swing - h.jacobian.transpose() * (up * 5.0);
+        assert!(correspondence(&along_up, &tilted, &c).tangential.abs() < 1e-9);
         // Twice the support: fraction 2.
         let more = h.contact - h.jacobian.transpose() * Vector3::new(0.0, 0.0, 4.0);
         assert!((correspondence(&more, &h, &c).load_fraction - 2.0).abs() < 1e-12);
