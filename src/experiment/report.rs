@@ -562,13 +562,9 @@ fn detection_table(out: &mut String, results: &PaperResults) {
          |---|---|---|---|---|---|---|---|---|---|---|---|---|",
         super::WINDOW_START
     );
-    for s in &results.summaries {
-        let d = &s.detection;
-        let _ = writeln!(
-            out,
-            "| {} | {} | {} | {:.1} % | {:.1} % | {:.0} % | {:.1} % | {} | {} | {:.2} | {} | {} | {} |",
-            results.experiments[s.experiment].0,
-            s.mode.name(),
+    detection_rows(out, results, |d| {
+        format!(
+            "{} | {:.1} % | {:.1} % | {:.0} % | {:.1} % | {} | {} | {:.2} | {} | {} | {}",
             d.samples,
             100.0 * d.accuracy(),
             100.0 * d.false_contact_rate(),
@@ -580,8 +576,8 @@ fn detection_table(out: &mut String, results: &PaperResults) {
             d.latency_max,
             d.false_events,
             d.missed_events,
-        );
-    }
+        )
+    });
     let _ = writeln!(
         out,
         "\nThe wrong samples by cause (counts over all seeds). False contacts: *a link touched* \
@@ -595,13 +591,9 @@ fn detection_table(out: &mut String, results: &PaperResults) {
          | experiment | controller | wrong samples | false: a link touched | false: other | missed: sideways | missed: after a release | missed: first tick | missed: later |\n\
          |---|---|---|---|---|---|---|---|---|"
     );
-    for s in &results.summaries {
-        let d = &s.detection;
-        let _ = writeln!(
-            out,
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
-            results.experiments[s.experiment].0,
-            s.mode.name(),
+    detection_rows(out, results, |d| {
+        format!(
+            "{} | {} | {} | {} | {} | {} | {}",
             d.false_contact + d.missed_contact,
             d.false_contact_link,
             d.false_contact - d.false_contact_link,
@@ -609,9 +601,27 @@ fn detection_table(out: &mut String, results: &PaperResults) {
             d.missed_after_release,
             d.missed_onset,
             d.missed_later(),
+        )
+    });
+    out.push('\n');
+}
+
+/// One table row per experiment and controller: their names, then `cells` of the detection
+/// score.
+fn detection_rows(
+    out: &mut String,
+    results: &PaperResults,
+    cells: impl Fn(&super::DetectionScore) -> String,
+) {
+    for s in &results.summaries {
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} |",
+            results.experiments[s.experiment].0,
+            s.mode.name(),
+            cells(&s.detection)
         );
     }
-    out.push('\n');
 }
 
 /// The closed loop over the servo bus beside the pure simulation, per seed, for experiment
