@@ -57,7 +57,8 @@ pub struct Hypotheses {
 ///
 /// - llr = (f̂_z f_pred − f_pred²/2) / σ_f², the log-likelihood ratio of the two hypotheses;
 /// - load_fraction = f̂_z / f_pred, and llr > 0 exactly when it exceeds ½;
-/// - separation = f_pred / σ_f.
+/// - separation = f_pred / σ_f;
+/// - tangential = |f̂ − (f̂·ẑ) ẑ|, the horizontal force (reported; the test leaves it free).
 ///
 /// A singular leg (J not invertible: stretched or folded), a non-positive predicted support
 /// or a non-finite reading give no evidence (all zero).
@@ -70,7 +71,8 @@ pub fn correspondence(sensed: &Vector3<f64>, h: &Hypotheses, config: &TouchdownC
     if !well_conditioned {
         return Evidence::default();
     }
-    let Some(u) = h.jacobian.lu().solve(&h.up) else {
+    let lu = h.jacobian.lu();
+    let Some(u) = lu.solve(&h.up) else {
         return Evidence::default();
     };
     let mut var = 0.0;
@@ -84,14 +86,11 @@ pub fn correspondence(sensed: &Vector3<f64>, h: &Hypotheses, config: &TouchdownC
     if !(f > 0.0 && var > 0.0 && var.is_finite() && force.is_finite()) {
         return Evidence::default();
     }
-    // The whole force estimate f̂ = −J⁻ᵀ r, for its horizontal part.
-    let residual = sensed - h.swing;
-    let tangential = h
-        .jacobian
-        .transpose()
-        .lu()
-        .solve(&(-residual))
-        .map_or(0.0, |f_hat| (f_hat - h.up * f_hat.dot(&h.up)).norm());
+    // The whole force estimate f̂ = −J⁻ᵀ r, for its horizontal part (the same factorisation).
+    let tangential = lu.try_inverse().map_or(0.0, |inv| {
+        let f_hat = -(inv.transpose() * (sensed - h.swing));
+        (f_hat - h.up * f_hat.dot(&h.up)).norm()
+    });
     Evidence {
         llr: (force * f - 0.5 * f * f) / var,
         load_fraction: force / f,
