@@ -413,6 +413,19 @@ fn carried_walk(
     carrier: &dyn Terrain,
     approach: &dyn Terrain,
 ) -> (Vec<Hold>, TouchdownCounts) {
+    carried_walk_sharing(config, believed, carrier, approach, 1.0)
+}
+
+/// [`carried_walk`] with the right-front leg's sensed load, while it searches, only `share`
+/// of the way from its swing torques to its touchdown torques (a foot that touches before
+/// the ground carries it).
+fn carried_walk_sharing(
+    config: TouchdownConfig,
+    believed: &dyn Terrain,
+    carrier: &dyn Terrain,
+    approach: &dyn Terrain,
+    share: f64,
+) -> (Vec<Hold>, TouchdownCounts) {
     let holds = std::cell::RefCell::new(Vec::<Hold>::new());
     let searched = std::cell::Cell::new(0u32);
     let was_held = std::cell::Cell::new(false);
@@ -441,7 +454,16 @@ fn carried_walk(
             FootContact::Swing | FootContact::Lowering => approach,
             FootContact::Stance => believed,
         };
-        plant(m, d, ground)
+        let mut feedback = plant(m, d, ground);
+        if matches!(c, FootContact::Searching { .. }) {
+            // No foot touches 1 m down: the loads are the swing torques.
+            let free = plant(m, d, &Flat { height: -1.0 });
+            let i = 3 * LegId::RF.index();
+            for k in i..i + 3 {
+                feedback.load[k] = free.load[k] + share * (feedback.load[k] - free.load[k]);
+            }
+        }
+        feedback
     };
     let run = walk_believing(Some(config), believed, &sense, LegId::RF, -1.0);
     (holds.into_inner(), counts_of(&run))
@@ -479,6 +501,39 @@ fn on_a_slope_a_foot_near_the_believed_ground_is_decided_in_one_tick() {
         ..TouchdownConfig::default()
     });
     assert!(slow.searched >= 2, "{} ticks", slow.searched);
+}
+
+/// A searching foot seated on level believed ground whose load shows only a third of its
+/// share (it touches, but the ground does not carry it yet) is declared in the first tick
+/// with the seat threshold. Without it neither the ground threshold nor the plain test
+/// sees contact in such a load, and the leg, unable to go lower, stalls. Where the believed
+/// ground slopes, the seat test does not apply.
+#[test]
+fn a_foot_seated_on_level_ground_is_declared_before_its_load_shows() {
+    let seat = TouchdownConfig {
+        seat_threshold: Some(-5.0),
+        ..TouchdownConfig::default()
+    };
+    let off = TouchdownConfig {
+        seat_threshold: None,
+        ..seat
+    };
+    let flat = Flat::default();
+    let walk = |config, believed: &dyn Terrain| {
+        carried_walk_sharing(config, believed, believed, believed, 1.0 / 3.0)
+    };
+    let (holds, counts) = walk(seat, &flat);
+    assert!(holds.len() >= 5, "{} holds", holds.len());
+    assert!(holds.iter().all(|h| h.searched == 1), "{counts:?}");
+    assert_eq!((counts.stalled, counts.early, counts.late), (0, 0, 0));
+    assert_eq!(counts.released, 0, "{counts:?}");
+    let (holds, counts) = walk(off, &flat);
+    assert!(counts.stalled >= 1, "{counts:?}");
+    assert!(holds.iter().all(|h| h.searched >= 10), "{counts:?}");
+    // A believed 10° ramp that is the true ground: the same foot is not seated on it.
+    let ramp = Ramp::new(10f64.to_radians(), [-0.5, 0.0], 0.0, 0.0).unwrap();
+    let (_, counts) = walk(seat, &ramp);
+    assert!(counts.stalled >= 1, "{counts:?}");
 }
 
 /// A foot stopped less than `snap_above` above level believed ground (a shin on an edge the

@@ -199,6 +199,8 @@ def test_the_closed_loop_lowers_a_leg_that_finds_no_ground(robot: hexapod.Robot)
         ({"vertical_speed": True}, ValueError, r"^touchdown.vertical_speed: .*false to switch it off"),
         ({"snap_above": -0.001}, hexapod.ControllerError, r"touchdown.snap_above = -0.001 must be ≥ 0 m"),
         ({"snap_above": True}, ValueError, r"^touchdown.snap_above: .*false to switch it off"),
+        ({"seat_band": -0.001}, hexapod.ControllerError, r"touchdown.seat_band = -0.001 must be ≥ 0 m"),
+        ({"seat_threshold": float("nan")}, hexapod.ControllerError, r"touchdown.seat_threshold = NaN must be a finite"),
         ({"treshold": 8.0}, ValueError, r"^touchdown: unknown field `treshold`, expected one of"),
         ({"step": "far"}, ValueError, r'^touchdown.step: invalid type: string "far", expected f64'),
         ({"search_speed": None}, TypeError, r"^touchdown.search_speed: None has no value"),

@@ -216,24 +216,37 @@ impl ClosedLoop {
                 continue;
             }
             // Where contact is expected (at the planned touchdown, the foot measured near the
-            // believed ground, on a slope too) the ground threshold's one tick may decide.
+            // believed ground, on a slope too) the ground threshold's one tick may decide;
+            // a searching foot seated on level believed ground, the seat threshold's.
             // Where the foot is then held is the hold's own rule (`on_belief`).
-            let at_planned =
-                matches!(state.contact, FootContact::Searching { depth, .. } if depth == 0.0);
-            let ground = (at_planned && config.ground_threshold.is_some())
-                .then(|| self.sensed_ground(terrain, tick, leg));
-            let test = match (ground, config.ground_threshold) {
-                (Some((_, Some(g))), Some(h)) if g.expected(config) => (h, 1),
-                _ => (config.threshold, config.min_ticks),
+            let (at_planned, searching) = match state.contact {
+                FootContact::Searching { depth, .. } => (depth == 0.0, true),
+                _ => (false, false),
             };
-            if state.trigger.update_with(&state.evidence, test.0, test.1) {
+            let ground = ((at_planned && config.ground_threshold.is_some())
+                || (searching && config.seat_threshold.is_some()))
+            .then(|| self.sensed_ground(terrain, tick, leg));
+            let sensed = ground.and_then(|(_, g)| g);
+            let plain = (config.threshold, config.min_ticks);
+            let test = match (sensed, config.ground_threshold) {
+                (Some(g), Some(h)) if at_planned && g.expected(config) => (h, 1),
+                _ => plain,
+            };
+            let fired = state.trigger.update_with(&state.evidence, test.0, test.1);
+            let seated = match (sensed, config.seat_threshold) {
+                (Some(g), Some(t)) => g.seated(config) && state.evidence.llr >= t,
+                _ => false,
+            };
+            if fired || seated {
                 match state.contact {
                     FootContact::Searching { depth, .. } if depth > 0.0 => data.counts.late += 1,
                     FootContact::Searching { .. } => data.counts.on_time += 1,
                     _ => data.counts.early += 1,
                 }
                 let ground = ground.unwrap_or_else(|| self.sensed_ground(terrain, tick, leg));
-                self.hold(data, tick, leg, ground, test);
+                // A seated foot's one tick was mostly the prior: only the plain evidence
+                // releases it.
+                self.hold(data, tick, leg, ground, if fired { test } else { plain });
                 continue;
             }
             // Not in contact (yet). Searching below the planned touchdown, or about to reach it?
@@ -263,7 +276,6 @@ impl ClosedLoop {
             if !stopped && dwell < config.step_timeout {
                 continue;
             }
-            let plain = (config.threshold, config.min_ticks);
             if !stopped {
                 data.counts.stalled += 1;
                 let ground = self.sensed_ground(terrain, tick, leg);
@@ -499,6 +511,12 @@ impl SensedGround {
     /// ([`TouchdownConfig::expects_contact`]).
     fn expected(&self, config: &TouchdownConfig) -> bool {
         config.expects_contact(self.height - self.believed)
+    }
+
+    /// Whether a searching foot is seated on the believed ground
+    /// ([`TouchdownConfig::seated`]).
+    fn seated(&self, config: &TouchdownConfig) -> bool {
+        config.seated(self.height - self.believed, self.slope)
     }
 }
 

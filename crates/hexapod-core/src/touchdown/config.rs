@@ -13,7 +13,7 @@ pub const SLOPE_SNAP_GRADIENT: f64 = 0.02;
 /// default is stated once, with its reason, in [`TouchdownConfig::default`]; the module
 /// documentation of [`super`] explains how each field enters the test and how to tune it.
 /// In scenario files and Python dicts an optional setting (`ground_threshold`, `leash`,
-/// `slope_snap`, `snap_above`, `vertical_speed`) is a number, or `false` to switch it off.
+/// `slope_snap`, `snap_above`, `seat_threshold`, `vertical_speed`) is a number, or `false` to switch it off.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
@@ -102,6 +102,18 @@ pub struct TouchdownConfig {
     /// an overstep of at most this. `None`: half a [`Self::step`], as below.
     #[cfg_attr(feature = "serde", serde(with = "off_or_value"))]
     pub snap_above: Option<f64>,
+    /// The log-likelihood ratio (dimensionless, may be negative) from which a searching foot
+    /// seated on level believed ground ([`Self::seated`]) is declared in contact in one
+    /// tick. Such a foot has stopped where the plan expects the ground, so contact is likely
+    /// before any load shows: a negative value declares it unless the load speaks against
+    /// it (−5: the reading is e⁵ times likelier in the air). A foot declared on this test
+    /// alone is released only by [`Self::threshold`] and [`Self::min_ticks`]' evidence, not
+    /// by one tick. `None`: off.
+    #[cfg_attr(feature = "serde", serde(with = "off_or_value"))]
+    pub seat_threshold: Option<f64>,
+    /// How far above level believed ground (m, ≥ 0) a searching foot is seated on it
+    /// ([`Self::seated`]); below it, half a [`Self::step`].
+    pub seat_band: f64,
     /// The fastest mean vertical speed of a swing (m/s, > 0): the gait's step is lengthened
     /// (never shortened) so that the lifting and the lowering halves of its shortest swing
     /// each take at least lift height / this, a pace the servos follow; the body keeps the
@@ -188,6 +200,18 @@ impl Default for TouchdownConfig {
             // removes the shin holds but not the push: 1.57° / 2.82°, 3 seeds above stock;
             // 8 mm (with the leash, 30 seeds): 4 seeds above stock, 3 with 10 mm.
             snap_above: Some(0.010),
+            // Off: it costs the obstacle course tilt over 30 seeds. At −5 (`hexapod
+            // experiment paper`, obstacle / ramp), 10 seeds: accuracy 97.5 / 99.2 % →
+            // 98.3 / 99.2 %, obstacle max tilt mean / worst 0.96° / 2.01° → 0.90° / 2.01°
+            // (ramp 0.36° / 0.44° → 0.35° / 0.48°), hanging legs 1.3 → 0.9; 30 seeds:
+            // accuracy 97.3 / 99.0 % → 98.0 / 99.1 %, but obstacle tilt 1.06° / 3.43° →
+            // 1.31° / 3.80° (9 seeds above 1.5°, 5 before): the time it saves moves later
+            // footholds on the block, and more slide off its edges. Below the planned
+            // touchdown only: 97.7 %, 1.19° / 3.38°.
+            seat_threshold: None,
+            // One AX-12A position unit at the foot is ~0.8 mm; the foot on level ground
+            // settles within ~0.1 mm of its goal.
+            seat_band: 0.001,
             // A 40 mm swing in 148 ms per half (NUKE's tripod: 98 ms, which the AX-12A does
             // not follow). With catch_up (`hexapod experiment paper`, 30 seeds, obstacle /
             // ramp, against both off): travelled / commanded 0.753 / 0.820 → 0.997 / 0.999,
@@ -230,6 +254,17 @@ impl TouchdownConfig {
     pub fn expects_contact(&self, error: f64) -> bool {
         let half = 0.5 * self.step;
         (-half..=self.snap_above.unwrap_or(half)).contains(&error)
+    }
+
+    /// Whether a searching foot measured `error` (m, as in [`Self::expects_contact`]) off
+    /// the believed ground, where its gradient has norm `slope`, is seated on it, for
+    /// [`Self::seat_threshold`]: the ground is level there (gradient at most
+    /// [`SLOPE_SNAP_GRADIENT`]) and the foot is from half a [`Self::step`] below it to
+    /// [`Self::seat_band`] above it. Where the believed ground slopes, a foot a millimetre
+    /// off it may be off a misplaced ramp, which the hold must see (see
+    /// [`Self::slope_snap`]).
+    pub fn seated(&self, error: f64, slope: f64) -> bool {
+        slope <= SLOPE_SNAP_GRADIENT && (-0.5 * self.step..=self.seat_band).contains(&error)
     }
 
     /// Whether a touchdown sensed `error` (m, as in [`Self::expects_contact`]) off the
@@ -306,6 +341,10 @@ impl TouchdownConfig {
         if let Some(t) = self.snap_above {
             check("snap_above", t, t >= 0.0, "≥ 0 m")?;
         }
+        if let Some(t) = self.seat_threshold {
+            check("seat_threshold", t, t.is_finite(), "a finite number")?;
+        }
+        check("seat_band", self.seat_band, self.seat_band >= 0.0, "≥ 0 m")?;
         if let Some(l) = self.leash {
             check("leash", l, l > 0.0, "> 0 m")?;
         }
@@ -334,7 +373,7 @@ mod tests {
         let parse = |text: &str| toml::from_str::<TouchdownConfig>(text);
         let c = parse(
             "ground_threshold = false\nslope_snap = 0.002\nleash = 4\nvertical_speed = false\n\
-             snap_above = false\n",
+             snap_above = false\nseat_threshold = -5\n",
         )
         .unwrap();
         assert_eq!(
@@ -343,9 +382,10 @@ mod tests {
                 c.slope_snap,
                 c.leash,
                 c.vertical_speed,
-                c.snap_above
+                c.snap_above,
+                c.seat_threshold
             ),
-            (None, Some(0.002), Some(4.0), None, None)
+            (None, Some(0.002), Some(4.0), None, None, Some(-5.0))
         );
         assert_eq!(parse(&toml::to_string(&c).unwrap()).unwrap(), c);
         let d = TouchdownConfig::default();
@@ -456,6 +496,20 @@ mod tests {
             ),
             (
                 TouchdownConfig {
+                    seat_threshold: Some(f64::NEG_INFINITY),
+                    ..TouchdownConfig::default()
+                },
+                "seat_threshold",
+            ),
+            (
+                TouchdownConfig {
+                    seat_band: -0.001,
+                    ..TouchdownConfig::default()
+                },
+                "seat_band",
+            ),
+            (
+                TouchdownConfig {
                     catch_up: -0.5,
                     ..TouchdownConfig::default()
                 },
@@ -516,6 +570,28 @@ mod tests {
         assert!(level.holds_on_belief(0.0099, 0.176));
         assert!(level.holds_on_belief(-0.0049, 0.176));
         assert!(!level.holds_on_belief(-0.0051, 0.176));
+    }
+
+    #[test]
+    fn a_searching_foot_is_seated_within_its_band_on_level_ground_only() {
+        let d = TouchdownConfig::default();
+        assert_eq!(d.seat_band, 0.001);
+        for (error, slope, seated) in [
+            (0.0009, 0.0, true),
+            (0.0011, 0.0, false),
+            (-0.0049, 0.0, true),
+            (-0.0051, 0.0, false),
+            (0.0, SLOPE_SNAP_GRADIENT, true),
+            (0.0, 0.021, false),
+            (0.0, 0.176, false),
+        ] {
+            assert_eq!(d.seated(error, slope), seated, "{error} m at {slope}");
+        }
+        let c = TouchdownConfig {
+            seat_threshold: Some(-5.0),
+            ..d
+        };
+        assert_eq!(c.validate(), Ok(()));
     }
 }
 
