@@ -347,20 +347,20 @@ fn on_flat_ground_every_touchdown_is_sensed_where_planned() {
 
 /// Where contact is expected (a foot waiting at its planned touchdown) a lower CUSUM
 /// threshold, one tick of evidence, decides sooner: the gait waits fewer ticks on flat
-/// ground, and every touchdown is still sensed on time, none early.
+/// ground, and every touchdown is still sensed on time, none early. (Without the seat
+/// test, which on this plant's exact flat ground decides as soon.)
 #[test]
 fn a_ground_threshold_shortens_the_wait_at_the_planned_touchdown() {
-    let slow = TouchdownConfig {
-        ground_threshold: None,
+    let quick = TouchdownConfig {
+        seat_threshold: None,
         ..TouchdownConfig::default()
     };
+    let slow = TouchdownConfig {
+        ground_threshold: None,
+        ..quick
+    };
     let slow = walk(Some(slow), &Flat::default(), LegId::RF, 3.0);
-    let run = walk(
-        Some(TouchdownConfig::default()),
-        &Flat::default(),
-        LegId::RF,
-        3.0,
-    );
+    let run = walk(Some(quick), &Flat::default(), LegId::RF, 3.0);
     let counts = counts_of(&run);
     assert_eq!((counts.early, counts.late), (0, 0), "{counts:?}");
     assert!(counts.on_time >= counts_of(&slow).on_time, "{counts:?}");
@@ -510,10 +510,8 @@ fn on_a_slope_a_foot_near_the_believed_ground_is_decided_in_one_tick() {
 /// ground slopes, the seat test does not apply.
 #[test]
 fn a_foot_seated_on_level_ground_is_declared_before_its_load_shows() {
-    let seat = TouchdownConfig {
-        seat_threshold: Some(-5.0),
-        ..TouchdownConfig::default()
-    };
+    let seat = TouchdownConfig::default();
+    assert_eq!(seat.seat_threshold, Some(-5.0));
     let off = TouchdownConfig {
         seat_threshold: None,
         ..seat

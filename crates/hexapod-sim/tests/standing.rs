@@ -7,7 +7,7 @@ use common::{run, standing};
 use hexapod_core::servo::ax12;
 use hexapod_core::{LegId, Platform};
 use hexapod_sim::world::GRAVITY;
-use hexapod_sim::{Scene, SimConfig};
+use hexapod_sim::{Ground, Obstacle, Scene, SimConfig};
 
 #[test]
 fn spawn_matches_the_model_kinematics() {
@@ -165,3 +165,50 @@ fn physics_rate_is_configurable() {
     let (za, zb) = (a.world().body_pose().x_b[2], b.world().body_pose().x_b[2]);
     assert!((za - zb).abs() < 5e-4, "2 kHz {za} vs 1 kHz {zb}");
 }
+
+/// A block under the middle of the right-front thigh (the femur, nearly level in the
+/// stance): once the robot settles on it, that link's contact force carries part of the
+/// weight, upwards, and the feet and links together carry all of it.
+#[test]
+fn a_thigh_resting_on_a_block_carries_the_leg_upwards() {
+    let config = SimConfig::default();
+    let (_, mut sim) = standing(&config, &Scene::flat());
+    run(&mut sim, 1.0);
+    let poses = sim.world().robot_poses();
+    let [_, femur, tibia, _] = poses.legs[LegId::RF];
+    let mid = 0.5 * (femur.translation.vector + tibia.translation.vector);
+    // The block's top 2 mm into the thigh's capsule, its footprint clear of the shin.
+    let top = mid.z - config.geometry.femur_radius + 0.002;
+    let block = Obstacle::on_ground(mid.x, mid.y, 0.0, [0.02, 0.02, top]);
+    let scene = Scene {
+        ground: Ground::flat(0.0),
+        obstacles: vec![block],
+    };
+    let (_, mut sim) = standing(&config, &scene);
+    run(&mut sim, 1.0);
+    let (mut link, mut total) = (PerLegSum::default(), 0.0);
+    let n = 100;
+    for _ in 0..n {
+        sim.step().unwrap();
+        let w = sim.world();
+        let links = w.link_forces();
+        for leg in LegId::ALL {
+            link.0[leg.index()] += links[leg] / f64::from(n);
+            total += (links[leg].z + w.feet()[leg].force.z) / f64::from(n);
+        }
+    }
+    let rf = link.0[LegId::RF.index()];
+    assert!(rf.z > 0.5 && rf.z > rf.xy().norm(), "RF thigh force {rf:?}");
+    for leg in LegId::ALL.into_iter().filter(|&l| l != LegId::RF) {
+        assert_eq!(link.0[leg.index()], nalgebra::Vector3::zeros(), "{leg}");
+    }
+    let weight = sim.world().total_mass() * GRAVITY;
+    assert!(
+        (total - weight).abs() < 0.02 * weight,
+        "feet and links carry {total} N of {weight} N"
+    );
+}
+
+/// Per-leg running sums of [`a_thigh_resting_on_a_block_carries_the_leg_upwards`].
+#[derive(Default)]
+struct PerLegSum([nalgebra::Vector3<f64>; 6]);

@@ -200,15 +200,16 @@ impl Default for TouchdownConfig {
             // removes the shin holds but not the push: 1.57° / 2.82°, 3 seeds above stock;
             // 8 mm (with the leash, 30 seeds): 4 seeds above stock, 3 with 10 mm.
             snap_above: Some(0.010),
-            // Off: it costs the obstacle course tilt over 30 seeds. At −5 (`hexapod
-            // experiment paper`, obstacle / ramp), 10 seeds: accuracy 97.5 / 99.2 % →
-            // 98.3 / 99.2 %, obstacle max tilt mean / worst 0.96° / 2.01° → 0.90° / 2.01°
-            // (ramp 0.36° / 0.44° → 0.35° / 0.48°), hanging legs 1.3 → 0.9; 30 seeds:
-            // accuracy 97.3 / 99.0 % → 98.0 / 99.1 %, but obstacle tilt 1.06° / 3.43° →
-            // 1.31° / 3.80° (9 seeds above 1.5°, 5 before): the time it saves moves later
-            // footholds on the block, and more slide off its edges. Below the planned
-            // touchdown only: 97.7 %, 1.19° / 3.38°.
-            seat_threshold: None,
+            // −5 against off (`hexapod experiment paper`, obstacle / ramp). 10 seeds:
+            // accuracy 97.5 / 99.2 % → 98.3 / 99.2 %, obstacle max tilt mean / worst
+            // 0.96° / 2.01° → 0.90° / 2.01° (ramp 0.36° / 0.44° → 0.35° / 0.48°), hanging
+            // legs 1.3 → 0.9. 60 seeds: accuracy 97.2 / 99.0 % → 97.8 / 99.0 %, mean
+            // latency 0.26 → 0.19 ticks, obstacle tilt 1.48° / 4.63° → 1.42° / 4.63°, above
+            // stock's on 6 seeds (8 before). Seeds 1-30, on which the other settings were
+            // tuned, alone say otherwise (1.06° → 1.31°, 3 seeds above stock either way);
+            // the fresh seeds 31-60 say 1.89° → 1.54°, 5 → 3 seeds above stock. Only below
+            // the planned touchdown (seeds 1-30): 97.7 %, 1.19° / 3.38°.
+            seat_threshold: Some(-5.0),
             // One AX-12A position unit at the foot is ~0.8 mm; the foot on level ground
             // settles within ~0.1 mm of its goal.
             seat_band: 0.001,

@@ -18,7 +18,11 @@
 //!    [`TouchdownConfig::min_ticks`] are needed) turns the scores into a decision. Where
 //!    contact is expected (a foot waiting at its planned touchdown and measured near the
 //!    believed ground, [`TouchdownConfig::expects_contact`]) the lower
-//!    [`TouchdownConfig::ground_threshold`] lets one tick decide.
+//!    [`TouchdownConfig::ground_threshold`] lets one tick decide. A searching foot seated
+//!    on level believed ground ([`TouchdownConfig::seated`]: it stopped where the plan
+//!    expects the ground, within a millimetre) is declared in one tick unless its load
+//!    speaks against it ([`TouchdownConfig::seat_threshold`], a negative log-likelihood
+//!    ratio: the prior favours contact there), and only the plain test releases it.
 //! 3. **Stop** (lines 9-12): on contact the leg's endpoint becomes FK of its measured angles
 //!    (38)-(40), placed in the world by T_gb (the contact point); the foot stays there (as a
 //!    pushing foot does) until the gait lands it, and the push starts from there. Its goal

@@ -392,6 +392,19 @@ impl SimWorld {
         PerLeg::from_fn(|leg| self.link_colliders[leg].map(|c| self.contact_force(c).2))
     }
 
+    /// Per leg, the total contact force the ground and obstacles exert on its coxa, femur
+    /// and tibia capsules, normal plus friction (N, world; zero where none touches): a
+    /// shin resting on an obstacle's edge carries the leg upwards, one against its side
+    /// pushes it sideways.
+    pub fn link_forces(&self) -> PerLeg<Vector3<f64>> {
+        PerLeg::from_fn(|leg| {
+            self.link_colliders[leg]
+                .iter()
+                .map(|c| self.contact_force(*c).0)
+                .sum()
+        })
+    }
+
     /// Height (m) of the highest environment surface (ground or obstacle, hidden or not)
     /// under world (x, y), probed by a vertical ray from 10 m; `None` if nothing is there.
     pub fn surface_height(&self, x: f64, y: f64) -> Option<f64> {
