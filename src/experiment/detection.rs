@@ -22,6 +22,12 @@
 //! beside it. The foot is then free (a declared contact is false), but the load a controller
 //! senses is real, so those false contacts are counted apart.
 //!
+//! **Support truth.** Beside that foot truth, the same decisions are scored against whether
+//! the environment carries the leg (`RunTrace::support_score`): its foot loaded or a link
+//! touching, and the total contact force on foot and links pointing more up than sideways.
+//! That is what a load sensor can tell; which link touched, and whether the face pushing is
+//! level or steep, it cannot. The foot truth stays the primary score.
+//!
 //! Per tick: accuracy = (TP + TN) / samples, false-contact rate = FP / (FP + TN) (ticks
 //! declared grounded while the foot is free, over the free ticks), missed-contact rate =
 //! FN / (TP + FN). Per touchdown event (one window): the first tick of true contact and the
@@ -62,6 +68,9 @@ pub struct DetectionSample {
     /// The contact force on the foot pointed more sideways than up then (horizontal part
     /// larger than the vertical one): the foot pressed against an obstacle's side or edge.
     pub sideways: bool,
+    /// The support truth at that instant: the environment carries the leg, by its foot or a
+    /// link, the total contact force on them pointing more up than sideways.
+    pub support: bool,
 }
 
 /// The classifier's score over runs: per-tick confusion counts and per-event latencies.
@@ -256,6 +265,7 @@ mod tests {
                 contact: touch.is_some_and(|t| k >= t),
                 link: false,
                 sideways: false,
+                support: touch.is_some_and(|t| k >= t),
             })
             .collect();
         v.push(DetectionSample::default());

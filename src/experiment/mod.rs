@@ -149,8 +149,11 @@ pub struct RunRecord {
     pub time_to_goal: Option<f64>,
     /// The closed loop's events.
     pub touchdown: TouchdownTally,
-    /// Touchdown detection scored against the simulator's truth ([`DetectionScore`]).
+    /// Touchdown detection scored against the simulator's truth ([`DetectionScore`]): the
+    /// foot truth.
     pub detection: DetectionScore,
+    /// The same against the support truth ([`trace::RunTrace::support_score`]).
+    pub support_detection: DetectionScore,
     /// What the wire carried, for a run over the servo bus; `None` in the pure simulation.
     pub wire: Option<WireReport>,
     /// The time series for the figures.
@@ -431,6 +434,7 @@ pub fn run_paper_with(
                     conditions,
                     tilt_rms: trace.tilt_rms(),
                     detection: trace.detection_score(),
+                    support_detection: trace.support_score(),
                     time_to_goal,
                     metrics,
                     touchdown,

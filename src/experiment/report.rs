@@ -562,7 +562,8 @@ fn detection_table(out: &mut String, results: &PaperResults) {
          |---|---|---|---|---|---|---|---|---|---|---|---|---|",
         super::WINDOW_START
     );
-    detection_rows(out, results, |d| {
+    detection_rows(out, results, |s| {
+        let d = &s.detection;
         format!(
             "{} | {:.1} % | {:.1} % | {:.0} % | {:.1} % | {} | {} | {:.2} | {} | {} | {}",
             d.samples,
@@ -591,7 +592,8 @@ fn detection_table(out: &mut String, results: &PaperResults) {
          | experiment | controller | wrong samples | false: a link touched | false: other | missed: sideways | missed: after a release | missed: first tick | missed: later |\n\
          |---|---|---|---|---|---|---|---|---|"
     );
-    detection_rows(out, results, |d| {
+    detection_rows(out, results, |s| {
+        let d = &s.detection;
         format!(
             "{} | {} | {} | {} | {} | {} | {}",
             d.false_contact + d.missed_contact,
@@ -603,15 +605,38 @@ fn detection_table(out: &mut String, results: &PaperResults) {
             d.missed_later(),
         )
     });
+    let _ = writeln!(
+        out,
+        "\nThe same decisions against the *support truth*: whether the environment carries the \
+         leg, by its foot or by a link, at the same instant (the foot loaded or a coxa, femur \
+         or tibia touching, and the total contact force on foot and links pointing more up \
+         than sideways). A load sensor tells a leg carried from one in the air, but not by \
+         which of its links nor against which face: a foot pressed against an obstacle's side \
+         is in contact yet not carried, and a shin resting on an edge carries the leg while \
+         its foot hangs. This table is beside the one above, not in its place.\n\n\
+         | experiment | controller | accuracy | false-contact rate | missed-contact rate | wrong samples | mean latency (ticks) |\n\
+         |---|---|---|---|---|---|---|"
+    );
+    detection_rows(out, results, |s| {
+        let d = &s.support_detection;
+        format!(
+            "{:.1} % | {:.1} % | {:.1} % | {} | {:.2}",
+            100.0 * d.accuracy(),
+            100.0 * d.false_contact_rate(),
+            100.0 * d.missed_contact_rate(),
+            d.false_contact + d.missed_contact,
+            d.mean_latency(),
+        )
+    });
     out.push('\n');
 }
 
-/// One table row per experiment and controller: their names, then `cells` of the detection
-/// score.
+/// One table row per experiment and controller: their names, then `cells` of its summary's
+/// detection scores.
 fn detection_rows(
     out: &mut String,
     results: &PaperResults,
-    cells: impl Fn(&super::DetectionScore) -> String,
+    cells: impl Fn(&super::ExperimentSummary) -> String,
 ) {
     for s in &results.summaries {
         let _ = writeln!(
@@ -619,7 +644,7 @@ fn detection_rows(
             "| {} | {} | {} |",
             results.experiments[s.experiment].0,
             s.mode.name(),
-            cells(&s.detection)
+            cells(s)
         );
     }
 }

@@ -69,8 +69,10 @@ pub struct ExperimentSummary {
     pub completed: usize,
     /// Time to the goal over the runs that reached it (s; worst: longest).
     pub time_to_goal: Stat,
-    /// Touchdown detection over all the runs ([`super::DetectionScore`]).
+    /// Touchdown detection over all the runs ([`super::DetectionScore`]), foot truth.
     pub detection: super::DetectionScore,
+    /// The same against the support truth.
+    pub support_detection: super::DetectionScore,
 }
 
 impl ExperimentSummary {
@@ -93,14 +95,22 @@ impl ExperimentSummary {
             distance_ratio: stat(&|r| r.metrics.distance_ratio, Min),
             completed: runs.iter().filter(|r| r.time_to_goal.is_some()).count(),
             time_to_goal: Stat::of(runs.iter().filter_map(|r| r.time_to_goal), Max),
-            detection: runs
-                .iter()
-                .fold(super::DetectionScore::default(), |mut d, r| {
-                    d.merge(&r.detection);
-                    d
-                }),
+            detection: merged(runs, |r| &r.detection),
+            support_detection: merged(runs, |r| &r.support_detection),
         }
     }
+}
+
+/// The detection scores `score` picks from `runs`, merged.
+fn merged(
+    runs: &[&RunRecord],
+    score: impl Fn(&RunRecord) -> &super::DetectionScore,
+) -> super::DetectionScore {
+    runs.iter()
+        .fold(super::DetectionScore::default(), |mut d, r| {
+            d.merge(score(r));
+            d
+        })
 }
 
 #[cfg(test)]

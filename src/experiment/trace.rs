@@ -47,11 +47,28 @@ impl RunTrace {
         (self.tilt.iter().map(|t| t * t).sum::<f64>() / self.tilt.len() as f64).sqrt()
     }
 
-    /// Touchdown detection over the run, every leg ([`super::DetectionScore`]).
+    /// Touchdown detection over the run, every leg ([`super::DetectionScore`]), against the
+    /// foot truth ([`DetectionSample::contact`]).
     pub fn detection_score(&self) -> super::DetectionScore {
+        self.score(|s| s)
+    }
+
+    /// Touchdown detection over the run against the support truth
+    /// ([`DetectionSample::support`]): whether the environment carries the leg, by its foot
+    /// or a link.
+    pub fn support_score(&self) -> super::DetectionScore {
+        self.score(|s| DetectionSample {
+            contact: s.support,
+            sideways: false,
+            ..s
+        })
+    }
+
+    /// The score of every leg's samples, each seen through `truth`.
+    fn score(&self, truth: impl Fn(DetectionSample) -> DetectionSample) -> super::DetectionScore {
         let mut score = super::DetectionScore::default();
         for k in 0..6 {
-            let leg: Vec<DetectionSample> = self.detection.iter().map(|s| s[k]).collect();
+            let leg: Vec<DetectionSample> = self.detection.iter().map(|s| truth(s[k])).collect();
             score.add_leg(&leg);
         }
         score
@@ -118,6 +135,8 @@ struct Contacts {
     link: [bool; 6],
     /// The contact force on the foot points more sideways than up.
     sideways: [bool; 6],
+    /// The environment carries the leg ([`supported`]).
+    support: [bool; 6],
 }
 
 impl Contacts {
@@ -126,6 +145,7 @@ impl Contacts {
             foot: std::array::from_fn(|k| loaded(t, k)),
             link: t.link_contact,
             sideways: t.foot_force.map(|f| f.xy().norm() > f.z),
+            support: std::array::from_fn(|k| supported(t, k)),
         }
     }
 }
@@ -151,6 +171,7 @@ fn detection(v: &TickView<'_>, contacts: &Contacts, swung: &[bool; 6]) -> [Detec
             contact: contacts.foot[k],
             link: contacts.link[k],
             sideways: contacts.foot[k] && contacts.sideways[k],
+            support: contacts.support[k],
         }
     })
 }
@@ -159,6 +180,24 @@ fn detection(v: &TickView<'_>, contacts: &Contacts, swung: &[bool; 6]) -> [Detec
 /// ([`super::detection`]'s truth).
 fn loaded(t: &crate::runtime::Truth, k: usize) -> bool {
     t.contact[k] && t.normal_force[k] > 0.0
+}
+
+/// Whether the environment carries leg `k` ([`super::detection`]'s support truth): its foot
+/// is loaded ([`loaded`]) or a link touches, and the total contact force on foot and links
+/// points more up than sideways (F_z > |F_h|: a surface more level than steep pushes on
+/// it, for friction coefficients up to 1).
+fn supported(t: &crate::runtime::Truth, k: usize) -> bool {
+    let foot = loaded(t, k);
+    let f = if foot {
+        t.foot_force[k]
+    } else {
+        Vector3::zeros()
+    } + if t.link_contact[k] {
+        t.link_force[k]
+    } else {
+        Vector3::zeros()
+    };
+    (foot || t.link_contact[k]) && f.z > f.xy().norm()
 }
 
 /// The model's RF torques of the tick.
@@ -180,6 +219,7 @@ mod tests {
             normal_force: [normal_force; 6],
             foot_force: [Vector3::new(0.0, 0.0, normal_force); 6],
             link_contact: [false; 6],
+            link_force: [Vector3::zeros(); 6],
             body_contact: false,
             motor_torque: [0.0; 18],
             joints: [0.0; 18],
@@ -203,5 +243,59 @@ mod tests {
         let c = Contacts::of(&t);
         assert_eq!(c.sideways, [false, true, false, false, false, false]);
         assert_eq!(c.foot, [true; 6]);
+    }
+
+    #[test]
+    fn the_support_score_reads_the_support_truth() {
+        // One leg's window of 3 ticks, declared from the second: its foot touches from the
+        // second (foot truth: all right), but its shin carried it from the first.
+        let sample = |k: usize| DetectionSample {
+            window: true,
+            landed: k == 2,
+            declared: k >= 1,
+            sensed: k == 1,
+            contact: k >= 1,
+            support: true,
+            ..DetectionSample::default()
+        };
+        let mut trace = RunTrace::default();
+        for k in 0..3 {
+            let mut tick = [DetectionSample::default(); 6];
+            tick[0] = sample(k);
+            trace.detection.push(tick);
+        }
+        let (foot, support) = (trace.detection_score(), trace.support_score());
+        assert_eq!(
+            (foot.samples, foot.missed_contact, foot.accuracy()),
+            (3, 0, 1.0)
+        );
+        assert_eq!((support.samples, support.missed_contact), (3, 1));
+        assert_eq!((support.missed_onset, support.mean_latency()), (1, 1.0));
+    }
+
+    #[test]
+    fn a_leg_is_supported_when_foot_and_links_are_pushed_more_up_than_sideways() {
+        let mut t = truth(true, 2.0);
+        // 1: the foot against a side; 2: a shin on an edge, the foot free; 3: a shin
+        // against a side, the foot free; 4: a carried foot, its shin pushed sideways harder.
+        t.foot_force[1] = Vector3::new(2.5, 0.0, 2.0);
+        for k in 2..4 {
+            t.contact[k] = false;
+            t.normal_force[k] = 0.0;
+            t.foot_force[k] = Vector3::zeros();
+            t.link_contact[k] = true;
+        }
+        t.link_force[2] = Vector3::new(-1.0, 0.5, 3.0);
+        t.link_force[3] = Vector3::new(3.0, 0.0, 1.0);
+        t.link_contact[4] = true;
+        t.link_force[4] = Vector3::new(0.0, 4.0, 0.5);
+        // 5: a link force without a link contact is not counted (it does not occur).
+        t.contact[5] = false;
+        t.normal_force[5] = 0.0;
+        t.foot_force[5] = Vector3::zeros();
+        t.link_force[5] = Vector3::new(0.0, 0.0, 3.0);
+        let c = Contacts::of(&t);
+        assert_eq!(c.support, [true, false, true, false, false, false]);
+        assert_eq!(c.foot, [true, true, false, false, true, false]);
     }
 }

@@ -25,6 +25,10 @@ pub struct Truth {
     /// the ground or an obstacle (`hexapod_sim` `World::link_contacts`): a shin on an
     /// obstacle's edge loads the leg while its foot is free.
     pub link_contact: [bool; 6],
+    /// The total contact force the ground and obstacles exert on each leg's links (coxa,
+    /// femur and tibia capsules; N, world; `hexapod_sim` `World::link_forces`): upwards for
+    /// a thigh or shin resting on an edge, sideways for one against an obstacle's side.
+    pub link_force: [Vector3<f64>; 6],
     /// Whether the body itself touches the ground or an obstacle.
     pub body_contact: bool,
     /// Torque each servo applies (N·m), leg-major.
@@ -65,6 +69,7 @@ impl Truth {
             normal_force: feet.0.map(|f| f.normal_force),
             foot_force: feet.0.map(|f| f.force),
             link_contact: w.link_contacts().0.map(|links| links.contains(&true)),
+            link_force: w.link_forces().0,
             body_contact: w.body_in_contact(),
             motor_torque: sim.motor_torques(),
             joints: w.joint_positions(),
