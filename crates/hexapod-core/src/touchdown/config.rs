@@ -588,11 +588,15 @@ mod tests {
         ] {
             assert_eq!(d.seated(error, slope), seated, "{error} m at {slope}");
         }
-        let c = TouchdownConfig {
-            seat_threshold: Some(-5.0),
+        assert_eq!(d.seat_threshold, Some(-5.0));
+        // A zero band seats only a foot at or below the believed ground.
+        let tight = TouchdownConfig {
+            seat_threshold: Some(3.0),
+            seat_band: 0.0,
             ..d
         };
-        assert_eq!(c.validate(), Ok(()));
+        assert_eq!(tight.validate(), Ok(()));
+        assert!(tight.seated(0.0, 0.0) && !tight.seated(1e-6, 0.0));
     }
 }
 
