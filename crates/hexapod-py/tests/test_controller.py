@@ -154,9 +154,11 @@ def test_feedback_is_accepted_as_the_tick_input_has_it(robot: hexapod.Robot) -> 
 def test_the_closed_loop_lowers_a_leg_that_finds_no_ground(robot: hexapod.Robot) -> None:
     # Feedback that tracks the targets exactly and never shows any load: every lowering leg
     # of the closed loop searches below its planned touchdown while the gait waits; the
-    # stock controller walks on.
+    # stock controller walks on. Without the seat test: a leg at rest showing no load at all
+    # reads a quarter of the way from its swing torques to its contact torques (its weight
+    # carried), which on the believed ground the seat test takes for contact.
     walk = {"vx": 0.04, "gait": "tripod"}
-    closed = hexapod.Controller(robot, touchdown={"max_depth": 0.02})
+    closed = hexapod.Controller(robot, touchdown={"max_depth": 0.02, "seat_threshold": False})
     stock = hexapod.Controller(robot)
     states: set[str] = set()
     waited = 0
