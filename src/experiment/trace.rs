@@ -187,17 +187,15 @@ fn loaded(t: &crate::runtime::Truth, k: usize) -> bool {
 /// points more up than sideways (F_z > |F_h|: a surface more level than steep pushes on
 /// it, for friction coefficients up to 1).
 fn supported(t: &crate::runtime::Truth, k: usize) -> bool {
-    let foot = loaded(t, k);
-    let f = if foot {
-        t.foot_force[k]
-    } else {
-        Vector3::zeros()
-    } + if t.link_contact[k] {
-        t.link_force[k]
-    } else {
-        Vector3::zeros()
-    };
-    (foot || t.link_contact[k]) && f.z > f.xy().norm()
+    let (foot, link) = (loaded(t, k), t.link_contact[k]);
+    let mut f = Vector3::zeros();
+    if foot {
+        f += t.foot_force[k];
+    }
+    if link {
+        f += t.link_force[k];
+    }
+    (foot || link) && f.z > f.xy().norm()
 }
 
 /// The model's RF torques of the tick.

@@ -22,7 +22,7 @@ pub struct Truth {
     /// friction (N, world): mostly sideways for a foot against an obstacle's side.
     pub foot_force: [Vector3<f64>; 6],
     /// Whether a link of each leg (its coxa, femur or tibia capsule, not the foot) touches
-    /// the ground or an obstacle (`hexapod_sim` `World::link_contacts`): a shin on an
+    /// the ground or an obstacle (`hexapod_sim` `World::link_forces`): a shin on an
     /// obstacle's edge loads the leg while its foot is free.
     pub link_contact: [bool; 6],
     /// The total contact force the ground and obstacles exert on each leg's links (coxa,
@@ -62,14 +62,15 @@ impl Truth {
     pub fn of_sim(sim: &SimPlatform) -> Truth {
         let w = sim.world();
         let feet = w.feet();
+        let links = w.link_forces();
         Truth {
             body: w.body_pose().isometry,
             feet: feet.0.map(|f| f.position),
             contact: feet.0.map(|f| f.in_contact),
             normal_force: feet.0.map(|f| f.normal_force),
             foot_force: feet.0.map(|f| f.force),
-            link_contact: w.link_contacts().0.map(|links| links.contains(&true)),
-            link_force: w.link_forces().0,
+            link_contact: links.0.map(|(_, touching)| touching),
+            link_force: links.0.map(|(force, _)| force),
             body_contact: w.body_in_contact(),
             motor_torque: sim.motor_torques(),
             joints: w.joint_positions(),

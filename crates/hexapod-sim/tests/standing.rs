@@ -193,10 +193,14 @@ fn a_thigh_resting_on_a_block_carries_the_leg_upwards() {
         let w = sim.world();
         let links = w.link_forces();
         for leg in LegId::ALL {
-            link.0[leg.index()] += links[leg] / f64::from(n);
-            total += (links[leg].z + w.feet()[leg].force.z) / f64::from(n);
+            link.0[leg.index()] += links[leg].0 / f64::from(n);
+            total += (links[leg].0.z + w.feet()[leg].force.z) / f64::from(n);
         }
     }
+    let w = sim.world();
+    let touching = w.link_contacts().0.map(|links| links.contains(&true));
+    assert_eq!(w.link_forces().0.map(|(_, t)| t), touching);
+    assert!(touching[LegId::RF.index()]);
     let rf = link.0[LegId::RF.index()];
     assert!(rf.z > 0.5 && rf.z > rf.xy().norm(), "RF thigh force {rf:?}");
     for leg in LegId::ALL.into_iter().filter(|&l| l != LegId::RF) {

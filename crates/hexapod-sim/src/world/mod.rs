@@ -393,15 +393,18 @@ impl SimWorld {
     }
 
     /// Per leg, the total contact force the ground and obstacles exert on its coxa, femur
-    /// and tibia capsules, normal plus friction (N, world; zero where none touches): a
-    /// shin resting on an obstacle's edge carries the leg upwards, one against its side
-    /// pushes it sideways.
-    pub fn link_forces(&self) -> PerLeg<Vector3<f64>> {
+    /// and tibia capsules, normal plus friction (N, world; zero where none touches), and
+    /// whether any of them touches ([`Self::link_contacts`]): a shin resting on an
+    /// obstacle's edge carries the leg upwards, one against its side pushes it sideways.
+    pub fn link_forces(&self) -> PerLeg<(Vector3<f64>, bool)> {
         PerLeg::from_fn(|leg| {
             self.link_colliders[leg]
                 .iter()
-                .map(|c| self.contact_force(*c).0)
-                .sum()
+                .map(|c| self.contact_force(*c))
+                .fold(
+                    (Vector3::zeros(), false),
+                    |(f, any), (force, _, touching)| (f + force, any || touching),
+                )
         })
     }
 
