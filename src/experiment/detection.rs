@@ -6,9 +6,12 @@
 //! there, the gait waiting) and the tick it lands (enters stance).
 //!
 //! **Prediction.** Whether the controller treats the foot as grounded after the tick: the
-//! closed loop once it sensed contact (the leg is held, `FootContact::Held`) and from the
-//! landing on; the stock controller only from the landing on (it senses nothing: its
-//! touchdown is the schedule's).
+//! closed loop's contact estimate (`LegTouchdown::touching`: the leg held, except a held
+//! foot measured above its hold point by more than `TouchdownConfig::arrival_band`, or
+//! struck this tick by an upright load over `TouchdownConfig::impact_threshold`) and from
+//! the landing on; the stock controller only from the landing on (it senses nothing: its
+//! touchdown is the schedule's). The holds themselves (`FootContact::Held`, what the motion
+//! follows) are scored too (`RunTrace::hold_score`).
 //!
 //! **Truth.** Whether the ground carries the foot at the instant of the measurement the tick
 //! decided on (the state after the previous tick's physics step): the simulator's foot
@@ -56,10 +59,14 @@ pub struct DetectionSample {
     pub window: bool,
     /// This tick the leg landed (entered stance): the window's last sample.
     pub landed: bool,
-    /// The controller treats the foot as grounded after this tick.
+    /// The controller treats the foot as grounded after this tick: its contact estimate
+    /// (`LegTouchdown::touching`) or the landing.
     pub declared: bool,
-    /// The declaration came from sensing (the closed loop's hold), not from the landing.
+    /// The declaration came from sensing (the closed loop's estimate), not from the landing.
     pub sensed: bool,
+    /// The closed loop holds the leg after this tick (`FootContact::Held`): the decision
+    /// the motion follows, which waits for the plain test where the estimate may not.
+    pub held: bool,
     /// The simulator's foot contact at the instant of the tick's measurement.
     pub contact: bool,
     /// A link of the leg (coxa, femur or tibia, not the foot) touched the environment at
@@ -262,6 +269,7 @@ mod tests {
                 landed: k == n - 1,
                 declared: k >= declare,
                 sensed: k >= declare && declare < n - 1,
+                held: k >= declare && declare < n - 1,
                 contact: touch.is_some_and(|t| k >= t),
                 link: false,
                 sideways: false,

@@ -154,6 +154,9 @@ pub struct RunRecord {
     pub detection: DetectionScore,
     /// The same against the support truth ([`trace::RunTrace::support_score`]).
     pub support_detection: DetectionScore,
+    /// The holds (the decisions the motion follows) against the foot truth
+    /// ([`trace::RunTrace::hold_score`]).
+    pub hold_detection: DetectionScore,
     /// What the wire carried, for a run over the servo bus; `None` in the pure simulation.
     pub wire: Option<WireReport>,
     /// The time series for the figures.
@@ -435,6 +438,7 @@ pub fn run_paper_with(
                     tilt_rms: trace.tilt_rms(),
                     detection: trace.detection_score(),
                     support_detection: trace.support_score(),
+                    hold_detection: trace.hold_score(),
                     time_to_goal,
                     metrics,
                     touchdown,

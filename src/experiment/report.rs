@@ -545,9 +545,11 @@ fn detection_table(out: &mut String, results: &PaperResults) {
          over all seeds. A sample is one leg in one control tick of its decision window: the \
          lowering half of its swing (progress ≥ {:.1}; the closed loop's searching and holding \
          happen there too) and the tick it lands. The prediction is whether the controller \
-         treats the foot as grounded after the tick (closed loop: once it sensed contact and \
-         holds the leg, or from the landing; stock: from the scheduled landing on, it senses \
-         nothing). The truth is whether the ground carries the foot (the simulator's foot \
+         treats the foot as grounded after the tick (closed loop: its contact estimate, which \
+         is the hold of the leg except that one tick of strong upright load says a foot \
+         touches before the hold is decided and a held foot measured more than the arrival \
+         band above its hold point does not yet touch; or from the landing; stock: from the \
+         scheduled landing on, it senses nothing). The truth is whether the ground carries the foot (the simulator's foot \
          contact with a positive normal force; within 1 mm of a surface but unloaded is not \
          touched down) at the instant of the measurement the tick decided on. Accuracy = correct samples / samples; false-contact rate = free \
          samples declared grounded / free samples; missed-contact rate = contact samples not \
@@ -619,6 +621,27 @@ fn detection_table(out: &mut String, results: &PaperResults) {
     );
     detection_rows(out, results, |s| {
         let d = &s.support_detection;
+        format!(
+            "{:.1} % | {:.1} % | {:.1} % | {} | {:.2}",
+            100.0 * d.accuracy(),
+            100.0 * d.false_contact_rate(),
+            100.0 * d.missed_contact_rate(),
+            d.false_contact + d.missed_contact,
+            d.mean_latency(),
+        )
+    });
+    let _ = writeln!(
+        out,
+        "\nThe holds against the foot truth: the closed loop's decision to stop the leg \
+         (`FootContact::Held`), which the motion follows, as the prediction instead of the \
+         contact estimate. It waits for the plain test where the estimate takes one tick of \
+         strong upright load (a foot held on an edge at its first tick slides off in stance), \
+         and it holds a leg whose shin carries it while its foot hangs.\n\n\
+         | experiment | controller | accuracy | false-contact rate | missed-contact rate | wrong samples | mean latency (ticks) |\n\
+         |---|---|---|---|---|---|---|"
+    );
+    detection_rows(out, results, |s| {
+        let d = &s.hold_detection;
         format!(
             "{:.1} % | {:.1} % | {:.1} % | {} | {:.2}",
             100.0 * d.accuracy(),

@@ -73,6 +73,8 @@ pub struct ExperimentSummary {
     pub detection: super::DetectionScore,
     /// The same against the support truth.
     pub support_detection: super::DetectionScore,
+    /// The holds against the foot truth.
+    pub hold_detection: super::DetectionScore,
 }
 
 impl ExperimentSummary {
@@ -97,6 +99,7 @@ impl ExperimentSummary {
             time_to_goal: Stat::of(runs.iter().filter_map(|r| r.time_to_goal), Max),
             detection: merged(runs, |r| &r.detection),
             support_detection: merged(runs, |r| &r.support_detection),
+            hold_detection: merged(runs, |r| &r.hold_detection),
         }
     }
 }

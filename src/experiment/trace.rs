@@ -64,6 +64,17 @@ impl RunTrace {
         })
     }
 
+    /// The closed loop's holds (`FootContact::Held`, the decisions the motion follows) or
+    /// the landing as the prediction, against the foot truth: the score of the contact
+    /// estimate before it was told from the hold.
+    pub fn hold_score(&self) -> super::DetectionScore {
+        self.score(|s| DetectionSample {
+            declared: s.held || s.landed,
+            sensed: s.held,
+            ..s
+        })
+    }
+
     /// The score of every leg's samples, each seen through `truth`.
     fn score(&self, truth: impl Fn(DetectionSample) -> DetectionSample) -> super::DetectionScore {
         let mut score = super::DetectionScore::default();
@@ -155,10 +166,9 @@ impl Contacts {
 fn detection(v: &TickView<'_>, contacts: &Contacts, swung: &[bool; 6]) -> [DetectionSample; 6] {
     std::array::from_fn(|k| {
         let leg = LegId::ALL[k];
-        let held = v
-            .data
-            .closed_loop()
-            .is_some_and(|c| c.leg(leg).contact == FootContact::Held);
+        let state = v.data.closed_loop().map(|c| *c.leg(leg));
+        let touching = state.is_some_and(|l| l.touching());
+        let held = state.is_some_and(|l| l.contact == FootContact::Held);
         let (window, landed) = match v.data.leg_phase(leg) {
             LegPhase::Swing(s) => (s.progress() >= WINDOW_START, false),
             LegPhase::Stance => (swung[k], swung[k]),
@@ -166,8 +176,9 @@ fn detection(v: &TickView<'_>, contacts: &Contacts, swung: &[bool; 6]) -> [Detec
         DetectionSample {
             window,
             landed,
-            declared: held || landed,
-            sensed: held,
+            declared: touching || landed,
+            sensed: touching,
+            held,
             contact: contacts.foot[k],
             link: contacts.link[k],
             sideways: contacts.foot[k] && contacts.sideways[k],
@@ -269,6 +280,34 @@ mod tests {
         );
         assert_eq!((support.samples, support.missed_contact), (3, 1));
         assert_eq!((support.missed_onset, support.mean_latency()), (1, 1.0));
+    }
+
+    #[test]
+    fn the_hold_score_reads_the_holds() {
+        // One leg's window of 3 ticks, its foot touching from the second: the estimate says
+        // so from the second (a strike), the hold only from the third, the landing.
+        let sample = |k: usize| DetectionSample {
+            window: true,
+            landed: k == 2,
+            declared: k >= 1,
+            sensed: k == 1,
+            held: false,
+            contact: k >= 1,
+            ..DetectionSample::default()
+        };
+        let mut trace = RunTrace::default();
+        for k in 0..3 {
+            let mut tick = [DetectionSample::default(); 6];
+            tick[3] = sample(k);
+            trace.detection.push(tick);
+        }
+        let (estimate, hold) = (trace.detection_score(), trace.hold_score());
+        assert_eq!((estimate.missed_contact, estimate.mean_latency()), (0, 0.0));
+        assert_eq!(
+            (hold.samples, hold.missed_contact, hold.missed_onset),
+            (3, 1, 1)
+        );
+        assert_eq!((hold.mean_latency(), hold.missed_events), (1.0, 1));
     }
 
     #[test]

@@ -253,6 +253,81 @@ fn a_foot_stops_on_ground_higher_than_believed() {
     assert_eq!(counts_of(&stock).early, 0);
 }
 
+/// The right-front leg's closed-loop state after every tick of [`walk`] on `ground`:
+/// whether it was estimated touching, and its contact state.
+fn rf_estimates(config: TouchdownConfig, ground: &dyn Terrain) -> Vec<(bool, FootContact)> {
+    let states = std::cell::RefCell::new(Vec::new());
+    let sense = |m: &HexapodModel, d: &ControllerData| {
+        let leg = d
+            .closed_loop()
+            .expect("the closed loop runs")
+            .leg(LegId::RF);
+        states.borrow_mut().push((leg.touching(), leg.contact));
+        plant(m, d, ground)
+    };
+    walk_with(Some(config), &sense, LegId::RF, -1.0);
+    states.into_inner()
+}
+
+/// A foot that strikes ground higher than believed loads its servos at once: the contact
+/// estimate says so in that tick, while the hold waits the plain test's second tick (a
+/// strike on an edge would slide off). Without the impact test the estimate is the hold.
+#[test]
+fn a_struck_foot_is_estimated_touching_a_tick_before_it_is_held() {
+    let (slab, _) = strip_under_rf(0.02, -0.01);
+    let lowering = |c: FootContact| matches!(c, FootContact::Lowering);
+    let early = |config| {
+        let states = rf_estimates(config, &slab);
+        let onsets: Vec<usize> = (1..states.len())
+            .filter(|&k| states[k].1 == FootContact::Held && lowering(states[k - 1].1))
+            .collect();
+        assert!(onsets.len() >= 3, "{} holds from lowering", onsets.len());
+        onsets.iter().filter(|&&k| states[k - 1].0).count()
+    };
+    assert_eq!(
+        TouchdownConfig::default().impact_threshold,
+        Some(TouchdownConfig::default().threshold)
+    );
+    // This plant's loads are the model's, a full share: llr ≈ 7.3 a tick. The simulated
+    // strike's impact loads its servos two to five times that.
+    let config = TouchdownConfig {
+        impact_threshold: Some(6.0),
+        ..TouchdownConfig::default()
+    };
+    // Every hold from lowering on the slab was estimated touching in the tick before it.
+    let held = rf_estimates(config, &slab)
+        .windows(2)
+        .filter(|w| w[1].1 == FootContact::Held && lowering(w[0].1))
+        .count();
+    assert_eq!(early(config), held);
+    let off = TouchdownConfig {
+        impact_threshold: None,
+        ..config
+    };
+    assert_eq!(early(off), 0);
+}
+
+/// A leg carried 7 mm above level believed ground (a shin on an edge the foot hangs
+/// beside) is held on the believed ground, and while its foot is measured there, 7 mm
+/// above its hold point, it is estimated not touching; 2 mm up it is within the arrival
+/// band and touches.
+#[test]
+fn a_held_foot_measured_above_its_hold_point_is_not_touching() {
+    let touching_while_held = |height| {
+        let (strip, _) = strip_under_rf(height, 0.1);
+        let states = rf_estimates(TouchdownConfig::default(), &strip);
+        let held: Vec<bool> = states
+            .iter()
+            .filter(|s| s.1 == FootContact::Held)
+            .map(|s| s.0)
+            .collect();
+        assert!(held.len() >= 5, "{} held ticks", held.len());
+        held.iter().filter(|&&t| t).count() as f64 / held.len() as f64
+    };
+    assert_eq!(touching_while_held(0.007), 0.0);
+    assert_eq!(touching_while_held(0.002), 1.0);
+}
+
 #[test]
 fn a_lagging_foot_sensed_after_its_planned_touchdown_is_held_where_it_touched() {
     // Joints that reach their targets three ticks late (60 ms, like loaded AX-12As at the

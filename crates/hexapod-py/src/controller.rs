@@ -298,6 +298,21 @@ impl Controller {
         )
     }
 
+    /// Whether each leg's foot touches the ground, in leg order: the closed loop's contact
+    /// estimate (in stance; held, unless measured above its hold point by more than
+    /// `arrival_band`; or struck this tick by an upright load over `impact_threshold`), the
+    /// gait's stance with the stock controller.
+    #[getter]
+    fn touching<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
+        PyTuple::new(
+            py,
+            LegId::ALL.map(|leg| match self.data.closed_loop() {
+                Some(c) => c.leg(leg).touching(),
+                None => !self.data.leg_phase(leg).is_swing(),
+            }),
+        )
+    }
+
     /// The closed loop's event counts: early, on_time, late, steps, not_found, released,
     /// stalled.
     #[getter]

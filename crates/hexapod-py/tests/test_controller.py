@@ -178,6 +178,10 @@ def test_the_closed_loop_lowers_a_leg_that_finds_no_ground(robot: hexapod.Robot)
             if ctl is closed:
                 states.update(ctl.touchdown_states)
                 waited += ctl.waiting
+                # No load anywhere: only stance and held feet are estimated touching.
+                assert ctl.touching == tuple(s in ("stance", "held") for s in ctl.touchdown_states)
+            else:
+                assert sum(ctl.touching) in (3, 6)
     counts = closed.touchdown_counts
     assert {"lowering", "searching"} <= states
     assert waited > 0 and counts["steps"] >= 2 and counts["not_found"] >= 1
@@ -203,6 +207,8 @@ def test_the_closed_loop_lowers_a_leg_that_finds_no_ground(robot: hexapod.Robot)
         ({"snap_above": True}, ValueError, r"^touchdown.snap_above: .*false to switch it off"),
         ({"seat_band": -0.001}, hexapod.ControllerError, r"touchdown.seat_band = -0.001 must be ≥ 0 m"),
         ({"seat_threshold": float("nan")}, hexapod.ControllerError, r"touchdown.seat_threshold = NaN must be a finite"),
+        ({"impact_threshold": 0.0}, hexapod.ControllerError, r"touchdown.impact_threshold = 0 must be > 0"),
+        ({"arrival_band": -0.003}, hexapod.ControllerError, r"touchdown.arrival_band = -0.003 must be ≥ 0 m"),
         ({"treshold": 8.0}, ValueError, r"^touchdown: unknown field `treshold`, expected one of"),
         ({"step": "far"}, ValueError, r'^touchdown.step: invalid type: string "far", expected f64'),
         ({"search_speed": None}, TypeError, r"^touchdown.search_speed: None has no value"),

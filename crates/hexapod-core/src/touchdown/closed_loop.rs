@@ -151,6 +151,8 @@ impl ClosedLoop {
                 LegPhase::Swing(s) => s,
             };
             let state = &mut data.legs[leg];
+            state.struck = false;
+            state.arriving = false;
             let held = state.contact == FootContact::Held;
             if !held
                 && (!have_model
@@ -183,6 +185,11 @@ impl ClosedLoop {
             let sensed = Vector3::from_column_slice(&tick.feedback.load[i..i + 3]);
             state.evidence = correspondence(&sensed, &hypotheses, config);
             if held {
+                if let FootMode::Held(goal) = tick.chain.foot_mode(leg) {
+                    let (_, sensed) = self.sensed_ground(terrain, tick, leg);
+                    data.legs[leg].arriving = self.arriving(sensed, goal.z);
+                }
+                let state = &mut data.legs[leg];
                 // A held foot that loses its support before the gait lands it (it slid off an
                 // edge it was stopped on): the test that declared it, with the hypotheses
                 // swapped, releases it, and it lowers again.
@@ -237,6 +244,10 @@ impl ClosedLoop {
                 (Some(g), Some(t)) => g.seated(config) && state.evidence.llr >= t,
                 _ => false,
             };
+            let impact = config
+                .impact_threshold
+                .is_some_and(|t| state.evidence.llr >= t && state.evidence.upright());
+            state.struck = impact;
             if fired || seated {
                 match state.contact {
                     FootContact::Searching { depth, .. } if depth > 0.0 => data.counts.late += 1,
@@ -354,11 +365,19 @@ impl ClosedLoop {
             Some(g) => g.height,
             None => tick.chain.foot_world(leg).z,
         };
+        data.legs[leg].arriving = self.arriving(sensed, z);
         data.legs[leg].contact_point = Some(measured);
         data.legs[leg].declared_by = declared_by;
         let held = Point3::new(measured.x, measured.y, z);
         tick.chain.set_foot_mode(leg, FootMode::Held(held));
         data.legs[leg].contact = FootContact::Held;
+    }
+
+    /// Whether a held foot whose ground `sensed` shows is still above its hold point at
+    /// height `hold` (m, world z) by more than [`TouchdownConfig::arrival_band`]
+    /// ([`super::LegTouchdown::arriving`]); false without a sag estimate.
+    fn arriving(&self, sensed: Option<SensedGround>, hold: f64) -> bool {
+        sensed.is_some_and(|g| g.height > hold + self.config.arrival_band)
     }
 
     /// Where `leg`'s foot is (FK (38)-(40) of the measured angles, in the world by T_gb) and

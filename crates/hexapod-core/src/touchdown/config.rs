@@ -13,7 +13,7 @@ pub const SLOPE_SNAP_GRADIENT: f64 = 0.02;
 /// default is stated once, with its reason, in [`TouchdownConfig::default`]; the module
 /// documentation of [`super`] explains how each field enters the test and how to tune it.
 /// In scenario files and Python dicts an optional setting (`ground_threshold`, `leash`,
-/// `slope_snap`, `snap_above`, `seat_threshold`, `vertical_speed`) is a number, or `false` to switch it off.
+/// `slope_snap`, `snap_above`, `seat_threshold`, `impact_threshold`, `vertical_speed`) is a number, or `false` to switch it off.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
@@ -111,6 +111,20 @@ pub struct TouchdownConfig {
     /// by one tick. `None`: off.
     #[cfg_attr(feature = "serde", serde(with = "off_or_value"))]
     pub seat_threshold: Option<f64>,
+    /// The log-likelihood ratio (dimensionless, > 0) from which one tick says that a
+    /// lowering or searching foot touches ([`super::LegTouchdown::struck`]), if the force
+    /// its sensed loads show points more up than sideways ([`super::Evidence::upright`]).
+    /// This is the contact estimate ([`super::LegTouchdown::touching`]) only: the hold still
+    /// waits for [`Self::threshold`] over [`Self::min_ticks`], because a foot that strikes
+    /// an edge loads its servos as one that lands, and slides off within a tick or two.
+    /// `None`: the estimate waits for the hold.
+    #[cfg_attr(feature = "serde", serde(with = "off_or_value"))]
+    pub impact_threshold: Option<f64>,
+    /// How far above the point it is held at (m, ≥ 0, world z) a held foot may be measured
+    /// (its height less the stance legs' compliance sag) and still touch
+    /// ([`super::LegTouchdown::arriving`]): higher, the load that stopped the leg rests on
+    /// something else, mostly a shin on an edge the foot hangs beside. The estimate only.
+    pub arrival_band: f64,
     /// How far above level believed ground (m, ≥ 0) a searching foot is seated on it
     /// ([`Self::seated`]); below it, half a [`Self::step`].
     pub seat_band: f64,
@@ -210,6 +224,17 @@ impl Default for TouchdownConfig {
             // the fresh seeds 31-60 say 1.89° → 1.54°, 5 → 3 seeds above stock. Only below
             // the planned touchdown (seeds 1-30): 97.7 %, 1.19° / 3.38°.
             seat_threshold: Some(-5.0),
+            // The plain test's threshold, in one tick. Estimate only (`hexapod experiment
+            // paper`, 10 seeds, obstacle / ramp, with arrival_band): accuracy 98.3 / 99.2 %
+            // → 98.8 / 99.2 %, the first-tick misses 92 / 50 → 45 / 50. Deciding the hold on
+            // it instead raised the obstacle's max tilt mean / worst 0.90° / 2.01° → 1.98° /
+            // 3.59° (feet held on the block's edges slid off in stance); 2 and 4 estimate
+            // as 8 on the obstacle course.
+            impact_threshold: Some(8.0),
+            // Estimate only (10 seeds, obstacle): the held feet whose foot was free while a
+            // link touched, 81 → 41 of 15,585 samples; 2 mm, 5 mm: 192, 200 wrong samples
+            // against 182 (1 mm: 238, held feet on the ground then read as arriving).
+            arrival_band: 0.003,
             // One AX-12A position unit at the foot is ~0.8 mm; the foot on level ground
             // settles within ~0.1 mm of its goal.
             seat_band: 0.001,
@@ -345,6 +370,15 @@ impl TouchdownConfig {
         if let Some(t) = self.seat_threshold {
             check("seat_threshold", t, t.is_finite(), "a finite number")?;
         }
+        if let Some(t) = self.impact_threshold {
+            check("impact_threshold", t, t > 0.0, "> 0")?;
+        }
+        check(
+            "arrival_band",
+            self.arrival_band,
+            self.arrival_band >= 0.0,
+            "≥ 0 m",
+        )?;
         check("seat_band", self.seat_band, self.seat_band >= 0.0, "≥ 0 m")?;
         if let Some(l) = self.leash {
             check("leash", l, l > 0.0, "> 0 m")?;
@@ -374,7 +408,7 @@ mod tests {
         let parse = |text: &str| toml::from_str::<TouchdownConfig>(text);
         let c = parse(
             "ground_threshold = false\nslope_snap = 0.002\nleash = 4\nvertical_speed = false\n\
-             snap_above = false\nseat_threshold = -5\n",
+             snap_above = false\nseat_threshold = -5\nimpact_threshold = false\n",
         )
         .unwrap();
         assert_eq!(
@@ -384,9 +418,10 @@ mod tests {
                 c.leash,
                 c.vertical_speed,
                 c.snap_above,
-                c.seat_threshold
+                c.seat_threshold,
+                c.impact_threshold
             ),
-            (None, Some(0.002), Some(4.0), None, None, Some(-5.0))
+            (None, Some(0.002), Some(4.0), None, None, Some(-5.0), None)
         );
         assert_eq!(parse(&toml::to_string(&c).unwrap()).unwrap(), c);
         let d = TouchdownConfig::default();
@@ -508,6 +543,20 @@ mod tests {
                     ..TouchdownConfig::default()
                 },
                 "seat_band",
+            ),
+            (
+                TouchdownConfig {
+                    impact_threshold: Some(0.0),
+                    ..TouchdownConfig::default()
+                },
+                "impact_threshold",
+            ),
+            (
+                TouchdownConfig {
+                    arrival_band: -0.003,
+                    ..TouchdownConfig::default()
+                },
+                "arrival_band",
             ),
             (
                 TouchdownConfig {

@@ -21,6 +21,18 @@ pub struct Evidence {
     /// exerts, |f̂ − (f̂·ẑ) ẑ| (N): friction on level support, most of the force when the
     /// foot strikes an obstacle's side or edge.
     pub tangential: f64,
+    /// The supporting (world-vertical) part of that force, f̂_z (N): `load_fraction` times
+    /// the predicted support.
+    pub normal: f64,
+}
+
+impl Evidence {
+    /// Whether the force the sensed torques show points more up than sideways
+    /// (`tangential < normal`): a surface more level than steep pushes on the foot, inside
+    /// a friction cone of μ = 1, not an obstacle's side or edge.
+    pub fn upright(&self) -> bool {
+        self.tangential < self.normal
+    }
 }
 
 /// The two torque hypotheses of one lowering leg, from the dynamic model.
@@ -58,7 +70,8 @@ pub struct Hypotheses {
 /// - llr = (f̂_z f_pred − f_pred²/2) / σ_f², the log-likelihood ratio of the two hypotheses;
 /// - load_fraction = f̂_z / f_pred, and llr > 0 exactly when it exceeds ½;
 /// - separation = f_pred / σ_f;
-/// - tangential = |f̂ − (f̂·ẑ) ẑ|, the horizontal force (reported; the test leaves it free).
+/// - tangential = |f̂ − (f̂·ẑ) ẑ|, the horizontal force (reported; the test leaves it free);
+/// - normal = f̂_z.
 ///
 /// A singular leg (J not invertible: stretched or folded), a non-positive predicted support
 /// or a non-finite reading give no evidence (all zero).
@@ -96,6 +109,7 @@ pub fn correspondence(sensed: &Vector3<f64>, h: &Hypotheses, config: &TouchdownC
         load_fraction: force / f,
         separation: f / crate::math::sqrt(var),
         tangential,
+        normal: force,
     }
 }
 
@@ -196,6 +210,14 @@ mod tests {
         let tilted = Hypotheses { up, ..h };
         let along_up = h.swing - h.jacobian.transpose() * (up * 5.0);
         assert!(correspondence(&along_up, &tilted, &c).tangential.abs() < 1e-9);
+        // The supporting part is the normal force; a push more sideways than up (on an
+        // obstacle's side) is not upright.
+        assert!((e.normal - 4.0).abs() < 1e-9 && e.upright());
+        let side = h.swing - h.jacobian.transpose() * Vector3::new(3.0, 0.0, 2.5);
+        let e = correspondence(&side, &h, &c);
+        assert!((e.normal - 2.5).abs() < 1e-9 && (e.tangential - 3.0).abs() < 1e-9);
+        assert!(!e.upright());
+        assert!(!correspondence(&h.swing, &h, &c).upright());
         // Twice the support: fraction 2.
         let more = h.contact - h.jacobian.transpose() * Vector3::new(0.0, 0.0, 4.0);
         assert!((correspondence(&more, &h, &c).load_fraction - 2.0).abs() < 1e-12);

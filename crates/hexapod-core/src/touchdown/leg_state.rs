@@ -37,6 +37,15 @@ pub struct LegTouchdown {
     pub contact: FootContact,
     /// The last tick's evidence (zero when the leg is not tested).
     pub evidence: Evidence,
+    /// Whether the last tick's evidence was an impact ([`super::TouchdownConfig::impact_threshold`]):
+    /// an upright load strong enough that the foot touches, though the hold waits for the
+    /// plain test (an edge strike slides off within a tick or two).
+    pub struck: bool,
+    /// Whether the held foot is still measured more than
+    /// [`super::TouchdownConfig::arrival_band`] above the point it is held at (its height less the stance legs' compliance sag): the
+    /// load that stopped the leg rests elsewhere (a shin on an edge the foot hangs beside),
+    /// or the foot is still coming down to the ground it was held on.
+    pub arriving: bool,
     /// Where contact was sensed in this swing: FK (38)-(40) of the measured angles, in the
     /// world by the controller's body pose (m).
     pub contact_point: Option<Point3<f64>>,
@@ -51,6 +60,19 @@ pub struct LegTouchdown {
     pub(crate) dwell: f64,
     /// Whether a held contact was released in this swing (the next one is final).
     pub(crate) released: bool,
+}
+
+impl LegTouchdown {
+    /// Algorithm 1's estimate that the foot touches the ground now: in stance, held and
+    /// not [`Self::arriving`], or struck this tick ([`Self::struck`]). The motion follows
+    /// [`Self::contact`]; this is the contact state a log or a state estimator reads.
+    pub fn touching(&self) -> bool {
+        match self.contact {
+            FootContact::Stance => true,
+            FootContact::Held => !self.arriving,
+            _ => self.struck,
+        }
+    }
 }
 
 /// Event counts of the closed loop since the controller started.
