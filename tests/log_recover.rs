@@ -36,6 +36,7 @@ fn snapshot(model: &HexapodModel, k: u32) -> Snapshot {
         swing: [false; 6],
         lowering: [false; 6],
         contact: [true; 6],
+        touching: [true; 6],
     }
 }
 

@@ -26,6 +26,7 @@ fn snapshot(model: &HexapodModel, k: u32) -> Snapshot {
         swing: [k.is_multiple_of(2), false, true, false, true, false],
         lowering: [false; 6],
         contact: [true, true, false, true, false, true],
+        touching: [true, true, false, false, false, true],
     }
 }
 

@@ -546,9 +546,10 @@ fn detection_table(out: &mut String, results: &PaperResults) {
          lowering half of its swing (progress ≥ {:.1}; the closed loop's searching and holding \
          happen there too) and the tick it lands. The prediction is whether the controller \
          treats the foot as grounded after the tick (closed loop: its contact estimate, which \
-         is the hold of the leg except that one tick of strong upright load says a foot \
-         touches before the hold is decided and a held foot measured more than the arrival \
-         band above its hold point does not yet touch; or from the landing; stock: from the \
+         is the hold of the leg except that one tick of strong upright load says a lowering \
+         foot touches before the hold is decided, a horizontal load over the side force says \
+         it touches an obstacle's side, and a held foot measured more than the arrival band \
+         above its hold point does not yet touch; or from the landing; stock: from the \
          scheduled landing on, it senses nothing). The truth is whether the ground carries the foot (the simulator's foot \
          contact with a positive normal force; within 1 mm of a surface but unloaded is not \
          touched down) at the instant of the measurement the tick decided on. Accuracy = correct samples / samples; false-contact rate = free \
@@ -567,7 +568,7 @@ fn detection_table(out: &mut String, results: &PaperResults) {
     detection_rows(out, results, |s| {
         let d = &s.detection;
         format!(
-            "{} | {:.1} % | {:.1} % | {:.0} % | {:.1} % | {} | {} | {:.2} | {} | {} | {}",
+            "{} | {:.2} % | {:.1} % | {:.0} % | {:.1} % | {} | {} | {:.2} | {} | {} | {}",
             d.samples,
             100.0 * d.accuracy(),
             100.0 * d.false_contact_rate(),
@@ -622,7 +623,7 @@ fn detection_table(out: &mut String, results: &PaperResults) {
     detection_rows(out, results, |s| {
         let d = &s.support_detection;
         format!(
-            "{:.1} % | {:.1} % | {:.1} % | {} | {:.2}",
+            "{:.2} % | {:.1} % | {:.1} % | {} | {:.2}",
             100.0 * d.accuracy(),
             100.0 * d.false_contact_rate(),
             100.0 * d.missed_contact_rate(),
@@ -643,7 +644,7 @@ fn detection_table(out: &mut String, results: &PaperResults) {
     detection_rows(out, results, |s| {
         let d = &s.hold_detection;
         format!(
-            "{:.1} % | {:.1} % | {:.1} % | {} | {:.2}",
+            "{:.2} % | {:.1} % | {:.1} % | {} | {:.2}",
             100.0 * d.accuracy(),
             100.0 * d.false_contact_rate(),
             100.0 * d.missed_contact_rate(),

@@ -213,6 +213,7 @@ impl World {
             swing: [false; 6],
             lowering: [false; 6],
             contact: t.contact,
+            touching: [false; 6],
         });
     }
 

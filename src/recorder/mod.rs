@@ -10,7 +10,7 @@
 //! | `/joint_states` | `foxglove.JointStates` | per joint: measured position, velocity and sensed torque (`<leg>_<joint>_joint`); commanded position and model torque (`<leg>_<joint>_joint/command`) |
 //! | `/terrain` | `foxglove.Grid` | FLOAT32 `elevation` sampled from h(x, y), once |
 //! | `/markers` | `foxglove.SceneUpdate` | feet at the `/tf` foot frames (green in contact, grey in swing; on hardware the controller's stance legs), the support polygon of the stance feet, obstacles |
-//! | `/legs` | `hexapod.LegStates` | per leg: gait phase, swing/stance, lowering, contact |
+//! | `/legs` | `hexapod.LegStates` | per leg: gait phase, swing/stance, lowering, contact, the controller's contact estimate |
 //! | `/log` | `foxglove.Log` | controller and run-loop events |
 //!
 //! One more channel, `/robot_description` (`std_msgs/String` in JSON, `data` = the URDF, once
@@ -109,6 +109,8 @@ pub struct LegState {
     /// True while the foot touches the ground: simulated, or on hardware the controller's
     /// stance (the leg does not swing).
     pub contact: bool,
+    /// The controller's estimate that the foot touches (`ControllerData::touching`).
+    pub touching: bool,
 }
 
 /// All six legs, the `hexapod.LegStates` message.
@@ -149,6 +151,9 @@ pub struct Snapshot {
     /// Whether each foot touches the ground: the simulator's truth, or on hardware (no
     /// truth) the controller's stance set.
     pub contact: [bool; 6],
+    /// The controller's estimate that each foot touches (`ControllerData::touching`); false
+    /// where no controller runs.
+    pub touching: [bool; 6],
 }
 
 fn nanos(t: f64) -> u64 {
@@ -441,6 +446,7 @@ impl Recorder {
                     swing: s.swing[l.index()],
                     lowering: s.lowering[l.index()],
                     contact: s.contact[l.index()],
+                    touching: s.touching[l.index()],
                 })
                 .collect(),
         };

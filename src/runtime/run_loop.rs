@@ -516,6 +516,7 @@ where
                 lowering,
                 // Without a truth (hardware), the feet the controller stands on.
                 contact: truth.map_or(swing.map(|s| !s), |t| t.contact),
+                touching: LegId::ALL.map(|leg| data.touching(leg)),
             });
         }
         *done = k + 1;

@@ -13,7 +13,7 @@ use hexapod_core::{
     Command, Controller, ControllerConfig, ControllerData, Feedback, GaitKind, HexapodModel,
     JointAngles, LegId, PerLeg, Point3, Terrain, TickInput, Twist,
 };
-use nalgebra::{Vector2, Vector6};
+use nalgebra::{Vector2, Vector3, Vector6};
 
 const DT: f64 = 0.02;
 
@@ -305,6 +305,49 @@ fn a_struck_foot_is_estimated_touching_a_tick_before_it_is_held() {
         ..config
     };
     assert_eq!(early(off), 0);
+}
+
+/// A lowering foot pushed 3 N backwards (against an obstacle's face) is estimated
+/// touching, but never held: its load carries nothing, and the hold is for ground.
+#[test]
+fn a_foot_pressed_sideways_touches_but_is_not_held() {
+    let run = |config: TouchdownConfig| {
+        let states = std::cell::RefCell::new(Vec::new());
+        let sense = |m: &HexapodModel, d: &ControllerData| {
+            let leg = d
+                .closed_loop()
+                .expect("the closed loop runs")
+                .leg(LegId::RF);
+            states.borrow_mut().push((leg.touching(), leg.contact));
+            let mut fb = plant(m, d, &Flat::default());
+            if leg.contact == FootContact::Lowering {
+                let i = 3 * LegId::RF.index();
+                let q = JointAngles::new(fb.position[i], fb.position[i + 1], fb.position[i + 2]);
+                let push = m.leg_jacobian(LegId::RF, &q).transpose() * Vector3::new(-3.0, 0.0, 0.0);
+                for k in 0..3 {
+                    fb.load[i + k] -= push[k];
+                }
+            }
+            fb
+        };
+        let out = walk_with(Some(config), &sense, LegId::RF, -1.0);
+        (states.into_inner(), counts_of(&out))
+    };
+    let (states, counts) = run(TouchdownConfig::default());
+    assert_eq!(counts.early, 0, "{counts:?}");
+    let lowering: Vec<bool> = states
+        .windows(2)
+        .filter(|w| w[0].1 == FootContact::Lowering && w[1].1 == FootContact::Lowering)
+        .map(|w| w[1].0)
+        .collect();
+    assert!(lowering.len() >= 10, "{} lowering ticks", lowering.len());
+    assert!(lowering.iter().all(|&t| t));
+    let off = TouchdownConfig {
+        side_force: None,
+        ..TouchdownConfig::default()
+    };
+    let (states, _) = run(off);
+    assert!(states.iter().all(|s| s.1 != FootContact::Lowering || !s.0));
 }
 
 /// A leg carried 7 mm above level believed ground (a shin on an edge the foot hangs

@@ -304,13 +304,7 @@ impl Controller {
     /// gait's stance with the stock controller.
     #[getter]
     fn touching<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
-        PyTuple::new(
-            py,
-            LegId::ALL.map(|leg| match self.data.closed_loop() {
-                Some(c) => c.leg(leg).touching(),
-                None => !self.data.leg_phase(leg).is_swing(),
-            }),
-        )
+        PyTuple::new(py, LegId::ALL.map(|leg| self.data.touching(leg)))
     }
 
     /// The closed loop's event counts: early, on_time, late, steps, not_found, released,

@@ -209,6 +209,7 @@ def test_the_closed_loop_lowers_a_leg_that_finds_no_ground(robot: hexapod.Robot)
         ({"seat_threshold": float("nan")}, hexapod.ControllerError, r"touchdown.seat_threshold = NaN must be a finite"),
         ({"impact_threshold": 0.0}, hexapod.ControllerError, r"touchdown.impact_threshold = 0 must be > 0"),
         ({"arrival_band": -0.003}, hexapod.ControllerError, r"touchdown.arrival_band = -0.003 must be ≥ 0 m"),
+        ({"side_force": 0.0}, hexapod.ControllerError, r"touchdown.side_force = 0 must be > 0 N"),
         ({"treshold": 8.0}, ValueError, r"^touchdown: unknown field `treshold`, expected one of"),
         ({"step": "far"}, ValueError, r'^touchdown.step: invalid type: string "far", expected f64'),
         ({"search_speed": None}, TypeError, r"^touchdown.search_speed: None has no value"),

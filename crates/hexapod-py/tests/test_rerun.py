@@ -111,8 +111,9 @@ def test_recording_has_every_entity_with_the_logs_values(
             for path in (f"/joints/{leg}/{joint}/measured", f"/joints/{leg}/{joint}/commanded",
                          f"/torque/{leg}/{joint}/sensed", f"/torque/{leg}/{joint}/model"):
                 assert len(column(chunks[path], "Scalars:scalars")) == TICKS, path
-        contact = column(chunks[f"/legs/{leg}/contact"], "Scalars:scalars")
-        assert {c[0] for c in contact} <= {0.0, 1.0} and len(contact) == TICKS
+        for series in ("contact", "touching"):
+            values = column(chunks[f"/legs/{leg}/{series}"], "Scalars:scalars")
+            assert {c[0] for c in values} <= {0.0, 1.0} and len(values) == TICKS, series
     # Sensed and model torques are the /joint_states efforts of the joint and its command.
     efforts = joint_efforts(log, "rf_femur_joint")
     sensed = [v[0] for v in column(chunks["/torque/rf/femur/sensed"], "Scalars:scalars")]

@@ -96,6 +96,16 @@ impl ControllerData {
         self.gait.leg(leg)
     }
 
+    /// The controller's estimate that `leg`'s foot touches the environment: the closed
+    /// loop's ([`crate::touchdown::LegTouchdown::touching`]), or the gait's stance for the
+    /// stock controller, which senses nothing.
+    pub fn touching(&self, leg: LegId) -> bool {
+        match self.closed_loop() {
+            Some(c) => c.leg(leg).touching(),
+            None => !self.leg_phase(leg).is_swing(),
+        }
+    }
+
     /// The transform chain: T_tr, T_gb, body- and world-frame endpoints.
     pub fn locomotion(&self) -> &Locomotion {
         &self.chain

@@ -244,10 +244,12 @@ impl ClosedLoop {
                 (Some(g), Some(t)) => g.seated(config) && state.evidence.llr >= t,
                 _ => false,
             };
-            let impact = config
+            // The estimate: a strike, upright; or a push sideways (an obstacle's side).
+            let e = &state.evidence;
+            state.struck = config
                 .impact_threshold
-                .is_some_and(|t| state.evidence.llr >= t && state.evidence.upright());
-            state.struck = impact;
+                .is_some_and(|t| e.llr >= t && e.upright())
+                || config.side_force.is_some_and(|f| e.tangential > f);
             if fired || seated {
                 match state.contact {
                     FootContact::Searching { depth, .. } if depth > 0.0 => data.counts.late += 1,

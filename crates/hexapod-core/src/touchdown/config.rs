@@ -13,7 +13,7 @@ pub const SLOPE_SNAP_GRADIENT: f64 = 0.02;
 /// default is stated once, with its reason, in [`TouchdownConfig::default`]; the module
 /// documentation of [`super`] explains how each field enters the test and how to tune it.
 /// In scenario files and Python dicts an optional setting (`ground_threshold`, `leash`,
-/// `slope_snap`, `snap_above`, `seat_threshold`, `impact_threshold`, `vertical_speed`) is a number, or `false` to switch it off.
+/// `slope_snap`, `snap_above`, `seat_threshold`, `impact_threshold`, `side_force`, `vertical_speed`) is a number, or `false` to switch it off.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
@@ -120,6 +120,12 @@ pub struct TouchdownConfig {
     /// `None`: the estimate waits for the hold.
     #[cfg_attr(feature = "serde", serde(with = "off_or_value"))]
     pub impact_threshold: Option<f64>,
+    /// The horizontal force (N, > 0, world) the sensed loads of a lowering or searching
+    /// foot must show ([`super::Evidence::tangential`]) for the contact estimate to say it
+    /// touches something although the force is not upright: a foot pressed against an
+    /// obstacle's side, which the hold must not take for ground. `None`: off.
+    #[cfg_attr(feature = "serde", serde(with = "off_or_value"))]
+    pub side_force: Option<f64>,
     /// How far above the point it is held at (m, ≥ 0, world z) a held foot may be measured
     /// (its height less the stance legs' compliance sag) and still touch
     /// ([`super::LegTouchdown::arriving`]): higher, the load that stopped the leg rests on
@@ -225,16 +231,22 @@ impl Default for TouchdownConfig {
             // the planned touchdown (seeds 1-30): 97.7 %, 1.19° / 3.38°.
             seat_threshold: Some(-5.0),
             // The plain test's threshold, in one tick. Estimate only (`hexapod experiment
-            // paper`, 10 seeds, obstacle / ramp, with arrival_band): accuracy 98.3 / 99.2 %
-            // → 98.8 / 99.2 %, the first-tick misses 92 / 50 → 45 / 50. Deciding the hold on
-            // it instead raised the obstacle's max tilt mean / worst 0.90° / 2.01° → 1.98° /
+            // paper`, 10 seeds, obstacle / ramp, alone): accuracy 98.28 / 99.18 % → 98.59 /
+            // 99.23 %, the first-tick misses 92 / 50 → 45 / 50. Deciding the hold on it
+            // instead raised the obstacle's max tilt mean / worst 0.90° / 2.01° → 1.98° /
             // 3.59° (feet held on the block's edges slid off in stance); 2 and 4 estimate
             // as 8 on the obstacle course.
             impact_threshold: Some(8.0),
-            // Estimate only (10 seeds, obstacle): the held feet whose foot was free while a
-            // link touched, 81 → 41 of 15,585 samples; 2 mm, 5 mm: 192, 200 wrong samples
-            // against 182 (1 mm: 238, held feet on the ground then read as arriving).
+            // Estimate only (10 seeds, obstacle, with impact_threshold): the false contacts
+            // with a link touching 81 → 17 of 15,585 samples, wrong samples 220 → 160; 1 mm,
+            // 2 mm, 4 mm: 247, 172, 170 (at 1 mm feet on the ground read as arriving).
             arrival_band: 0.003,
+            // Estimate only. The horizontal force the sensed loads show in the air is under
+            // 0.7 N in 95 % of the lowering ticks (seeds 11-60 of the obstacle course); 2 N
+            // (`hexapod experiment paper`, 60 seeds, obstacle / ramp): accuracy 98.27 /
+            // 99.09 % → 98.51 / 99.10 %, the sideways misses 762 → 534; 10 seeds 98.97 /
+            // 99.23 % → 98.99 / 99.24 %. 1.5 N and 3 N: the same on the 10 seeds' obstacle.
+            side_force: Some(2.0),
             // One AX-12A position unit at the foot is ~0.8 mm; the foot on level ground
             // settles within ~0.1 mm of its goal.
             seat_band: 0.001,
@@ -372,6 +384,9 @@ impl TouchdownConfig {
         }
         if let Some(t) = self.impact_threshold {
             check("impact_threshold", t, t > 0.0, "> 0")?;
+        }
+        if let Some(f) = self.side_force {
+            check("side_force", f, f > 0.0, "> 0 N")?;
         }
         check(
             "arrival_band",
@@ -550,6 +565,13 @@ mod tests {
                     ..TouchdownConfig::default()
                 },
                 "impact_threshold",
+            ),
+            (
+                TouchdownConfig {
+                    side_force: Some(-2.0),
+                    ..TouchdownConfig::default()
+                },
+                "side_force",
             ),
             (
                 TouchdownConfig {

@@ -37,9 +37,11 @@ pub struct LegTouchdown {
     pub contact: FootContact,
     /// The last tick's evidence (zero when the leg is not tested).
     pub evidence: Evidence,
-    /// Whether the last tick's evidence was an impact ([`super::TouchdownConfig::impact_threshold`]):
-    /// an upright load strong enough that the foot touches, though the hold waits for the
-    /// plain test (an edge strike slides off within a tick or two).
+    /// Whether the last tick's evidence says that the lowering or searching foot touches
+    /// before any hold: an upright load over [`super::TouchdownConfig::impact_threshold`]
+    /// (the hold waits for the plain test: an edge strike slides off within a tick or two),
+    /// or a horizontal one over [`super::TouchdownConfig::side_force`] (a foot pressed
+    /// against an obstacle's side, which the hold must not take for ground).
     pub struck: bool,
     /// Whether the held foot is still measured more than
     /// [`super::TouchdownConfig::arrival_band`] above the point it is held at (its height less the stance legs' compliance sag): the
@@ -63,8 +65,8 @@ pub struct LegTouchdown {
 }
 
 impl LegTouchdown {
-    /// Algorithm 1's estimate that the foot touches the ground now: in stance, held and
-    /// not [`Self::arriving`], or struck this tick ([`Self::struck`]). The motion follows
+    /// Algorithm 1's estimate that the foot touches the environment now: in stance, held
+    /// and not [`Self::arriving`], or struck this tick ([`Self::struck`]). The motion follows
     /// [`Self::contact`]; this is the contact state a log or a state estimator reads.
     pub fn touching(&self) -> bool {
         match self.contact {

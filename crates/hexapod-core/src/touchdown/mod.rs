@@ -80,6 +80,17 @@
 //!    `docs/results.md`): max tilt mean / worst 0.80° / 1.13° with it, 1.77° / 2.18° without,
 //!    2.00° / 2.51° for stock.
 //!
+//! 7. **Estimate**: beside the contact state the motion follows, each leg carries the
+//!    estimate that its foot touches ([`LegTouchdown::touching`]), which is what a log, a
+//!    state estimator or `hexapod experiment paper`'s detection score reads. It is the hold,
+//!    except that (a) one tick of upright load over
+//!    [`TouchdownConfig::impact_threshold`] says a lowering foot touches before the plain
+//!    test holds it (holding on that tick costs tilt: a foot that struck an edge slides off
+//!    in stance), (b) a horizontal load over [`TouchdownConfig::side_force`] says a foot
+//!    touches an obstacle's side, which the hold must not take for ground, and (c) a held
+//!    foot measured more than [`TouchdownConfig::arrival_band`] above its hold point does
+//!    not touch yet (mostly a shin on an edge carries the leg while the foot hangs beside it).
+//!
 //! A leg whose feedback is invalid in a tick (lost servo) is not tested: it swings and lands
 //! open loop, as the stock controller does.
 //!

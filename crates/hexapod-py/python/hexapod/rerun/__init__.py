@@ -14,7 +14,7 @@ timeline ``sim_time`` (s since the start of the run):
 | ``/body/{tilt,roll,pitch}`` (rad), ``/body/height`` (m) | body attitude and height | ``/tf`` |
 | ``/joints/<leg>/<joint>/{measured,commanded}`` | joint angles (rad) | ``/joint_states`` |
 | ``/torque/<leg>/<joint>/{sensed,model}`` | sensed and dynamic-model torques (N·m) | ``/joint_states`` |
-| ``/legs/<leg>/{contact,swing}`` | 1 or 0 | ``/legs`` |
+| ``/legs/<leg>/{contact,swing,touching}`` | 1 or 0 (``touching``: the controller's contact estimate) | ``/legs`` |
 | ``/log`` | controller and run-loop events | ``/log`` |
 
 The recording carries a default layout: the 3D scene beside the body, right-front joint and
@@ -265,6 +265,7 @@ def _legs(w: _Writer, t: float, msg: Any) -> None:
     for leg in msg.legs:
         w.scalar(f"/legs/{leg.name}/contact", t, float(leg.contact))
         w.scalar(f"/legs/{leg.name}/swing", t, float(leg.swing))
+        w.scalar(f"/legs/{leg.name}/touching", t, float(leg.touching))
 
 
 _LEVELS = {1: "DEBUG", 2: "INFO", 3: "WARN", 4: "ERROR", 5: "CRITICAL"}
