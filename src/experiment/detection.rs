@@ -5,12 +5,13 @@
 //! both hanging and overstepping happen; the closed loop's searching and holding also happen
 //! there, the gait waiting) and the tick it lands (enters stance).
 //!
-//! **Prediction.** Whether the controller treats the foot as grounded after the tick: the
-//! closed loop's contact estimate (`LegTouchdown::touching`: the leg held, except a held
-//! foot measured above its hold point by more than `TouchdownConfig::arrival_band`, or
-//! struck this tick by an upright load over `TouchdownConfig::impact_threshold`) and from
-//! the landing on; the stock controller only from the landing on (it senses nothing: its
-//! touchdown is the schedule's). The holds themselves (`FootContact::Held`, what the motion
+//! **Prediction.** Whether the controller treats the foot as grounded after the tick: its
+//! contact estimate (`ControllerData::touching`). The closed loop's is the hold, except a
+//! held foot measured above its hold point by more than `TouchdownConfig::arrival_band`
+//! (also in the tick the gait lands it), and a lowering foot struck this tick by an upright
+//! load over `TouchdownConfig::impact_threshold` or a horizontal one over
+//! `TouchdownConfig::side_force`; the stock controller's is its landing (it senses nothing:
+//! its touchdown is the schedule's). The holds themselves (`FootContact::Held`, what the motion
 //! follows) are scored too (`RunTrace::hold_score`).
 //!
 //! **Truth.** Whether the ground carries the foot at the instant of the measurement the tick
@@ -60,7 +61,7 @@ pub struct DetectionSample {
     /// This tick the leg landed (entered stance): the window's last sample.
     pub landed: bool,
     /// The controller treats the foot as grounded after this tick: its contact estimate
-    /// (`LegTouchdown::touching`) or the landing.
+    /// (`ControllerData::touching`; the stock controller's is its landing).
     pub declared: bool,
     /// The declaration came from sensing (the closed loop's estimate), not from the landing.
     pub sensed: bool,

@@ -545,12 +545,12 @@ fn detection_table(out: &mut String, results: &PaperResults) {
          over all seeds. A sample is one leg in one control tick of its decision window: the \
          lowering half of its swing (progress ≥ {:.1}; the closed loop's searching and holding \
          happen there too) and the tick it lands. The prediction is whether the controller \
-         treats the foot as grounded after the tick (closed loop: its contact estimate, which \
-         is the hold of the leg except that one tick of strong upright load says a lowering \
+         treats the foot as grounded after the tick (closed loop: its contact estimate, also in \
+         the tick the gait lands the leg, which is the hold except that one tick of strong upright load says a lowering \
          foot touches before the hold is decided, a horizontal load over the side force says \
          it touches an obstacle's side, and a held foot measured more than the arrival band \
-         above its hold point does not yet touch; or from the landing; stock: from the \
-         scheduled landing on, it senses nothing). The truth is whether the ground carries the foot (the simulator's foot \
+         above its hold point does not yet touch; stock: from the scheduled landing on, it \
+         senses nothing). The truth is whether the ground carries the foot (the simulator's foot \
          contact with a positive normal force; within 1 mm of a surface but unloaded is not \
          touched down) at the instant of the measurement the tick decided on. Accuracy = correct samples / samples; false-contact rate = free \
          samples declared grounded / free samples; missed-contact rate = contact samples not \
@@ -558,7 +558,8 @@ fn detection_table(out: &mut String, results: &PaperResults) {
          which a coxa, femur or tibia of the leg touched the terrain or an obstacle (the foot \
          free, the leg loaded through its shin or thigh). Per touchdown (one window): latency = first tick \
          declared grounded − first tick of true contact (ticks at the control rate; negative: \
-         declared before the foot touched); *false* touchdowns were declared before the foot \
+         declared before the foot touched; the mean is over the touchdowns declared in their \
+         window); *false* touchdowns were declared before the foot \
          touched (or it never did: a hanging landing), *missed* ones touched but were only \
          taken as grounded at the landing, unsensed.\n\n\
          | experiment | controller | samples | accuracy | false-contact rate | a link touched | missed-contact rate | touchdowns | touched in window | mean latency (ticks) | max latency (ticks) | false touchdowns | missed touchdowns |\n\

@@ -176,7 +176,7 @@ fn detection(v: &TickView<'_>, contacts: &Contacts, swung: &[bool; 6]) -> [Detec
         DetectionSample {
             window,
             landed,
-            declared: touching || landed,
+            declared: v.data.touching(leg),
             sensed: touching,
             held,
             contact: contacts.foot[k],

@@ -254,7 +254,8 @@ fn a_foot_stops_on_ground_higher_than_believed() {
 }
 
 /// The right-front leg's closed-loop state after every tick of [`walk`] on `ground`:
-/// whether it was estimated touching, and its contact state.
+/// whether the controller estimated it touching (`ControllerData::touching`), and its
+/// contact state.
 fn rf_estimates(config: TouchdownConfig, ground: &dyn Terrain) -> Vec<(bool, FootContact)> {
     let states = std::cell::RefCell::new(Vec::new());
     let sense = |m: &HexapodModel, d: &ControllerData| {
@@ -262,7 +263,9 @@ fn rf_estimates(config: TouchdownConfig, ground: &dyn Terrain) -> Vec<(bool, Foo
             .closed_loop()
             .expect("the closed loop runs")
             .leg(LegId::RF);
-        states.borrow_mut().push((leg.touching(), leg.contact));
+        states
+            .borrow_mut()
+            .push((d.touching(LegId::RF), leg.contact));
         plant(m, d, ground)
     };
     walk_with(Some(config), &sense, LegId::RF, -1.0);
@@ -352,8 +355,8 @@ fn a_foot_pressed_sideways_touches_but_is_not_held() {
 
 /// A leg carried 7 mm above level believed ground (a shin on an edge the foot hangs
 /// beside) is held on the believed ground, and while its foot is measured there, 7 mm
-/// above its hold point, it is estimated not touching; 2 mm up it is within the arrival
-/// band and touches.
+/// above its hold point, it is estimated not touching, also in the tick the gait lands it;
+/// 2 mm up it is within the arrival band and touches. In stance every foot touches.
 #[test]
 fn a_held_foot_measured_above_its_hold_point_is_not_touching() {
     let touching_while_held = |height| {
@@ -368,6 +371,9 @@ fn a_held_foot_measured_above_its_hold_point_is_not_touching() {
         held.iter().filter(|&&t| t).count() as f64 / held.len() as f64
     };
     assert_eq!(touching_while_held(0.007), 0.0);
+    let (strip, _) = strip_under_rf(0.007, 0.1);
+    let states = rf_estimates(TouchdownConfig::default(), &strip);
+    assert!(states.iter().all(|s| s.1 != FootContact::Stance || s.0));
     assert_eq!(touching_while_held(0.002), 1.0);
 }
 

@@ -97,12 +97,15 @@ impl ControllerData {
     }
 
     /// The controller's estimate that `leg`'s foot touches the environment: the closed
-    /// loop's ([`crate::touchdown::LegTouchdown::touching`]), or the gait's stance for the
-    /// stock controller, which senses nothing.
+    /// loop's ([`crate::touchdown::LegTouchdown::touching`]) for a swinging or held leg, also
+    /// in the tick the gait lands a held one (a foot still arriving at its hold point
+    /// hangs); else the gait's stance (the stock controller senses nothing, and a leg the
+    /// closed loop did not test lands open loop).
     pub fn touching(&self, leg: LegId) -> bool {
-        match self.closed_loop() {
-            Some(c) => c.leg(leg).touching(),
-            None => !self.leg_phase(leg).is_swing(),
+        let stance = !self.leg_phase(leg).is_swing();
+        match self.closed_loop().map(|c| c.leg(leg)) {
+            Some(l) if !stance || l.contact == crate::touchdown::FootContact::Held => l.touching(),
+            _ => stance,
         }
     }
 
