@@ -609,41 +609,47 @@ fn detection_table(out: &mut String, results: &PaperResults) {
             d.missed_later(),
         )
     });
-    let _ = writeln!(
+    brief_score_table(
         out,
-        "\nThe same decisions against the *support truth*: whether the environment carries the \
+        results,
+        "The same decisions against the *support truth*: whether the environment carries the \
          leg, by its foot or by a link, at the same instant (the foot loaded or a coxa, femur \
          or tibia touching, and the total contact force on foot and links pointing more up \
          than sideways). A load sensor tells a leg carried from one in the air, but not by \
          which of its links nor against which face: a foot pressed against an obstacle's side \
          is in contact yet not carried, and a shin resting on an edge carries the leg while \
-         its foot hangs. This table is beside the one above, not in its place.\n\n\
-         | experiment | controller | accuracy | false-contact rate | missed-contact rate | wrong samples | mean latency (ticks) |\n\
-         |---|---|---|---|---|---|---|"
+         its foot hangs. This table is beside the one above, not in its place.",
+        |s| &s.support_detection,
     );
-    detection_rows(out, results, |s| {
-        let d = &s.support_detection;
-        format!(
-            "{:.2} % | {:.1} % | {:.1} % | {} | {:.2}",
-            100.0 * d.accuracy(),
-            100.0 * d.false_contact_rate(),
-            100.0 * d.missed_contact_rate(),
-            d.false_contact + d.missed_contact,
-            d.mean_latency(),
-        )
-    });
-    let _ = writeln!(
+    brief_score_table(
         out,
-        "\nThe holds against the foot truth: the closed loop's decision to stop the leg \
+        results,
+        "The holds against the foot truth: the closed loop's decision to stop the leg \
          (`FootContact::Held`), which the motion follows, as the prediction instead of the \
          contact estimate. It waits for the plain test where the estimate takes one tick of \
          strong upright load (a foot held on an edge at its first tick slides off in stance), \
-         and it holds a leg whose shin carries it while its foot hangs.\n\n\
+         and it holds a leg whose shin carries it while its foot hangs.",
+        |s| &s.hold_detection,
+    );
+    out.push('\n');
+}
+
+/// A paragraph `intro`, then per experiment and controller the accuracy, error rates, wrong
+/// samples and mean latency of the score `pick` takes from its summary.
+fn brief_score_table(
+    out: &mut String,
+    results: &PaperResults,
+    intro: &str,
+    pick: impl Fn(&super::ExperimentSummary) -> &super::DetectionScore,
+) {
+    let _ = writeln!(
+        out,
+        "\n{intro}\n\n\
          | experiment | controller | accuracy | false-contact rate | missed-contact rate | wrong samples | mean latency (ticks) |\n\
          |---|---|---|---|---|---|---|"
     );
     detection_rows(out, results, |s| {
-        let d = &s.hold_detection;
+        let d = pick(s);
         format!(
             "{:.2} % | {:.1} % | {:.1} % | {} | {:.2}",
             100.0 * d.accuracy(),
@@ -653,7 +659,6 @@ fn detection_table(out: &mut String, results: &PaperResults) {
             d.mean_latency(),
         )
     });
-    out.push('\n');
 }
 
 /// One table row per experiment and controller: their names, then `cells` of its summary's

@@ -257,19 +257,23 @@ fn a_foot_stops_on_ground_higher_than_believed() {
 /// whether the controller estimated it touching (`ControllerData::touching`), and its
 /// contact state.
 fn rf_estimates(config: TouchdownConfig, ground: &dyn Terrain) -> Vec<(bool, FootContact)> {
+    rf_estimates_with(config, &|m, d| plant(m, d, ground)).0
+}
+
+/// [`rf_estimates`] with the feedback made by `sense`, and the closed loop's counts.
+fn rf_estimates_with(
+    config: TouchdownConfig,
+    sense: &dyn Fn(&HexapodModel, &ControllerData) -> Feedback,
+) -> (Vec<(bool, FootContact)>, TouchdownCounts) {
     let states = std::cell::RefCell::new(Vec::new());
-    let sense = |m: &HexapodModel, d: &ControllerData| {
-        let leg = d
-            .closed_loop()
-            .expect("the closed loop runs")
-            .leg(LegId::RF);
+    let record = |m: &HexapodModel, d: &ControllerData| {
         states
             .borrow_mut()
-            .push((d.touching(LegId::RF), leg.contact));
-        plant(m, d, ground)
+            .push((d.touching(LegId::RF), contact(d, LegId::RF)));
+        sense(m, d)
     };
-    walk_with(Some(config), &sense, LegId::RF, -1.0);
-    states.into_inner()
+    let run = walk_with(Some(config), &record, LegId::RF, -1.0);
+    (states.into_inner(), counts_of(&run))
 }
 
 /// A foot that strikes ground higher than believed loads its servos at once: the contact
@@ -315,15 +319,9 @@ fn a_struck_foot_is_estimated_touching_a_tick_before_it_is_held() {
 #[test]
 fn a_foot_pressed_sideways_touches_but_is_not_held() {
     let run = |config: TouchdownConfig| {
-        let states = std::cell::RefCell::new(Vec::new());
-        let sense = |m: &HexapodModel, d: &ControllerData| {
-            let leg = d
-                .closed_loop()
-                .expect("the closed loop runs")
-                .leg(LegId::RF);
-            states.borrow_mut().push((leg.touching(), leg.contact));
+        rf_estimates_with(config, &|m, d| {
             let mut fb = plant(m, d, &Flat::default());
-            if leg.contact == FootContact::Lowering {
+            if contact(d, LegId::RF) == FootContact::Lowering {
                 let i = 3 * LegId::RF.index();
                 let q = JointAngles::new(fb.position[i], fb.position[i + 1], fb.position[i + 2]);
                 let push = m.leg_jacobian(LegId::RF, &q).transpose() * Vector3::new(-3.0, 0.0, 0.0);
@@ -332,9 +330,7 @@ fn a_foot_pressed_sideways_touches_but_is_not_held() {
                 }
             }
             fb
-        };
-        let out = walk_with(Some(config), &sense, LegId::RF, -1.0);
-        (states.into_inner(), counts_of(&out))
+        })
     };
     let (states, counts) = run(TouchdownConfig::default());
     assert_eq!(counts.early, 0, "{counts:?}");
