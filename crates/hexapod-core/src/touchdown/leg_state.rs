@@ -44,9 +44,10 @@ pub struct LegTouchdown {
     /// against an obstacle's side, which the hold must not take for ground).
     pub struck: bool,
     /// Whether the held foot is still measured more than
-    /// [`super::TouchdownConfig::arrival_band`] above the point it is held at (its height less the stance legs' compliance sag): the
-    /// load that stopped the leg rests elsewhere (a shin on an edge the foot hangs beside),
-    /// or the foot is still coming down to the ground it was held on.
+    /// [`super::TouchdownConfig::arrival_band`] above the point it is held at (its height
+    /// less the stance legs' compliance sag): the load that stopped the leg rests elsewhere
+    /// (a shin on an edge the foot hangs beside), or the foot is still coming down to the
+    /// ground it was held on.
     pub arriving: bool,
     /// Where contact was sensed in this swing: FK (38)-(40) of the measured angles, in the
     /// world by the controller's body pose (m).
