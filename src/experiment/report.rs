@@ -546,8 +546,8 @@ fn detection_table(out: &mut String, results: &PaperResults) {
          lowering half of its swing (progress ≥ {:.1}; the closed loop's searching and holding \
          happen there too) and the tick it lands. The prediction is whether the controller \
          treats the foot as grounded after the tick (closed loop: its contact estimate, also in \
-         the tick the gait lands the leg, which is the hold except that one tick of strong upright load says a lowering \
-         foot touches before the hold is decided, a horizontal load over the side force says \
+         the tick the gait lands the leg, which is the hold except that one tick of strong \
+         upright load says a lowering foot touches before the hold is decided, a horizontal load over the side force says \
          it touches an obstacle's side, and a held foot measured more than the arrival band \
          above its hold point does not yet touch; stock: from the scheduled landing on, it \
          senses nothing). The truth is whether the ground carries the foot (the simulator's foot \

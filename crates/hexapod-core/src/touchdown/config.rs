@@ -13,7 +13,8 @@ pub const SLOPE_SNAP_GRADIENT: f64 = 0.02;
 /// default is stated once, with its reason, in [`TouchdownConfig::default`]; the module
 /// documentation of [`super`] explains how each field enters the test and how to tune it.
 /// In scenario files and Python dicts an optional setting (`ground_threshold`, `leash`,
-/// `slope_snap`, `snap_above`, `seat_threshold`, `impact_threshold`, `side_force`, `vertical_speed`) is a number, or `false` to switch it off.
+/// `slope_snap`, `snap_above`, `seat_threshold`, `impact_threshold`, `side_force`,
+/// `vertical_speed`) is a number, or `false` to switch it off.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
